@@ -1,0 +1,1 @@
+"""robustarms.baselines (see DESIGN.md §1)."""

@@ -1,0 +1,133 @@
+"""Exogenous joint torques w(t), entering the plant as ``qfrc_applied``.
+
+A disturbance maps time (s, scalar or array) to joint torques (N·m) of shape ``t.shape + (n,)``.
+``"paper"`` is the Siqueira–Terra signal, ``"random"`` a seeded mix under an amplitude bound, and a
+user callable ``w(t) -> (n,)`` is accepted too.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+KINDS = ("none", "paper", "random")
+
+
+class Disturbance:
+    """Base class: ``w(t)``; ``reset(rng, horizon)`` draws a new realisation for an episode."""
+
+    def __init__(self, n: int):
+        self.n = n
+
+    def reset(self, rng: np.random.Generator, horizon: float) -> None:  # noqa: B027 - optional hook
+        pass
+
+    def __call__(self, t) -> np.ndarray:
+        raise NotImplementedError
+
+
+class NoDisturbance(Disturbance):
+    def __call__(self, t):
+        return np.zeros(np.shape(t) + (self.n,))
+
+
+class PaperDisturbance(Disturbance):
+    """Siqueira & Terra, Section 5: with s = t − 0.3 s and s ≥ 0,
+    w1 = −0.5 e^{−4s} sin(4πs) on the first joint and w3 = 0.5 e^{−6s} sin(4πs) on the last.
+
+    ``amplitude`` (N·m) replaces the paper's 0.5, so the same shape can drive a smaller arm.
+    """
+
+    def __init__(self, n: int, amplitude: float = 0.5, start: float = 0.3):
+        super().__init__(n)
+        self.amplitude, self.start = amplitude, start
+
+    def __call__(self, t):
+        t = np.asarray(t, float)
+        s = t - self.start
+        on = s >= 0
+        s = np.where(on, s, 0.0)
+        w = np.zeros(t.shape + (self.n,))
+        w[..., 0] = np.where(on, -self.amplitude * np.exp(-4 * s) * np.sin(4 * np.pi * s), 0.0)
+        w[..., -1] += np.where(on, self.amplitude * np.exp(-6 * s) * np.sin(4 * np.pi * s), 0.0)
+        return w
+
+
+class RandomDisturbance(Disturbance):
+    """A seeded mix on every joint: a decaying sinusoid, a step, a smooth pulse and band-limited
+    noise (a sum of sinusoids below ``max_frequency``). Each component's peak is a share of
+    ``amplitude`` and the shares sum to at most 1, so ``|w_j(t)| ≤ amplitude`` always.
+    """
+
+    N_NOISE = 6
+
+    def __init__(self, n: int, amplitude: float, max_frequency: float = 5.0):
+        super().__init__(n)
+        self.amplitude, self.max_frequency = amplitude, max_frequency
+        self.reset(np.random.default_rng(0), 5.0)
+
+    def reset(self, rng, horizon):
+        n, k = self.n, self.N_NOISE
+        share = rng.dirichlet(np.ones(4), size=n) * rng.uniform(0.3, 1.0, size=(n, 1))
+        peak = self.amplitude * share * rng.choice([-1.0, 1.0], size=(n, 4))
+        self._peak = peak  # (n, 4): sinusoid, step, pulse, noise
+        self._t_sin = rng.uniform(0, 0.6 * horizon, n)
+        self._f_sin = rng.uniform(0.5, 3.0, n)
+        self._decay = rng.uniform(1.0, 6.0, n)
+        t_on = rng.uniform(0, horizon, n)
+        self._step = np.stack([t_on, t_on + rng.uniform(0.1, 0.5, n) * horizon], axis=-1)
+        self._t_pulse = rng.uniform(0, horizon, n)
+        self._w_pulse = rng.uniform(0.05, 0.3, n)
+        a = rng.uniform(0, 1, (n, k))
+        self._noise_a = a / a.sum(axis=1, keepdims=True)
+        self._noise_f = rng.uniform(0.1, self.max_frequency, (n, k))
+        self._noise_phase = rng.uniform(0, 2 * np.pi, (n, k))
+
+    def __call__(self, t):
+        t = np.asarray(t, float)[..., None]  # (..., 1) against per-joint (n,)
+        s = np.maximum(t - self._t_sin, 0.0)
+        sin = np.where(t >= self._t_sin, np.exp(-self._decay * s) * np.sin(2 * np.pi * self._f_sin * s), 0.0)
+        step = ((t >= self._step[:, 0]) & (t < self._step[:, 1])).astype(float)
+        pulse = np.exp(-(((t - self._t_pulse) / self._w_pulse) ** 2))
+        noise = np.sum(self._noise_a * np.sin(2 * np.pi * self._noise_f * t[..., None] + self._noise_phase), axis=-1)
+        p = self._peak
+        return p[:, 0] * sin + p[:, 1] * step + p[:, 2] * pulse + p[:, 3] * noise
+
+
+class CallableDisturbance(Disturbance):
+    """Wraps a user function ``w(t) -> (n,)`` and checks what it returns."""
+
+    def __init__(self, n: int, fn: Callable):
+        super().__init__(n)
+        self.fn = fn
+
+    def __call__(self, t):
+        if np.ndim(t) == 0:
+            w = np.asarray(self.fn(float(t)), float)
+            if w.shape != (self.n,) or not np.all(np.isfinite(w)):
+                raise ValueError(f"disturbance callable must return {self.n} finite torques (N·m), "
+                                 f"found shape {w.shape} at t={float(t):.3f}")
+            return w
+        return np.stack([self(ti) for ti in np.ravel(t)]).reshape(np.shape(t) + (self.n,))
+
+
+def make_disturbance(spec, n: int, amplitude: float | None, paper_amplitude: float = 0.5,
+                     random_amplitude: float = 0.1) -> Disturbance:
+    """``spec`` is "none", "paper", "random", a callable w(t), or a Disturbance.
+
+    ``amplitude`` (N·m) overrides the robot's default scale of "paper" or bound of "random".
+    """
+    if isinstance(spec, Disturbance):
+        return spec
+    if callable(spec):
+        return CallableDisturbance(n, spec)
+    if amplitude is not None and not (np.isfinite(amplitude) and amplitude >= 0):
+        raise ValueError(f"disturbance_amplitude must be a finite number >= 0, found {amplitude!r}")
+    if spec == "none" or spec is None:
+        return NoDisturbance(n)
+    if spec == "paper":
+        return PaperDisturbance(n, paper_amplitude if amplitude is None else float(amplitude))
+    if spec == "random":
+        return RandomDisturbance(n, random_amplitude if amplitude is None else float(amplitude))
+    raise ValueError(f"unknown disturbance {spec!r}; valid: {', '.join(KINDS)}, or a callable w(t) -> torques")

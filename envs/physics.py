@@ -1,0 +1,128 @@
+"""The MuJoCo side of an arm: load its MJCF, write parameters into it, switch brakes, step it.
+
+Kept apart from the task logic (phases, references, rewards) in the way of dm_control's Physics:
+this module knows bodies, joints and constraints, nothing about what the arm should do.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from .params import ArmParams
+
+ASSETS = Path(__file__).with_name("assets")
+
+_BAD_STATE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
+                       mujoco.mjtWarning.mjWARN_BADQACC)
+
+
+class ArmPhysics:
+    """A planar arm in MuJoCo, with a motor and a brake on every joint.
+
+    Parameters
+    ----------
+    asset : str
+        File name of the MJCF model in ``envs/assets``. It must name its joints ``joint1..n``,
+        links ``link1..n``, the tip body ``payload``, and joint equalities ``brake1..n``.
+    params : ArmParams
+        The true plant's parameters, written into the model.
+    """
+
+    def __init__(self, asset: str, params: ArmParams):
+        self.model = mujoco.MjModel.from_xml_path(str(ASSETS / asset))
+        self.data = mujoco.MjData(self.model)
+        n = self.model.nq
+        if n != params.n:
+            raise ValueError(f"{asset}: model has {n} joints but the parameters describe {params.n}")
+        self.n = n
+        name = lambda kind, s: mujoco.mj_name2id(self.model, kind, s)  # noqa: E731
+        self._links = np.array([name(mujoco.mjtObj.mjOBJ_BODY, f"link{i + 1}") for i in range(n)])
+        self._payload = name(mujoco.mjtObj.mjOBJ_BODY, "payload")
+        self._brakes = np.array([name(mujoco.mjtObj.mjOBJ_EQUALITY, f"brake{i + 1}") for i in range(n)])
+        self.set_params(params)
+
+    @property
+    def timestep(self) -> float:
+        return float(self.model.opt.timestep)
+
+    def set_params(self, p: ArmParams) -> None:
+        """Write masses, centres of mass, inertias, friction, payload and gravity into the model."""
+        m = self.model
+        m.body_mass[self._links] = p.masses
+        m.body_ipos[self._links] = np.column_stack([p.coms, np.zeros(self.n), np.zeros(self.n)])
+        # Only the z inertia acts (joints turn about z); x and y are set equal to stay physical.
+        m.body_inertia[self._links] = np.repeat(np.asarray(p.inertias)[:, None], 3, axis=1)
+        m.body_mass[self._payload] = p.load_mass
+        m.body_inertia[self._payload] = p.load_inertia
+        m.dof_damping[:] = p.friction
+        m.opt.gravity[:] = (0.0, -p.gravity, 0.0) if p.gravity else (0.0, 0.0, -9.81)
+        mujoco.mj_setConst(m, self.data)
+        self.params = p
+
+    # --- state ------------------------------------------------------------------------------
+    def reset(self, q, qd=None) -> None:
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.qpos[:] = q
+        self.data.qvel[:] = 0.0 if qd is None else qd
+        self.data.eq_active[self._brakes] = False
+        mujoco.mj_forward(self.model, self.data)
+
+    @property
+    def q(self) -> np.ndarray:
+        return self.data.qpos.copy()
+
+    @property
+    def qd(self) -> np.ndarray:
+        return self.data.qvel.copy()
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    # --- brakes -----------------------------------------------------------------------------
+    @property
+    def locked(self) -> np.ndarray:
+        return self.data.eq_active[self._brakes].astype(bool)
+
+    def set_brakes(self, locked: np.ndarray) -> None:
+        """Engage the brakes of ``locked`` joints where they are now; release the others."""
+        locked = np.asarray(locked, bool)
+        newly = locked & ~self.locked
+        # A joint equality with one joint holds q_j − qpos0_j = polycoef[0].
+        self.model.eq_data[self._brakes[newly], 0] = self.data.qpos[newly] - self.model.qpos0[newly]
+        self.data.eq_active[self._brakes] = locked
+
+    # --- stepping ---------------------------------------------------------------------------
+    def _bad_state_count(self) -> int:
+        return int(sum(self.data.warning[w].number for w in _BAD_STATE_WARNINGS))
+
+    def step(self, torque: np.ndarray, disturbance: np.ndarray, nstep: int) -> bool:
+        """Hold motor torques and exogenous joint torques for ``nstep`` physics steps.
+
+        Returns False when MuJoCo found the state unstable (it then resets the data itself).
+        """
+        before = self._bad_state_count()
+        self.data.ctrl[:] = torque
+        self.data.qfrc_applied[:] = disturbance
+        mujoco.mj_step(self.model, self.data, nstep=nstep)
+        return self._bad_state_count() == before
+
+    # --- quantities for tests and diagnostics -----------------------------------------------
+    def forward(self) -> None:
+        """Recompute position- and velocity-dependent quantities for the current state."""
+        mujoco.mj_forward(self.model, self.data)
+
+    def mass_matrix(self) -> np.ndarray:
+        M = np.zeros((self.n, self.n))
+        mujoco.mj_fullM(self.model, self.data, M)  # mujoco 4.x signature
+        return M
+
+    def bias_force(self) -> np.ndarray:
+        """MuJoCo's ``qfrc_bias``: Coriolis, centripetal and gravity torques, C q̇ + G."""
+        return self.data.qfrc_bias.copy()
+
+    def kinetic_energy(self) -> float:
+        return float(0.5 * self.data.qvel @ self.mass_matrix() @ self.data.qvel)

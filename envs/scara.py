@@ -1,0 +1,76 @@
+"""Two-joint SCARA of Lin & Brandt with an unknown load ε at the tip."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .arm_env import ArmEnv
+from .params import SCARA
+from .plans import Phase
+
+START = np.deg2rad([60.0, -30.0])
+EPISODE_SECONDS = 80.0
+
+
+class SCARAEnv(ArmEnv):
+    r"""
+    ## Description
+    The two-joint SCARA of Lin & Brandt ("An optimal control approach to robust control of robot
+    manipulators", Section V), horizontal (G = 0), converted from ounce-mass and inch to SI
+    (1 oz = 0.028349523125 kg, 1 in = 0.0254 m): m1 = 13.86 oz, m2 = 3.33 oz, J1 = 62.39 oz·in²,
+    J2 = 16.70 oz·in², r1 = 6.12 in, r2 = 3.22 in, l1 = 8 in, l2 = 6 in, friction b = (0.2, 0.5)
+    oz·in²/s. The unknown load at the end of link 2 has m_L = 10ε oz and J_L = 60ε² oz·in², so that
+    M(q) is the paper's (846 + 60ε² + 1000ε + 172 cos q2 + 960ε cos q2, …) times 1 oz·in² in kg·m².
+
+    The task is the paper's regulation: from q = (60°, −30°) at rest to q = 0, a single phase whose
+    reference steps to the target at t = 0 (``profile="step"``). The paper's law (γ = 1) is slow
+    (time constant about 15 s), so an episode lasts 80 s.
+
+    ## Action Space
+    ``Box(-1, 1, (2,), float32)``, scaled by ``torque_limits`` (default 0.5, 0.2 N·m). Out-of-range
+    actions are clipped; non-finite ones raise ``ValueError``.
+
+    ## Observation Space
+    ``Box(-inf, inf, (16,), float64)``: q (0:2), q̇ (2:4), q_ref (4:6), q̇_ref (6:8), q̈_ref (8:10),
+    controlled mask (10:12), locked mask (12:14), phase index (14), phase progress (15); see
+    ``env.unwrapped.obs_slices``.
+
+    ## Rewards
+    As for the UArm II: ``−tracking_weight·Σ e² − velocity_weight·Σ ė² − torque_weight·Σ a²`` and
+    ``−divergence_penalty`` on divergence, each term in ``info``.
+
+    ## Starting State
+    At rest at ``q0`` = (60°, −30°). The load ε is drawn uniformly from ``load`` (default [0, 1]) at
+    each reset, or fixed with ``reset(options={"load": ε})``.
+
+    ## Episode End
+    Truncated after 80 s (8000 control steps of 10 ms, the registered time limit); terminated on
+    divergence (non-finite or unstable state, or a speed above ``max_speed``).
+
+    ## Arguments
+    As for ``UArmIIEnv`` (``plan``, ``setpoint`` default 0, ``q0``, ``load``, ``nominal_load``
+    default 0.5, the scales, ``disturbance`` default "random" with a 0.002 N·m bound, "paper" being the
+    Siqueira–Terra signal on joints 0 and 1 at 0.01 N·m peak scale (Lin & Brandt have no exogenous
+    disturbance), ``plane``, ``torque_limits``, ``frame_skip`` default 10, ``hold_time`` default 0,
+    reward weights, ``render_mode``), plus ``duration`` (s) of the regulation phase.
+
+    ## Version History
+    * v0: initial release (MuJoCo 4, Gymnasium 1.x).
+    """
+
+    robot = SCARA
+
+    def __init__(self, plan="default", duration: float = EPISODE_SECONDS, setpoint=0.0, q0=START, load=(0.0, 1.0),
+                 nominal_load: float = 0.5, mass_scale=1.0, inertia_scale=1.0, friction_scale=1.0,
+                 disturbance="random", disturbance_amplitude=None, plane: str = "horizontal",
+                 torque_limits=None, frame_skip: int = 10, hold_time: float = 0.0, tracking_weight: float = 10.0,
+                 velocity_weight: float = 0.1, torque_weight: float = 0.01, divergence_penalty: float = 100.0,
+                 max_speed: float = 50.0, reset_noise_scale: float = 0.0, render_mode=None, width: int = 480,
+                 height: int = 480):
+        kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
+        if isinstance(plan, str):
+            if plan != "default":
+                raise ValueError(f"plan must be 'default' or a sequence of phases, found {plan!r}")
+            plan = (Phase((0, 1), duration, profile="step"),)
+        super().__init__(active=(True, True), plan=plan, ezpickle_kwargs=kwargs,
+                         **{k: v for k, v in kwargs.items() if k not in ("plan", "duration")})

@@ -1,0 +1,135 @@
+"""UArm II: the three-link planar arm of Siqueira & Terra in its seven actuation configurations."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .arm_env import ArmEnv
+from .params import UARM2
+from .plans import CONFIGS, active_mask, paper_plan
+
+SETPOINT = np.deg2rad(20.0)
+
+
+class UArmIIEnv(ArmEnv):
+    r"""
+    ## Description
+    The UArm II (Siqueira & Terra, "Nonlinear H∞ control for underactuated manipulators with
+    robustness tests") is a three-link planar arm with revolute joints, each with a motor and a brake.
+    A configuration string such as ``"APA"`` says which joints are Active (motor on) and which are
+    Passive (motor off, brake available). The arm moves in the horizontal plane (``plane="vertical"``
+    adds gravity). Parameters are Table 1 of the paper (masses 0.850/0.850/0.625 kg, inertias
+    0.0075/0.0075/0.0060 kg·m², links 0.203 m, centres of mass 0.096/0.096/0.077 m, viscous friction
+    0.45/0.22/0.22 N·m·s/rad). A payload of mass ε·0.25 kg (a 2 cm sphere) sits at the tip; ε is the
+    *load*, unknown to model-based controllers, which see only ``env.unwrapped.nominal``.
+
+    The task is the paper's: move every joint from q(0) = 0 to the 20° set-point by following, in
+    phases, fifth-degree polynomial references. A phase names the controlled joints, the locked
+    joints (brakes on) and its duration. Default plans (0-based joints):
+
+    | config | phases |
+    |---|---|
+    | AAA | q_c=(0,1,2) 4 s |
+    | APA | q_c=(1,2) 1 s; q_c=(0,2), 1 locked, 4 s. ``plan="redundant"``: q_c=(1) 1 s; then the same |
+    | AAP | q_c=(1,2) 1 s; q_c=(0,1), 2 locked, 4 s |
+    | PAA | q_c=(0,2) 1 s; q_c=(1,2), 0 locked, 4 s |
+    | PAP | q_c=(2), 0 locked, 1 s; joint 1 to 60°, 0 and 2 locked, 4 s; q_c=(0), 2 locked, 0.7 s; q_c=(1), 0 and 2 locked, 3 s |
+    | APP | q_c=(2), 1 locked, 2 s; q_c=(1), 2 locked, 2 s; q_c=(0), 1 and 2 locked, 2 s |
+    | PPA | q_c=(0), 1 locked, 2 s; q_c=(1), 0 locked, 2 s; q_c=(2), 0 and 1 locked, 2 s |
+
+    AAA, APA and PAP are the paper's. AAP and PAA follow Section 3's possibility 2 (the passive joint
+    with one active joint; the other active joint, its strongest inertial coupling, stays free to drive
+    it), APP and PPA possibility 1 (one passive joint at a time, the other locked); the active joints
+    come last. A custom plan is a sequence of :class:`~robustarms.envs.plans.Phase` or dicts.
+
+    ## Action Space
+    ``Box(-1, 1, (n_active,), float32)``: normalized torques of the active joints in joint order,
+    scaled by ``torque_limits`` (default 6, 4, 2 N·m for joints 0, 1, 2). Out-of-range actions are
+    clipped to [-1, 1]; a non-finite action raises ``ValueError``. Passive joints get no torque.
+
+    ## Observation Space
+    ``Box(-inf, inf, (23,), float64)``, laid out as ``env.unwrapped.obs_slices``:
+
+    | slice | field | unit |
+    |---|---|---|
+    | 0:3 | q, joint positions | rad |
+    | 3:6 | q̇, joint velocities | rad/s |
+    | 6:9 | q_ref, reference positions | rad |
+    | 9:12 | q̇_ref | rad/s |
+    | 12:15 | q̈_ref | rad/s² |
+    | 15:18 | controlled-joint mask | 0/1 |
+    | 18:21 | locked-joint mask | 0/1 |
+    | 21 | phase index | integer |
+    | 22 | progress of the phase | [0, 1] |
+
+    Joints outside the controlled set keep the last reference they had (their start position before
+    they were first controlled), with zero reference velocity and acceleration.
+
+    ## Rewards
+    ``reward = reward_tracking + reward_velocity + reward_torque + reward_divergence`` with
+    ``reward_tracking = −tracking_weight·Σ_c (q − q_ref)²``, ``reward_velocity =
+    −velocity_weight·Σ_c (q̇ − q̇_ref)²`` over the controlled joints (rad), ``reward_torque =
+    −torque_weight·Σ a²`` on the normalized action, and ``−divergence_penalty`` on divergence. Each
+    term is in ``info``.
+
+    ## Starting State
+    At rest at ``q0`` (default 0), plus uniform noise of ``reset_noise_scale`` rad (default 0, so that
+    episodes start on the reference as the L2-gain metric requires). The load is drawn uniformly from
+    ``load`` at each reset (default [0, 1]); ``reset(options={"load": ε, "q0": q})`` fixes either.
+
+    ## Episode End
+    Truncated after the plan plus ``hold_time`` (1 s): ``env.unwrapped.episode_steps`` control steps
+    of 5 ms (AAA 1000; APA, AAP, PAA 1200; APP, PPA 1400; PAP 1940), which is also the registered
+    time limit. A longer custom plan needs ``max_episode_steps`` in ``gym.make``. Terminated on divergence: a non-finite
+    or unstable MuJoCo state, or a joint speed above ``max_speed`` (50 rad/s); then
+    ``info["diverged"]`` is True.
+
+    ## Arguments
+    ``gym.make("robustarms/UArmII-APA-v0", **kwargs)`` with keyword arguments:
+
+    | argument | default | meaning |
+    |---|---|---|
+    | config | from the id | "AAA", "AAP", "APA", "PAA", "APP", "PAP" or "PPA" |
+    | plan | "default" | "default", "redundant" (APA only) or a sequence of phases |
+    | setpoint | 20° | target of every joint (rad; scalar or (3,)) |
+    | q0 | 0 | start position (rad) |
+    | load | (0.0, 1.0) | load ε, or a (low, high) range drawn at each reset |
+    | nominal_load | 0.0 | load assumed by ``env.unwrapped.nominal`` |
+    | mass_scale, inertia_scale, friction_scale | 1.0 | scale of the true plant's parameters (scalar or per link) |
+    | disturbance | "random" | "none", "paper", "random" or a callable w(t) → (3,) N·m |
+    | disturbance_amplitude | None | N·m; "paper" defaults to the paper's 0.5, "random" to a 0.1 bound per joint |
+    | plane | "horizontal" | "vertical" adds gravity (Appendix A's G(q)) |
+    | torque_limits | (6, 4, 2) | N·m at action ±1 |
+    | frame_skip | 5 | 1 ms physics steps per control step (control period 5 ms, zero-order hold) |
+    | hold_time | 1.0 | seconds after the plan before truncation |
+    | tracking_weight, velocity_weight, torque_weight | 10, 0.1, 0.01 | reward weights |
+    | divergence_penalty, max_speed | 100, 50 rad/s | divergence handling |
+    | reset_noise_scale | 0.0 | start-position noise (rad) |
+    | render_mode, width, height | None, 480, 480 | "rgb_array" or "human" |
+
+    ``info`` holds ``time, phase, load, disturbance`` (the exogenous torque applied this step, N·m,
+    per joint), ``torque`` (motor torques), ``tracking_error`` (q − q_ref on controlled joints, rad),
+    ``controlled``, ``locked``, ``diverged`` and the reward terms.
+
+    ## Version History
+    * v0: initial release (MuJoCo 4, Gymnasium 1.x).
+    """
+
+    robot = UARM2
+
+    def __init__(self, config: str = "AAA", plan="default", setpoint=SETPOINT, q0=0.0, load=(0.0, 1.0),
+                 nominal_load: float = 0.0, mass_scale=1.0, inertia_scale=1.0, friction_scale=1.0,
+                 disturbance="random", disturbance_amplitude=None, plane: str = "horizontal",
+                 torque_limits=None, frame_skip: int = 5, hold_time: float = 1.0, tracking_weight: float = 10.0,
+                 velocity_weight: float = 0.1, torque_weight: float = 0.01, divergence_penalty: float = 100.0,
+                 max_speed: float = 50.0, reset_noise_scale: float = 0.0, render_mode=None, width: int = 480,
+                 height: int = 480):
+        kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
+        active = active_mask(config)
+        self.config = config
+        phases = paper_plan(config, plan) if isinstance(plan, str) else plan
+        super().__init__(active=active, plan=phases, ezpickle_kwargs=kwargs,
+                         **{k: v for k, v in kwargs.items() if k not in ("config", "plan")})
+
+
+__all__ = ["UArmIIEnv", "CONFIGS"]

@@ -1,0 +1,1 @@
+"""robustarms.eval (see DESIGN.md §1)."""

@@ -1,0 +1,1 @@
+"""robustarms.train (see DESIGN.md §1)."""
