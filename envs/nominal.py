@@ -20,11 +20,9 @@ from .params import ArmParams
 
 def _batch(x, n: int, name: str) -> tuple[np.ndarray, bool]:
     x = np.asarray(x, dtype=float)
-    single = x.ndim == 1
-    x = np.atleast_2d(x)
-    if x.ndim != 2 or x.shape[-1] != n:
-        raise ValueError(f"{name}: expected shape ({n},) or (B, {n}) but found {np.shape(x)}")
-    return x, single
+    if x.ndim not in (1, 2) or x.shape[-1] != n:
+        raise ValueError(f"{name}: expected shape ({n},) or (B, {n}) but found {x.shape}")
+    return np.atleast_2d(x), x.ndim == 1
 
 
 class NominalModel:

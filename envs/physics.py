@@ -91,9 +91,25 @@ class ArmPhysics:
         """Engage the brakes of ``locked`` joints where they are now; release the others."""
         locked = np.asarray(locked, bool)
         newly = locked & ~self.locked
+        if newly.any():
+            self._brake_impulse(locked)
         # A joint equality with one joint holds q_j − qpos0_j = polycoef[0].
         self.model.eq_data[self._brakes[newly], 0] = self.data.qpos[newly] - self.model.qpos0[newly]
         self.data.eq_active[self._brakes] = locked
+        mujoco.mj_forward(self.model, self.data)
+
+    def _brake_impulse(self, locked: np.ndarray) -> None:
+        """Stop the locked joints at once, as an inelastic impact: q̇ ← q̇ − M⁻¹Sᵀ(S M⁻¹ Sᵀ)⁻¹ S q̇.
+
+        A soft equality constraint left to stop a moving joint would let it slip by ~1e-3 rad; the
+        impulse conserves the momentum that the brake does not absorb.
+        """
+        mujoco.mj_forward(self.model, self.data)
+        Minv = np.linalg.inv(self.mass_matrix())
+        S = np.flatnonzero(locked)
+        lam = np.linalg.solve(Minv[np.ix_(S, S)], self.data.qvel[S])
+        self.data.qvel[:] -= Minv[:, S] @ lam
+        self.data.qvel[S] = 0.0  # exact zero instead of round-off
 
     # --- stepping ---------------------------------------------------------------------------
     def _bad_state_count(self) -> int:

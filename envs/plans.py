@@ -129,16 +129,18 @@ def paper_plan(config: str, plan: str = "default") -> tuple[Phase, ...]:
         raise ValueError(f"plan='redundant' (actuation-redundant first phase) exists for APA only, not {config}")
     plans = {
         "AAA": (Phase((0, 1, 2), 4.0),),
-        # Possibility 2, then 3. The passive joint is paired with the active joint that is not its
-        # strongest inertial coupling, which stays free to drive it: the paper's APA choice.
+        # Possibility 2, then 3: the passive joint is controlled together with one active joint while
+        # the active joint next to it (the proximal one when there are two, as the paper's APA) stays
+        # free to drive it; then the passive joint is locked and the active joints are controlled.
         "APA": (Phase((1, 2), 1.0), Phase((0, 2), 4.0, locked=(1,))),
-        "AAP": (Phase((1, 2), 1.0), Phase((0, 1), 4.0, locked=(2,))),
+        "AAP": (Phase((0, 2), 1.0), Phase((0, 1), 4.0, locked=(2,))),
         "PAA": (Phase((0, 2), 1.0), Phase((1, 2), 4.0, locked=(0,))),
-        # Possibility 1 (one passive joint at a time, the other locked), then the active joint.
+        # Possibility 1 (one passive joint at a time, the other locked, the distal one first as in the
+        # paper's PAP), then the active joint.
         "PAP": (Phase((2,), 1.0, locked=(0,)), Phase((1,), 4.0, locked=(0, 2), target=(PAP_REPOSITION,)),
                 Phase((0,), 0.7, locked=(2,)), Phase((1,), 3.0, locked=(0, 2))),
-        "APP": (Phase((2,), 2.0, locked=(1,)), Phase((1,), 2.0, locked=(2,)), Phase((0,), 2.0, locked=(1, 2))),
-        "PPA": (Phase((0,), 2.0, locked=(1,)), Phase((1,), 2.0, locked=(0,)), Phase((2,), 2.0, locked=(0, 1))),
+        "APP": (Phase((2,), 1.0, locked=(1,)), Phase((1,), 1.0, locked=(2,)), Phase((0,), 3.0, locked=(1, 2))),
+        "PPA": (Phase((1,), 1.0, locked=(0,)), Phase((0,), 1.0, locked=(1,)), Phase((2,), 3.0, locked=(0, 1))),
     }
     out = plans[config]
     if plan == "redundant":

@@ -31,16 +31,16 @@ class UArmIIEnv(ArmEnv):
     |---|---|
     | AAA | q_c=(0,1,2) 4 s |
     | APA | q_c=(1,2) 1 s; q_c=(0,2), 1 locked, 4 s. ``plan="redundant"``: q_c=(1) 1 s; then the same |
-    | AAP | q_c=(1,2) 1 s; q_c=(0,1), 2 locked, 4 s |
+    | AAP | q_c=(0,2) 1 s; q_c=(0,1), 2 locked, 4 s |
     | PAA | q_c=(0,2) 1 s; q_c=(1,2), 0 locked, 4 s |
     | PAP | q_c=(2), 0 locked, 1 s; joint 1 to 60°, 0 and 2 locked, 4 s; q_c=(0), 2 locked, 0.7 s; q_c=(1), 0 and 2 locked, 3 s |
-    | APP | q_c=(2), 1 locked, 2 s; q_c=(1), 2 locked, 2 s; q_c=(0), 1 and 2 locked, 2 s |
-    | PPA | q_c=(0), 1 locked, 2 s; q_c=(1), 0 locked, 2 s; q_c=(2), 0 and 1 locked, 2 s |
+    | APP | q_c=(2), 1 locked, 1 s; q_c=(1), 2 locked, 1 s; q_c=(0), 1 and 2 locked, 3 s |
+    | PPA | q_c=(1), 0 locked, 1 s; q_c=(0), 1 locked, 1 s; q_c=(2), 0 and 1 locked, 3 s |
 
     AAA, APA and PAP are the paper's. AAP and PAA follow Section 3's possibility 2 (the passive joint
-    with one active joint; the other active joint, its strongest inertial coupling, stays free to drive
-    it), APP and PPA possibility 1 (one passive joint at a time, the other locked); the active joints
-    come last. A custom plan is a sequence of :class:`~robustarms.envs.plans.Phase` or dicts.
+    with one active joint, while the active joint next to it stays free to drive it, as in the paper's
+    APA), APP and PPA possibility 1 (one passive joint at a time, the other locked, the distal one
+    first as in the paper's PAP); the active joints come last. A custom plan is a sequence of :class:`~robustarms.envs.plans.Phase` or dicts.
 
     ## Action Space
     ``Box(-1, 1, (n_active,), float32)``: normalized torques of the active joints in joint order,
@@ -79,7 +79,7 @@ class UArmIIEnv(ArmEnv):
 
     ## Episode End
     Truncated after the plan plus ``hold_time`` (1 s): ``env.unwrapped.episode_steps`` control steps
-    of 5 ms (AAA 1000; APA, AAP, PAA 1200; APP, PPA 1400; PAP 1940), which is also the registered
+    of 5 ms (AAA 1000; APA, AAP, PAA, APP, PPA 1200; PAP 1940), which is also the registered
     time limit. A longer custom plan needs ``max_episode_steps`` in ``gym.make``. Terminated on divergence: a non-finite
     or unstable MuJoCo state, or a joint speed above ``max_speed`` (50 rad/s); then
     ``info["diverged"]`` is True.

@@ -1,0 +1,86 @@
+"""From a control acceleration of the controlled joints to the torques of the active joints.
+
+Siqueira & Terra, Section 3 (after Bergerman 1996). With the locked joints removed, the free joints
+obey ``M q̈ + b = τ`` (b = C q̇ + F + G) with zero torque on the passive ones. Given q̈_c for the
+controlled joints, the passive rows fix the accelerations of the remaining joints q_r,
+
+    q̈_r = −M_ur^# (M_uc q̈_c + b_u)
+
+(an inverse when there are as many remaining joints as passive equations, possibility 1 and 2; the
+pseudo-inverse with z = 0 in the actuation-redundant case, q_c passive only and n_p < n_a), and the
+active rows give the torques, ``τ_a = M_ar q̈_r + M_ac q̈_c + b_a``. Everything is batched.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class PhaseStructure:
+    """Index sets of one phase: free, controlled, remaining, free passive and free active joints."""
+
+    n: int
+    active: tuple
+    controlled: tuple
+    locked: tuple
+
+    @property
+    def free(self) -> list[int]:
+        return [j for j in range(self.n) if j not in self.locked]
+
+    @property
+    def remaining(self) -> list[int]:
+        return [j for j in self.free if j not in self.controlled]
+
+    @property
+    def passive_free(self) -> list[int]:
+        return [j for j in self.free if not self.active[j]]
+
+    @property
+    def active_free(self) -> list[int]:
+        return [j for j in self.free if self.active[j]]
+
+
+def active_torques(nominal, ps: PhaseStructure, q: np.ndarray, qd: np.ndarray, qdd_c: np.ndarray,
+                   extra_bias: np.ndarray | None = None) -> np.ndarray:
+    """Joint torques ``(B, n)`` (zero on passive and locked joints) realising ``qdd_c``.
+
+    Parameters
+    ----------
+    nominal : NominalModel
+        The model the controller believes in.
+    ps : PhaseStructure
+        The phase's index sets.
+    q, qd : ndarray, shape (B, n)
+        Measured state.
+    qdd_c : ndarray, shape (B, len(ps.controlled))
+        Desired accelerations of the controlled joints, in ``ps.controlled`` order.
+    extra_bias : ndarray, shape (B, n), optional
+        Added to b (e.g. a disturbance estimate); zero by default.
+    """
+    free = ps.free
+    B = q.shape[0]
+    M = nominal.M(q, free)  # (B, f, f), rows/cols in `free` order
+    b = nominal.bias(q, qd, free)
+    if extra_bias is not None:
+        b = b + extra_bias[:, free]
+    pos = {j: i for i, j in enumerate(free)}
+    c = [pos[j] for j in ps.controlled]
+    r = [pos[j] for j in ps.remaining]
+    u = [pos[j] for j in ps.passive_free]
+    a = [pos[j] for j in ps.active_free]
+    qdd = np.zeros((B, len(free)))
+    qdd[:, c] = qdd_c
+    if r and u:
+        rhs = -(np.einsum("bij,bj->bi", M[:, u][:, :, c], qdd_c) + b[:, u])
+        M_ur = M[:, u][:, :, r]
+        if len(u) == len(r):
+            qdd[:, r] = np.linalg.solve(M_ur, rhs[..., None])[..., 0]
+        else:  # actuation-redundant: minimum-norm solution, z = 0
+            qdd[:, r] = np.einsum("bij,bj->bi", np.linalg.pinv(M_ur), rhs)
+    tau = np.zeros((B, ps.n))
+    tau[:, np.asarray(free)[a]] = np.einsum("bij,bj->bi", M[:, a], qdd) + b[:, a]
+    return tau
