@@ -25,7 +25,7 @@ _UARM_DT, _UARM_HOLD = 0.005, 1.0
 
 
 def _register() -> None:
-    for config, env_id in zip(CONFIGS, UARM_IDS):
+    for config, env_id in zip(CONFIGS, UARM_IDS, strict=True):
         if env_id in registry:
             continue
         plan_time = sum(p.duration for p in paper_plan(config))

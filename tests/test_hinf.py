@@ -1,0 +1,85 @@
+"""Chen's H∞ design against the paper's numbers, its refusals, and the closed loop on the UArm II."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import robustarms.envs  # noqa: F401
+from robustarms.baselines import HInfPolicy, PDPolicy, hinf_design, make_policy
+from robustarms.eval.rollout import run_episode, tracking_summary
+
+# (gamma, Q1, Q2, R, n) -> (T11, T12) printed in Siqueira & Terra, Section 5
+PAPER_T0 = [
+    ((3.0, 1.0, 2.0, 5.0, 3), (3.35, 6.71)),  # AAA
+    ((4.0, 1.0, 4.0, 5.0, 2), (2.6968, 10.7872)),  # APA case 1, phase 1
+    ((4.5, 1.0, 4.0, 5.0, 2), (2.5767, 10.3068)),  # APA phase 2
+    ((4.0, 1.0, 4.0, 5.0, 1), (2.6968, 10.7872)),  # APA case 2, phase 1
+    ((5.0, 0.8, 1.5, 5.0, 1), (2.0, 3.75)),  # PAP phase 1
+    ((5.0, 0.5, 3.0, 5.0, 1), (1.25, 7.5)),  # PAP phase 2
+    ((3.0, 1.0, 2.2, 5.0, 1), (3.35, 7.38)),  # PAP phase 3
+]
+
+
+@pytest.mark.parametrize("weights, expected", PAPER_T0)
+def test_T0_reproduces_the_paper(weights, expected):
+    g, q1, q2, r, n = weights
+    eye = np.eye(n)
+    T0, K = hinf_design(g, q1 * eye, q2 * eye, r * eye)
+    digits = len(str(expected[0]).split(".")[1])  # the paper's printed precision
+    np.testing.assert_allclose(np.diag(T0[:n, :n]), expected[0], atol=0.6 * 10.0**-digits)
+    np.testing.assert_allclose(np.diag(T0[:n, n:]), expected[1], atol=0.6 * 10.0 ** -len(str(expected[1]).split(".")[1]))
+    np.testing.assert_array_equal(T0[n:, :n], 0.0)
+    np.testing.assert_array_equal(T0[n:, n:], eye)
+    np.testing.assert_allclose(K, q1 * q2 * eye)
+
+
+def test_T0_aaa_to_four_significant_digits():
+    T0, _ = hinf_design(3.0, np.eye(3), 2 * np.eye(3), 5 * np.eye(3))
+    assert T0[0, 0] == pytest.approx(3.354, abs=5e-4) and T0[0, 3] == pytest.approx(6.708, abs=5e-4)
+
+
+def test_infeasible_designs_name_the_condition():
+    with pytest.raises(ValueError, match="R < γ²I"):
+        hinf_design(2.0, np.eye(2), np.eye(2), 5 * np.eye(2))
+    with pytest.raises(ValueError, match="K > 0"):
+        hinf_design(3.0, np.eye(2), np.eye(2), np.eye(2), Q12=2 * np.eye(2))
+    with pytest.raises(ValueError, match=r"Q2: expected \(2, 2\) but found \(3, 3\)"):
+        hinf_design(3.0, np.eye(2), np.eye(3), np.eye(2))
+    with pytest.raises(ValueError, match="R must be symmetric"):
+        hinf_design(3.0, np.eye(2), np.eye(2), [[1.0, 0.5], [0.0, 1.0]])
+
+
+def test_hinf_tracks_aaa_nominally():
+    env = gym.make("robustarms/UArmII-AAA-v0", load=0.0, disturbance="none")
+    s = tracking_summary(run_episode(env, HInfPolicy.from_env(env), seed=0))
+    assert s["max_error_deg"] < 0.05 and s["final_error_deg"] < 0.01
+
+
+@pytest.mark.parametrize("config, plan", [("APA", "default"), ("APA", "redundant"), ("PAP", "default"),
+                                          ("AAP", "default")])
+def test_hinf_brings_underactuated_arms_to_the_setpoint(config, plan):
+    env = gym.make(f"robustarms/UArmII-{config}-v0", load=0.0, disturbance="none", plan=plan)
+    s = tracking_summary(run_episode(env, make_policy("hinf", env), seed=0))
+    assert s["final_error_deg"] < 0.5 and not s["diverged"]
+
+
+def test_policies_batch_equals_one_at_a_time():
+    env = gym.make("robustarms/UArmII-PAP-v0", disturbance="random")
+    rng = np.random.default_rng(0)
+    obs = []
+    o, _ = env.reset(seed=1)
+    for k in range(1200):  # collect observations from several phases
+        o, *_ = env.step(rng.uniform(-0.2, 0.2, 1))
+        if k % 100 == 0:
+            obs.append(o)
+    obs = np.array(obs)
+    assert len(np.unique(obs[:, env.unwrapped.obs_slices["phase"]])) >= 3
+    for policy in (HInfPolicy.from_env(env), PDPolicy.from_env(env)):
+        batch, _ = policy.predict(obs)
+        single = np.array([policy.predict(x)[0] for x in obs])
+        np.testing.assert_allclose(batch, single, rtol=1e-6, atol=1e-7)
+
+
+def test_unknown_policy_lists_valid_names():
+    with pytest.raises(ValueError, match="valid: hinf, pd"):
+        make_policy("lqr", gym.make("robustarms/SCARA-v0"))
