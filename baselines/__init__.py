@@ -1,13 +1,12 @@
-"""Analytic controllers: Chen's nonlinear H∞ (fully and underactuated) and a computed-torque PD.
-
-Lin–Brandt's robust LQR is still to come (issue 3).
-"""
+"""Analytic controllers: Chen's nonlinear H∞ (fully and underactuated), Lin–Brandt's robust LQR and a
+computed-torque PD."""
 
 from .hinf_design import hinf_design
-from .policies import DEFAULT_WEIGHTS, PAPER_WEIGHTS, HInfPolicy, PDPolicy, PhasePolicy
+from .lin_brandt import PAPER_P, lin_brandt_design
+from .policies import DEFAULT_WEIGHTS, PAPER_WEIGHTS, HInfPolicy, LinBrandtPolicy, PDPolicy, PhasePolicy
 from .underactuated import PhaseStructure, active_torques
 
-POLICIES = {"hinf": HInfPolicy, "pd": PDPolicy}
+POLICIES = {"hinf": HInfPolicy, "lin-brandt": LinBrandtPolicy, "pd": PDPolicy}
 
 
 def make_policy(name: str, env, **kwargs):
@@ -17,5 +16,5 @@ def make_policy(name: str, env, **kwargs):
     return POLICIES[name].from_env(env, **kwargs)
 
 
-__all__ = ["hinf_design", "make_policy", "POLICIES", "HInfPolicy", "PDPolicy", "PhasePolicy", "PhaseStructure",
-           "active_torques", "PAPER_WEIGHTS", "DEFAULT_WEIGHTS"]
+__all__ = ["hinf_design", "lin_brandt_design", "PAPER_P", "make_policy", "POLICIES", "HInfPolicy", "LinBrandtPolicy",
+           "PDPolicy", "PhasePolicy", "PhaseStructure", "active_torques", "PAPER_WEIGHTS", "DEFAULT_WEIGHTS"]

@@ -123,3 +123,43 @@ class HInfPolicy(PhasePolicy):
         z1 = ed @ d["T11"].T + e @ d["T12"].T
         inner = np.linalg.solve(M, (np.einsum("bij,bj->bi", C, z1) + z1 @ d["R_inv"].T)[..., None])[..., 0]
         return qdd_ref - ed @ (d["T11_inv"] @ d["T12"]).T - inner @ d["T11_inv"].T
+
+
+class LinBrandtPolicy(PhasePolicy):
+    """Lin & Brandt's robust LQR: τ = M_o u + N_o with u = q̈_ref − G [q̃; q̃̇] on the controlled joints.
+
+    M_o and N_o are the nominal model at ``design_load`` (the paper's ε = 1, the top of the load's
+    domain [0, 1]), so that h = M⁻¹M_o − I ≥ 0 for every load; never the load an episode drew.
+    Underactuated phases reach the torques through the same acceleration → torque map as the H∞ law.
+
+    Parameters
+    ----------
+    env : gymnasium.Env
+        A robustarms environment.
+    P : array_like or list of array_like, optional
+        Quadratic bound of the uncertainty, one (2n_c, 2n_c) matrix per phase or one for all. Default:
+        the paper's P on the SCARA; elsewhere P = 0 (plain LQR) until P is computed from the model.
+    design_load : float
+        Load ε of M_o and N_o (1.0).
+    """
+
+    def __init__(self, env, P=None, design_load: float = 1.0):
+        super().__init__(env)
+        from robustarms.envs import NominalModel
+
+        from .lin_brandt import PAPER_P, lin_brandt_design
+
+        u = env.unwrapped
+        self.nominal = NominalModel(u.robot.plant(float(design_load), plane=u.plane))
+        if P is None:
+            P = PAPER_P if u.robot.name == "SCARA" else None
+        Ps = P if isinstance(P, (list, tuple)) else [P] * len(self.plan)
+        if len(Ps) != len(self.plan):
+            raise ValueError(f"P: expected one matrix per phase ({len(self.plan)}) but found {len(Ps)}")
+        self.gains = []
+        for ph, Pk in zip(self.plan, Ps, strict=True):
+            m = len(ph.controlled)
+            self.gains.append(lin_brandt_design(np.zeros((2 * m, 2 * m)) if Pk is None else Pk))
+
+    def acceleration(self, k, e, ed, qdd_ref, q, qd):
+        return qdd_ref - np.concatenate([e, ed], axis=1) @ self.gains[k].T

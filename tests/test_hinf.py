@@ -81,5 +81,5 @@ def test_policies_batch_equals_one_at_a_time():
 
 
 def test_unknown_policy_lists_valid_names():
-    with pytest.raises(ValueError, match="valid: hinf, pd"):
+    with pytest.raises(ValueError, match="valid: hinf, lin-brandt, pd"):
         make_policy("lqr", gym.make("robustarms/SCARA-v0"))
