@@ -75,7 +75,9 @@ PAPER_WEIGHTS = {
     "APA": [(4.0, 1.0, 4.0, 5.0), (4.5, 1.0, 4.0, 5.0)],
     "PAP": [(5.0, 0.8, 1.5, 5.0), (3.0, 1.0, 2.2, 5.0), (5.0, 0.5, 3.0, 5.0), (3.0, 1.0, 2.2, 5.0)],
 }
-DEFAULT_WEIGHTS = (4.0, 1.0, 4.0, 5.0)  # APA's first phase, for phases the paper does not cover
+# For configurations the paper does not cover (AAP, PAA, APP, PPA). APA's weights (4, 1, 4, 5) left
+# PAA 1.2° and APP 4.3° short of the set-point; with R = 1 and Q2 = 8 they end within 0.07° and 0.26°.
+DEFAULT_WEIGHTS = (4.0, 1.0, 8.0, 1.0)
 
 
 class HInfPolicy(PhasePolicy):
