@@ -91,8 +91,7 @@ class ArmEnv(gym.Env, EzPickle):
         self.setpoint = _joint_vector("setpoint", setpoint, n)
         self.q0 = _joint_vector("q0", q0, n)
         self.load_range = _load_range(load)
-        self.scales = {k: v for k, v in (("mass_scale", mass_scale), ("inertia_scale", inertia_scale),
-                                         ("friction_scale", friction_scale))}
+        self.scales = dict(mass_scale=mass_scale, inertia_scale=inertia_scale, friction_scale=friction_scale)
         self.plane = plane
         self._plant_at = lambda eps: robot.plant(eps, plane=plane, **self.scales)
         self.plant_params: ArmParams = self._plant_at(self.load_range[0])  # validates scales and plane
