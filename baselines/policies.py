@@ -27,8 +27,11 @@ class PhasePolicy:
     def from_env(cls, env, **kwargs):
         return cls(env, **kwargs)
 
-    def acceleration(self, k: int, e, ed, qdd_ref, q, qd) -> np.ndarray:
-        """Control acceleration (B, n_c) of phase ``k``'s controlled joints; e = q − q_ref on them."""
+    def acceleration(self, k: int, e, ed, qdd_ref, q, qd, dynamics) -> np.ndarray:
+        """Control acceleration (B, n_c) of phase ``k``'s controlled joints; e = q − q_ref on them.
+
+        ``dynamics`` is ``nominal.dynamics(q, qd, free)``: (M, C, b) on the phase's free joints.
+        """
         raise NotImplementedError
 
     def torques(self, obs) -> np.ndarray:
@@ -44,10 +47,10 @@ class PhasePolicy:
             rows = phase == k
             c = list(self.plan[k].controlled)
             q, qd = s["q"][rows], s["qd"][rows]
-            qd = np.where(s["locked"][rows] > 0.5, 0.0, qd)
             e, ed = q[:, c] - s["q_ref"][rows][:, c], qd[:, c] - s["qd_ref"][rows][:, c]
-            qdd_c = self.acceleration(k, e, ed, s["qdd_ref"][rows][:, c], q, qd)
-            tau[rows] = active_torques(self.nominal, self.structures[k], q, qd, qdd_c)
+            dyn = self.nominal.dynamics(q, qd, self.structures[k].free)  # locked joints' q̇ ignored there
+            qdd_c = self.acceleration(k, e, ed, s["qdd_ref"][rows][:, c], q, qd, dyn)
+            tau[rows] = active_torques(self.nominal, self.structures[k], q, qd, qdd_c, dynamics=dyn)
         return tau[0] if single else tau
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
@@ -64,7 +67,7 @@ class PDPolicy(PhasePolicy):
         super().__init__(env)
         self.kp, self.kd = float(kp), float(kd)
 
-    def acceleration(self, k, e, ed, qdd_ref, q, qd):
+    def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics):
         return qdd_ref - self.kd * ed - self.kp * e
 
 
@@ -116,12 +119,12 @@ class HInfPolicy(PhasePolicy):
             self.designs.append({"gamma": g, "Q1": Q1, "Q2": Q2, "R": R, "T0": T0, "K": K,
                                  "T11_inv": np.linalg.inv(T11), "T11": T11, "T12": T12, "R_inv": np.linalg.inv(R)})
 
-    def acceleration(self, k, e, ed, qdd_ref, q, qd):
+    def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics):
         d, c = self.designs[k], list(self.plan[k].controlled)
         free = self.structures[k].free
         pos = [free.index(j) for j in c]
-        M = self.nominal.M(q, free)[:, pos][:, :, pos]
-        C = self.nominal.C(q, qd, free)[:, pos][:, :, pos]
+        M = dynamics[0][:, pos][:, :, pos]
+        C = dynamics[1][:, pos][:, :, pos]
         z1 = ed @ d["T11"].T + e @ d["T12"].T
         inner = np.linalg.solve(M, (np.einsum("bij,bj->bi", C, z1) + z1 @ d["R_inv"].T)[..., None])[..., 0]
         return qdd_ref - ed @ (d["T11_inv"] @ d["T12"]).T - inner @ d["T11_inv"].T
@@ -163,5 +166,5 @@ class LinBrandtPolicy(PhasePolicy):
             m = len(ph.controlled)
             self.gains.append(lin_brandt_design(np.zeros((2 * m, 2 * m)) if Pk is None else Pk))
 
-    def acceleration(self, k, e, ed, qdd_ref, q, qd):
+    def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics):
         return qdd_ref - np.concatenate([e, ed], axis=1) @ self.gains[k].T

@@ -45,7 +45,7 @@ class PhaseStructure:
 
 
 def active_torques(nominal, ps: PhaseStructure, q: np.ndarray, qd: np.ndarray, qdd_c: np.ndarray,
-                   extra_bias: np.ndarray | None = None) -> np.ndarray:
+                   extra_bias: np.ndarray | None = None, dynamics=None) -> np.ndarray:
     """Joint torques ``(B, n)`` (zero on passive and locked joints) realising ``qdd_c``.
 
     Parameters
@@ -60,11 +60,12 @@ def active_torques(nominal, ps: PhaseStructure, q: np.ndarray, qd: np.ndarray, q
         Desired accelerations of the controlled joints, in ``ps.controlled`` order.
     extra_bias : ndarray, shape (B, n), optional
         Added to b (e.g. a disturbance estimate); zero by default.
+    dynamics : tuple, optional
+        ``nominal.dynamics(q, qd, ps.free)`` when the caller has it already.
     """
     free = ps.free
     B = q.shape[0]
-    M = nominal.M(q, free)  # (B, f, f), rows/cols in `free` order
-    b = nominal.bias(q, qd, free)
+    M, _, b = nominal.dynamics(q, qd, free) if dynamics is None else dynamics  # rows/cols in `free` order
     if extra_bias is not None:
         b = b + extra_bias[:, free]
     pos = {j: i for i, j in enumerate(free)}

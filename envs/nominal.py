@@ -87,7 +87,9 @@ class NominalModel:
 
     # --- dynamics ---------------------------------------------------------------------------
     def _full_M_dM(self, q: np.ndarray):
-        jv, djv = self._jacobians(q)
+        return self._mass_from(*self._jacobians(q))
+
+    def _mass_from(self, jv: np.ndarray, djv: np.ndarray):
         m = np.array([b[2] for b in self._bodies])
         inertia = np.array([b[3] for b in self._bodies])
         w = self._omega()
@@ -170,6 +172,28 @@ class NominalModel:
         b = np.einsum("bkj,bj->bk", self.C(q2, qd2), qd2) + self.F(qd2) + self.G(q2)
         out = self._select(b, js, 1)
         return out[0] if single else out
+
+    def dynamics(self, q, qd, joints=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(M, C, b)`` on the selected joints from one pass over the Jacobians (the controllers' hot path).
+
+        Same values as :meth:`M`, :meth:`C` and :meth:`bias`; batched only (``q``, ``qd`` of shape (B, n)).
+        """
+        q, _ = _batch(q, self.n, "q")
+        qd, _ = _batch(qd, self.n, "qd")
+        js = self._check_joints(joints)
+        if js is not None:
+            keep = np.zeros(self.n, bool)
+            keep[js] = True
+            qd = np.where(keep, qd, 0.0)
+        jv, djv = self._jacobians(q)
+        M, dM = self._mass_from(jv, djv)
+        C = 0.5 * (np.einsum("bikj,bi->bkj", dM, qd) + np.einsum("bjki,bi->bkj", dM, qd)
+                   - np.einsum("bkij,bi->bkj", dM, qd))
+        b = np.einsum("bkj,bj->bk", C, qd) + qd * np.asarray(self.params.friction)
+        if self.params.gravity != 0.0:
+            m = np.array([bd[2] for bd in self._bodies])
+            b = b + self.params.gravity * np.einsum("b,bkj->kj", m, jv[:, :, 1, :])
+        return self._select(M, js, 2), self._select(C, js, 2), self._select(b, js, 1)
 
     def kinetic_energy(self, q, qd) -> np.ndarray:
         """½ q̇ᵀ M(q) q̇, shape ``(B,)`` (or a scalar for one state)."""

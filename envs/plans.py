@@ -15,6 +15,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 CONFIGS = ("AAA", "AAP", "APA", "PAA", "APP", "PAP", "PPA")
+SETPOINT = float(np.deg2rad(20.0))  # the paper's set-point of every joint
 PROFILES = ("quintic", "step")
 
 
@@ -120,9 +121,32 @@ def active_mask(config: str) -> np.ndarray:
 PAP_REPOSITION = np.deg2rad(60.0)
 
 
-def paper_plan(config: str, plan: str = "default") -> tuple[Phase, ...]:
-    """The default phase plan of a UArm II configuration (targets None → the set-point)."""
+def ratchet(passive: int, driver: int, other: int, start: float, goal: float, home: float, steps: int,
+            duration: float, reset: float) -> tuple[Phase, ...]:
+    """Move a passive joint from ``start`` to ``goal`` in ``steps`` strokes of a driver joint, as a ratchet.
+
+    Each stroke controls ``passive`` (``other`` locked) over ``duration``; then ``passive`` is locked
+    and ``driver`` returns to ``home`` over ``reset``. Why strokes: with ``other`` locked the passive joint's
+    generalised momentum p = M_pp q̇_p + M_pd q̇_d changes only by its own friction, ṗ = −f_p q̇_p, so a
+    stroke of Δ ends with q̇_d = −f_p Δ / M_pd and the driver swings by about (M_pp/M_pd + f_p T/(2M_pd)) Δ.
+    For PPA's base joint (M00/M02 ≈ 8.4, f0/M02 ≈ 15 s⁻¹) one 20° stroke needs a swing past 110°,
+    where M02 changes sign and the arm is lost; eight 2.5° strokes swing joint 2 by about 30°.
+    """
+    out = []
+    for i in range(1, steps + 1):
+        out.append(Phase((passive,), duration, locked=(other,), target=(float(start + (goal - start) * i / steps),)))
+        out.append(Phase((driver,), reset, locked=(passive, other), target=(float(home),)))
+    return tuple(out)
+
+
+def paper_plan(config: str, plan: str = "default", setpoint=SETPOINT, q0=0.0) -> tuple[Phase, ...]:
+    """The default phase plan of a UArm II configuration (targets None → the set-point).
+
+    ``setpoint`` and ``q0`` (rad, scalar or per joint) are used only by plans whose intermediate
+    targets depend on them (PPA's strokes).
+    """
     active = active_mask(config)
+    sp, q0 = np.broadcast_to(np.asarray(setpoint, float), (3,)), np.broadcast_to(np.asarray(q0, float), (3,))
     if plan not in ("default", "redundant"):
         raise ValueError(f"plan must be 'default', 'redundant' or a sequence of phases, found {plan!r}")
     if plan == "redundant" and config != "APA":
@@ -140,7 +164,10 @@ def paper_plan(config: str, plan: str = "default") -> tuple[Phase, ...]:
         "PAP": (Phase((2,), 1.0, locked=(0,)), Phase((1,), 4.0, locked=(0, 2), target=(PAP_REPOSITION,)),
                 Phase((0,), 0.7, locked=(2,)), Phase((1,), 3.0, locked=(0, 2))),
         "APP": (Phase((2,), 1.0, locked=(1,)), Phase((1,), 1.0, locked=(2,)), Phase((0,), 3.0, locked=(1, 2))),
-        "PPA": (Phase((1,), 1.0, locked=(0,)), Phase((0,), 1.0, locked=(1,)), Phase((2,), 3.0, locked=(0, 1))),
+        # Possibility 1 as a ratchet (see `ratchet`): joint 1 in four strokes, joint 0 in eight, each
+        # followed by joint 2 returning to 0 with both passive joints locked, then joint 2 to its set-point.
+        "PPA": (ratchet(1, 2, 0, q0[1], sp[1], q0[2], 4, 0.4, 0.3) + ratchet(0, 2, 1, q0[0], sp[0], q0[2], 8, 0.3, 0.3)[:-1]
+                + (Phase((2,), 1.0, locked=(0, 1)),)),
     }
     out = plans[config]
     if plan == "redundant":

@@ -2,13 +2,9 @@
 
 from __future__ import annotations
 
-import numpy as np
-
-from .arm_env import ArmEnv
+from .arm_env import ArmEnv, _joint_vector
 from .params import UARM2
-from .plans import CONFIGS, active_mask, paper_plan
-
-SETPOINT = np.deg2rad(20.0)
+from .plans import CONFIGS, SETPOINT, active_mask, paper_plan
 
 
 class UArmIIEnv(ArmEnv):
@@ -35,12 +31,15 @@ class UArmIIEnv(ArmEnv):
     | PAA | q_c=(0,2) 1 s; q_c=(1,2), 0 locked, 4 s |
     | PAP | q_c=(2), 0 locked, 1 s; joint 1 to 60°, 0 and 2 locked, 4 s; q_c=(0), 2 locked, 0.7 s; q_c=(1), 0 and 2 locked, 3 s |
     | APP | q_c=(2), 1 locked, 1 s; q_c=(1), 2 locked, 1 s; q_c=(0), 1 and 2 locked, 3 s |
-    | PPA | q_c=(1), 0 locked, 1 s; q_c=(0), 1 locked, 1 s; q_c=(2), 0 and 1 locked, 3 s |
+    | PPA | ratchet: 4 × (q_c=(1), 0 locked, 0.4 s; q_c=(2) home, 0 and 1 locked, 0.3 s); 8 × (q_c=(0), 1 locked, 0.3 s; q_c=(2) home, 0.3 s), the last stroke's return replaced by q_c=(2), 0 and 1 locked, 1 s (8.3 s) |
 
     AAA, APA and PAP are the paper's. AAP and PAA follow Section 3's possibility 2 (the passive joint
     with one active joint, while the active joint next to it stays free to drive it, as in the paper's
     APA), APP and PPA possibility 1 (one passive joint at a time, the other locked, the distal one
-    first as in the paper's PAP); the active joints come last. A custom plan is a sequence of :class:`~robustarms.envs.plans.Phase` or dicts.
+    first as in the paper's PAP); the active joints come last. In PPA the only active joint is the
+    distal one, and a passive joint's friction makes one stroke swing it far past where its coupling
+    changes sign, so each passive joint moves in small strokes with joint 2 returning home between
+    them (:func:`~robustarms.envs.plans.ratchet`). A custom plan is a sequence of :class:`~robustarms.envs.plans.Phase` or dicts.
 
     ## Action Space
     ``Box(-1, 1, (n_active,), float32)``: normalized torques of the active joints in joint order,
@@ -79,7 +78,7 @@ class UArmIIEnv(ArmEnv):
 
     ## Episode End
     Truncated after the plan plus ``hold_time`` (1 s): ``env.unwrapped.episode_steps`` control steps
-    of 5 ms (AAA 1000; APA, AAP, PAA, APP, PPA 1200; PAP 1940), which is also the registered
+    of 5 ms (AAA 1000; APA, AAP, PAA, APP 1200; PAP 1940; PPA 1860), which is also the registered
     time limit. A longer custom plan needs ``max_episode_steps`` in ``gym.make``. Terminated on divergence: a non-finite
     or unstable MuJoCo state, or a joint speed above ``max_speed`` (50 rad/s); then
     ``info["diverged"]`` is True.
@@ -127,7 +126,8 @@ class UArmIIEnv(ArmEnv):
         kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         active = active_mask(config)
         self.config = config
-        phases = paper_plan(config, plan) if isinstance(plan, str) else plan
+        phases = (paper_plan(config, plan, _joint_vector("setpoint", setpoint, 3), _joint_vector("q0", q0, 3))
+                  if isinstance(plan, str) else plan)
         super().__init__(active=active, plan=phases, ezpickle_kwargs=kwargs,
                          **{k: v for k, v in kwargs.items() if k not in ("config", "plan")})
 

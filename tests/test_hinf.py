@@ -56,7 +56,8 @@ def test_hinf_tracks_aaa_nominally():
 
 
 @pytest.mark.parametrize("config, plan", [("APA", "default"), ("APA", "redundant"), ("PAP", "default"),
-                                          ("AAP", "default"), ("PAA", "default"), ("APP", "default")])
+                                          ("AAP", "default"), ("PAA", "default"), ("APP", "default"),
+                                          ("PPA", "default")])
 def test_hinf_brings_underactuated_arms_to_the_setpoint(config, plan):
     env = gym.make(f"robustarms/UArmII-{config}-v0", load=0.0, disturbance="none", plan=plan)
     s = tracking_summary(run_episode(env, make_policy("hinf", env), seed=0))

@@ -115,6 +115,11 @@ def test_batch_equals_one_at_a_time_and_subsets_are_blocks():
     np.testing.assert_array_equal(nominal.M(q, free), Mb[:, [0, 2]][:, :, [0, 2]])
     np.testing.assert_allclose(nominal.C(q, qd, free), nominal.C(q, qd_locked)[:, [0, 2]][:, :, [0, 2]])
     np.testing.assert_allclose(nominal.bias(q, qd, free), nominal.bias(q, qd_locked)[:, [0, 2]])
+    for joints in (None, free, (1,)):  # the one-pass (M, C, b) the controllers use is the same model
+        M, C, b = nominal.dynamics(q, qd, joints)
+        np.testing.assert_allclose(M, nominal.M(q, joints), rtol=1e-14, atol=1e-16)
+        np.testing.assert_allclose(C, nominal.C(q, qd, joints), rtol=1e-14, atol=1e-16)
+        np.testing.assert_allclose(b, nominal.bias(q, qd, joints), rtol=1e-14, atol=1e-15)
 
 
 def test_shape_errors_say_what_was_expected():
