@@ -78,6 +78,11 @@ PAPER_WEIGHTS = {
     "APA": [(4.0, 1.0, 4.0, 5.0), (4.5, 1.0, 4.0, 5.0)],
     "PAP": [(5.0, 0.8, 1.5, 5.0), (3.0, 1.0, 2.2, 5.0), (5.0, 0.5, 3.0, 5.0), (3.0, 1.0, 2.2, 5.0)],
 }
+# The SCARA is about ten times lighter than the UArm II (smallest eigenvalue of M ≈ 1.5e-3 kg·m²):
+# with AAA's R = 5 the loop ż1 = −M⁻¹R⁻¹z1 is too fast for the 10 ms control period and chatters at
+# the torque limit, 20° short. R = 50 (and γ = 10, keeping γ²/R ≈ 2 as in AAA) regulates from (60°, −30°)
+# to 0.01° within 20 s for ε = 0 and 1 with torques below 0.05 N·m.
+SCARA_WEIGHTS = [(10.0, 1.0, 2.0, 50.0)]
 # For configurations the paper does not cover (AAP, PAA, APP, PPA). APA's weights (4, 1, 4, 5) left
 # PAA 1.2° and APP 4.3° short of the set-point; with R = 1 and Q2 = 8 they end within 0.07° and 0.26°.
 DEFAULT_WEIGHTS = (4.0, 1.0, 8.0, 1.0)
@@ -96,15 +101,15 @@ class HInfPolicy(PhasePolicy):
         A robustarms environment.
     weights : list of (gamma, Q1, Q2, R), optional
         One tuple per phase (scalars multiply the identity, or matrices). Default: the paper's
-        weights where the paper gives them (AAA, APA, PAP), else ``DEFAULT_WEIGHTS``.
+        weights where the paper gives them (AAA, APA, PAP), ``SCARA_WEIGHTS`` on the SCARA, else
+        ``DEFAULT_WEIGHTS``.
     """
 
     def __init__(self, env, weights=None):
         super().__init__(env)
         u = env.unwrapped
         if weights is None:
-            key = getattr(u, "config", None) if u.n == 3 else "AAA"
-            paper = PAPER_WEIGHTS.get(key)
+            paper = SCARA_WEIGHTS if u.robot.name == "SCARA" else PAPER_WEIGHTS.get(getattr(u, "config", None))
             weights = paper if paper is not None and len(paper) == len(self.plan) else [DEFAULT_WEIGHTS] * len(self.plan)
         if len(weights) != len(self.plan):
             raise ValueError(f"weights: expected one (gamma, Q1, Q2, R) per phase ({len(self.plan)}) but found {len(weights)}")
@@ -118,6 +123,30 @@ class HInfPolicy(PhasePolicy):
             T11, T12 = T0[:m, :m], T0[:m, m:]
             self.designs.append({"gamma": g, "Q1": Q1, "Q2": Q2, "R": R, "T0": T0, "K": K,
                                  "T11_inv": np.linalg.inv(T11), "T11": T11, "T12": T12, "R_inv": np.linalg.inv(R)})
+
+    def design_signals(self, obs) -> dict:
+        """The design's signals for a batch of observations (B, obs_dim), all in one phase.
+
+        Returns ``phase``, ``e`` and ``ed`` (q̃ and q̃̇ of the controlled joints), ``z1``, ``u`` = −R⁻¹z1,
+        ``qdd_c`` (the commanded acceleration), ``M_cc`` and the design's ``T11``, ``Q`` (of x̃ = [q̃̇; q̃]),
+        ``R`` and ``gamma``: what the H∞ certificate and the L2-gain metric need.
+        """
+        s = {k: np.atleast_2d(v) for k, v in self.layout.split(obs).items()}
+        phases = np.unique(np.rint(s["phase"][:, 0]).astype(int))
+        if len(phases) != 1:
+            raise ValueError(f"design_signals: expected observations of one phase, found phases {phases.tolist()}")
+        k = int(phases[0])
+        d, c, free = self.designs[k], list(self.plan[k].controlled), self.structures[k].free
+        q, qd = s["q"], s["qd"]
+        e, ed = q[:, c] - s["q_ref"][:, c], qd[:, c] - s["qd_ref"][:, c]
+        dyn = self.nominal.dynamics(q, qd, free)
+        pos = [free.index(j) for j in c]
+        z1 = ed @ d["T11"].T + e @ d["T12"].T
+        Q1, Q2 = d["Q1"], d["Q2"]
+        Q = np.block([[Q1.T @ Q1, np.zeros_like(Q1)], [np.zeros_like(Q2), Q2.T @ Q2]])
+        return {"phase": k, "e": e, "ed": ed, "z1": z1, "u": -z1 @ d["R_inv"].T,
+                "qdd_c": self.acceleration(k, e, ed, s["qdd_ref"][:, c], q, qd, dyn),
+                "M_cc": dyn[0][:, pos][:, :, pos], "T11": d["T11"], "Q": Q, "R": d["R"], "gamma": d["gamma"]}
 
     def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics):
         d, c = self.designs[k], list(self.plan[k].controlled)
@@ -137,34 +166,69 @@ class LinBrandtPolicy(PhasePolicy):
     domain [0, 1]), so that h = M⁻¹M_o − I ≥ 0 for every load; never the load an episode drew.
     Underactuated phases reach the torques through the same acceleration → torque map as the H∞ law.
 
+    The gain solves AᵀS + SA + P + W − SBBᵀS = 0. Lin & Brandt take W = I; their Lyapunov argument
+    holds for any W > 0 (see :func:`lin_brandt_design`). With W = I the position gain is 1 s⁻², far
+    too slow for the UArm II's 1–4 s phases (1.7–33° left at the end), so on the UArm II the default
+    is W = diag(ω⁴I, 2ω²I) with ω = ``omega`` (10 rad/s, like the PD baseline).
+
     Parameters
     ----------
     env : gymnasium.Env
         A robustarms environment.
     P : array_like or list of array_like, optional
         Quadratic bound of the uncertainty, one (2n_c, 2n_c) matrix per phase or one for all. Default:
-        the paper's P on the SCARA; elsewhere P = 0 (plain LQR) until P is computed from the model.
+        the paper's P on the SCARA; elsewhere :func:`uncertainty_bound` for each phase over the
+        environment's load range and a ``speed`` box.
+    omega : float, optional
+        Bandwidth of the state weight W = diag(ω⁴I, 2ω²I); None (default) means the paper's W = I on
+        the SCARA and ω = 10 rad/s elsewhere.
     design_load : float
         Load ε of M_o and N_o (1.0).
+    speed : float
+        Speed box (rad/s) of the computed P (2.0).
     """
 
-    def __init__(self, env, P=None, design_load: float = 1.0):
+    def __init__(self, env, P=None, omega=None, design_load=None, speed: float = 2.0):
         super().__init__(env)
         from robustarms.envs import NominalModel
 
-        from .lin_brandt import PAPER_P, lin_brandt_design
+        from .lin_brandt import PAPER_P, lin_brandt_design, state_weight, uncertainty_bound
 
         u = env.unwrapped
-        self.nominal = NominalModel(u.robot.plant(float(design_load), plane=u.plane))
+        scara = u.robot.name == "SCARA"
+        self.omega = None if scara and omega is None else 10.0 if omega is None else float(omega)
+        self.design_load = float(design_load if design_load is not None else 1.0 if scara else u.nominal_load)
+        self.nominal = NominalModel(u.robot.plant(self.design_load, plane=u.plane))
+        if P is None and scara:
+            P = PAPER_P
         if P is None:
-            P = PAPER_P if u.robot.name == "SCARA" else None
-        Ps = P if isinstance(P, (list, tuple)) else [P] * len(self.plan)
+            angles = self.workspace(u)
+            cache = {}  # phases with the same joint sets share a bound (PPA repeats its strokes)
+            for st in self.structures:
+                if st not in cache:
+                    cache[st] = uncertainty_bound(u.robot, st, self.design_load, u.load_range, speed, angles, plane=u.plane)
+            Ps = [cache[st] for st in self.structures]
+        else:
+            Ps = P if isinstance(P, (list, tuple)) else [P] * len(self.plan)
         if len(Ps) != len(self.plan):
             raise ValueError(f"P: expected one matrix per phase ({len(self.plan)}) but found {len(Ps)}")
-        self.gains = []
-        for ph, Pk in zip(self.plan, Ps, strict=True):
-            m = len(ph.controlled)
-            self.gains.append(lin_brandt_design(np.zeros((2 * m, 2 * m)) if Pk is None else Pk))
+        self.P = [np.asarray(Pk, float) for Pk in Ps]
+        for k, (ph, Pk) in enumerate(zip(self.plan, self.P, strict=True)):
+            m = 2 * len(ph.controlled)
+            if Pk.shape != (m, m):
+                raise ValueError(f"P of phase {k}: expected ({m}, {m}) but found {Pk.shape}")
+        self.gains = [lin_brandt_design(Pk, None if self.omega is None else state_weight(len(Pk) // 2, self.omega))
+                      for Pk in self.P]
+
+    @staticmethod
+    def workspace(u, margin: float = np.deg2rad(20.0)):
+        """Angle box of the task: the span of the start and every target, widened by ``margin`` (rad)."""
+        lo, hi = np.minimum(u.q0, u.setpoint), np.maximum(u.q0, u.setpoint)
+        for ph in u.plan:
+            if ph.target is not None:
+                c = list(ph.controlled)
+                lo[c], hi[c] = np.minimum(lo[c], ph.target), np.maximum(hi[c], ph.target)
+        return lo - margin, hi + margin
 
     def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics):
         return qdd_ref - np.concatenate([e, ed], axis=1) @ self.gains[k].T

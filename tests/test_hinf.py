@@ -6,6 +6,8 @@ import pytest
 
 import robustarms.envs  # noqa: F401
 from robustarms.baselines import HInfPolicy, PDPolicy, hinf_design, make_policy
+from robustarms.envs import Phase
+from robustarms.eval.certificate import hinf_certificate
 from robustarms.eval.rollout import run_episode, tracking_summary
 
 # (gamma, Q1, Q2, R, n) -> (T11, T12) printed in Siqueira & Terra, Section 5
@@ -64,6 +66,15 @@ def test_hinf_brings_underactuated_arms_to_the_setpoint(config, plan):
     assert s["final_error_deg"] < 0.5 and not s["diverged"]
 
 
+@pytest.mark.parametrize("load", [0.0, 1.0])
+def test_hinf_regulates_the_scara(load):
+    env = gym.make("robustarms/SCARA-v0", load=load, disturbance="none")
+    ep = run_episode(env, make_policy("hinf", env), seed=0)
+    assert tracking_summary(ep)["final_error_deg"] < 0.1
+    # measured 0.01° at 20 s for both loads; the paper's Lin–Brandt law still has ~1° left at 60 s
+    assert np.rad2deg(np.abs(ep["q"][np.searchsorted(ep["time"], 20.0)])).max() < 0.2
+
+
 def test_policies_batch_equals_one_at_a_time():
     env = gym.make("robustarms/UArmII-PAP-v0", disturbance="random")
     rng = np.random.default_rng(0)
@@ -84,3 +95,39 @@ def test_policies_batch_equals_one_at_a_time():
 def test_unknown_policy_lists_valid_names():
     with pytest.raises(ValueError, match="valid: hinf, lin-brandt, pd"):
         make_policy("lqr", gym.make("robustarms/SCARA-v0"))
+
+
+def _certificate_env(config, **kwargs):
+    return gym.make(f"robustarms/UArmII-{config}-v0", load=0.0, frame_skip=1, disturbance="random",
+                    max_episode_steps=10**6, **kwargs)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_hinf_certificate_on_aaa(seed):
+    env = _certificate_env("AAA")
+    r = hinf_certificate(env, HInfPolicy.from_env(env), seed)
+    assert r["disturbance"] > 1e-3 and r["steps"] == 5000
+    assert r["ratio"] <= r["gamma"]  # measured 1.9–2.2 against γ = 3
+
+
+def test_hinf_certificate_on_an_underactuated_phase():
+    # APA's first phase: the passive joint 1 with joint 2, joint 0 free (possibility 2), paper weights
+    env = _certificate_env("APA", plan=[Phase((1, 2), 1.0)], hold_time=0.0)
+    policy = HInfPolicy(env, weights=[(4.0, 1.0, 4.0, 5.0)])
+    ratios = [hinf_certificate(env, policy, seed)["ratio"] for seed in range(3)]
+    assert max(ratios) <= 4.0  # measured 0.65–1.6 against γ = 4
+
+
+def test_certificate_sees_the_applied_disturbance():
+    # Fully actuated and nominal: δ = M0 q̈ + C0 q̇ + F0 + G0 − τ is the applied torque w, so the
+    # measured ∫dᵀd must equal ∫|M T11 M⁻¹ w|² — a check that d is observed, not assumed.
+    env = _certificate_env("AAA")
+    policy = HInfPolicy.from_env(env)
+    r = hinf_certificate(env, policy, seed=0)
+    ep = run_episode(env, policy, seed=0)
+    u = env.unwrapped
+    M = u.nominal.M(ep["q"])  # w is held over each 1 ms step; M changes little within it
+    T11 = policy.designs[0]["T11"]
+    d = np.einsum("bij,jk,bk->bi", M, T11, np.linalg.solve(M, ep["disturbance"][..., None])[..., 0])
+    expected = float(np.sum(d**2) * u.dt)
+    assert r["disturbance"] == pytest.approx(expected, rel=0.05)

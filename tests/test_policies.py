@@ -1,0 +1,37 @@
+"""Every analytic policy on every environment: SB3's call shape, the action space, and blindness to the plant."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import robustarms.envs as E
+from robustarms.baselines import POLICIES, make_policy
+
+
+@pytest.mark.parametrize("policy_name", sorted(POLICIES))
+@pytest.mark.parametrize("env_id", E.ENV_IDS)
+def test_policy_runs_on_every_environment(env_id, policy_name):
+    env = gym.make(env_id)
+    policy = make_policy(policy_name, env)
+    obs, _ = env.reset(seed=0)
+    for _ in range(20):
+        action, state = policy.predict(obs, state=None, episode_start=None, deterministic=True)
+        assert state is None and action.shape == env.action_space.shape and env.action_space.contains(action)
+        obs, *_ = env.step(action)
+    batch = np.stack([obs, obs])
+    assert policy.predict(batch)[0].shape == (2,) + env.action_space.shape
+
+
+@pytest.mark.parametrize("policy_name", sorted(POLICIES))
+def test_policy_never_sees_the_true_plant(policy_name):
+    # Same observation and declared load range; plants with a different drawn load, masses and
+    # disturbance: same action.
+    light = gym.make("robustarms/UArmII-APA-v0", disturbance="none")
+    heavy = gym.make("robustarms/UArmII-APA-v0", mass_scale=1.2, friction_scale=0.8, disturbance="paper")
+    heavy.reset(seed=5, options={"load": 1.0})
+    obs, _ = light.reset(seed=0, options={"load": 0.0})
+    for _ in range(30):
+        obs, *_ = light.step(light.action_space.sample())
+    a = make_policy(policy_name, light).predict(obs)[0]
+    b = make_policy(policy_name, heavy).predict(obs)[0]
+    np.testing.assert_array_equal(a, b)
