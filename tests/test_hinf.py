@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import robustarms.envs  # noqa: F401
-from robustarms.baselines import HInfPolicy, PDPolicy, hinf_design, make_policy
+from robustarms.baselines import HInfPolicy, LinBrandtPolicy, PDPolicy, hinf_design, make_policy
 from robustarms.envs import Phase
 from robustarms.eval.certificate import hinf_certificate
 from robustarms.eval.rollout import run_episode, tracking_summary
@@ -86,7 +86,7 @@ def test_policies_batch_equals_one_at_a_time():
             obs.append(o)
     obs = np.array(obs)
     assert len(np.unique(obs[:, env.unwrapped.obs_slices["phase"]])) >= 3
-    for policy in (HInfPolicy.from_env(env), PDPolicy.from_env(env)):
+    for policy in (HInfPolicy.from_env(env), PDPolicy.from_env(env), LinBrandtPolicy.from_env(env)):
         batch, _ = policy.predict(obs)
         single = np.array([policy.predict(x)[0] for x in obs])
         np.testing.assert_allclose(batch, single, rtol=1e-6, atol=1e-7)
