@@ -131,6 +131,7 @@ class ArmEnv(gym.Env, EzPickle):
         self._renderer = None
         self._warned_limit = False
         self.load = self.load_range[0]
+        self._episode_disturbance = self.disturbance
         self._start_episode(self.q0, self.load)
 
     # --- MuJoCo handles as in Gymnasium's MujocoEnv -------------------------------------------
@@ -211,9 +212,9 @@ class ArmEnv(gym.Env, EzPickle):
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
         options = dict(options or {})
-        unknown = set(options) - {"load", "q0"}
+        unknown = set(options) - {"load", "q0", "disturbance"}
         if unknown:
-            raise ValueError(f"unknown reset options {sorted(unknown)}; allowed: load, q0")
+            raise ValueError(f"unknown reset options {sorted(unknown)}; allowed: load, q0, disturbance")
         if "load" in options:
             load = _load_range(options["load"])[0]
         else:
@@ -222,7 +223,11 @@ class ArmEnv(gym.Env, EzPickle):
         q0 = _joint_vector("q0", options.get("q0", self.q0), self.n)
         if self.reset_noise_scale > 0:
             q0 = q0 + self.np_random.uniform(-self.reset_noise_scale, self.reset_noise_scale, self.n)
-        self.disturbance.reset(self.np_random, self.duration)
+        # options["disturbance"] replaces the environment's disturbance for this episode only (the
+        # adversarial search and the torque-pulse wrapper use it): any spec make_disturbance accepts.
+        self._episode_disturbance = self.disturbance if "disturbance" not in options else make_disturbance(
+            options["disturbance"], self.n, None, self.robot.paper_amplitude, self.robot.random_amplitude)
+        self._episode_disturbance.reset(self.np_random, self.duration)
         self._check_time_limit()
         self._start_episode(q0, load)
         if self.render_mode == "human":
@@ -246,7 +251,7 @@ class ArmEnv(gym.Env, EzPickle):
         a = np.clip(a, -1.0, 1.0)  # out-of-range actions are clipped, as documented
         torque = np.zeros(self.n)
         torque[self.active] = a * self.torque_limits[self.active]
-        w = np.asarray(self.disturbance(self._time()), float)  # zero-order hold over the control period
+        w = np.array(self._episode_disturbance(self._time()), float)  # copy: ZOH over the control period
         stable = self.physics.step(torque, w, self.frame_skip)
         self._step_count += 1
         t = self._time()

@@ -112,6 +112,62 @@ class CallableDisturbance(Disturbance):
         return np.stack([self(ti) for ti in np.ravel(t)]).reshape(np.shape(t) + (self.n,))
 
 
+class PiecewiseConstant(Disturbance):
+    """w_j(t) = values[j, k] on the k-th of K equal segments of [0, horizon) (the last value after it).
+
+    The adversarial L2-gain search optimises ``values`` under the bound max |values| ≤ A.
+    """
+
+    def __init__(self, values, horizon: float):
+        values = np.asarray(values, float)
+        if values.ndim != 2 or not np.all(np.isfinite(values)):
+            raise ValueError(f"values: expected a finite (n_joints, n_segments) array but found shape {values.shape}")
+        if not (np.isfinite(horizon) and horizon > 0):
+            raise ValueError(f"horizon must be > 0, found {horizon!r}")
+        super().__init__(values.shape[0])
+        self.values, self.horizon = values, float(horizon)
+
+    def __call__(self, t):
+        k = np.clip((np.asarray(t, float) / self.horizon * self.values.shape[1]).astype(int), 0, self.values.shape[1] - 1)
+        return np.moveaxis(self.values[:, k], 0, -1)
+
+
+class TorquePulses(Disturbance):
+    """Random torque pulses added to a base disturbance: a Poisson train (``rate`` per second) of
+    rectangular pulses of ``width`` seconds and ±``amplitude`` N·m, each on one random joint.
+
+    ``reset(rng, horizon)`` redraws the base from ``rng`` and the pulses from ``pulse_rng`` when given
+    (a wrapper's own stream), else from ``rng`` too.
+    """
+
+    def __init__(self, base: Disturbance, amplitude: float, rate: float = 1.0, width: float = 0.05,
+                 pulse_rng: np.random.Generator | None = None):
+        super().__init__(base.n)
+        self.pulse_rng = pulse_rng
+        if not all(np.isfinite(x) and x >= 0 for x in (amplitude, rate)) or not width > 0:
+            raise ValueError(f"need amplitude >= 0, rate >= 0 and width > 0; found {amplitude}, {rate}, {width}")
+        self.base, self.amplitude, self.rate, self.width = base, float(amplitude), float(rate), float(width)
+        self._t = np.zeros(0)
+        self._joint = np.zeros(0, int)
+        self._sign = np.zeros(0)
+
+    def reset(self, rng, horizon):
+        self.base.reset(rng, horizon)
+        rng = self.pulse_rng if self.pulse_rng is not None else rng
+        k = rng.poisson(self.rate * horizon)
+        self._t = np.sort(rng.uniform(0, horizon, k))
+        self._joint = rng.integers(0, self.n, k)
+        self._sign = rng.choice([-1.0, 1.0], k)
+
+    def __call__(self, t):
+        t = np.asarray(t, float)
+        w = np.array(self.base(t), float)
+        on = (t[..., None] >= self._t) & (t[..., None] < self._t + self.width)  # (..., k)
+        for j in range(self.n):  # a handful of joints
+            w[..., j] += self.amplitude * np.sum(on * (self._sign * (self._joint == j)), axis=-1)
+        return w
+
+
 def make_disturbance(spec, n: int, amplitude: float | None, paper_amplitude: float = 0.5,
                      random_amplitude: float = 0.1) -> Disturbance:
     """``spec`` is "none", "paper", "random", a callable w(t), or a Disturbance.

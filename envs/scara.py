@@ -41,7 +41,8 @@ class SCARAEnv(ArmEnv):
 
     ## Starting State
     At rest at ``q0`` = (60°, −30°). The load ε is drawn uniformly from ``load`` (default [0, 1]) at
-    each reset, or fixed with ``reset(options={"load": ε})``.
+    each reset, or fixed with ``reset(options={"load": ε})``; ``options={"disturbance": w}`` replaces the
+    disturbance for one episode.
 
     ## Episode End
     Truncated after 80 s (8000 control steps of 10 ms, the registered time limit); terminated on

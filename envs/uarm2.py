@@ -74,7 +74,8 @@ class UArmIIEnv(ArmEnv):
     ## Starting State
     At rest at ``q0`` (default 0), plus uniform noise of ``reset_noise_scale`` rad (default 0, so that
     episodes start on the reference as the L2-gain metric requires). The load is drawn uniformly from
-    ``load`` at each reset (default [0, 1]); ``reset(options={"load": ε, "q0": q})`` fixes either.
+    ``load`` at each reset (default [0, 1]); ``reset(options={"load": ε, "q0": q})`` fixes either, and
+    ``options={"disturbance": w}`` (any ``disturbance`` value) replaces the disturbance for one episode.
 
     ## Episode End
     Truncated after the plan plus ``hold_time`` (1 s): ``env.unwrapped.episode_steps`` control steps

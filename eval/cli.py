@@ -1,17 +1,23 @@
-"""The ``robustarms`` command line: ``robustarms rollout`` for now (compare, eval, leaderboard, … to come)."""
+"""The ``robustarms`` command line.
+
+  robustarms compare      several policies on one environment: table, compare.csv, figures
+  robustarms eval         one (environment, policy) pair: every metric, optionally as JSON
+  robustarms leaderboard  every environment × every policy into leaderboard.csv (+ Markdown)
+"""
 
 from __future__ import annotations
 
 import argparse
 import ast
+import json
+import math
+import os
 import sys
+import time
 
-import gymnasium as gym
+from . import leaderboard as lb
 
-import robustarms.envs as E
-from robustarms.baselines import POLICIES, make_policy
-
-from .rollout import run_episode, tracking_summary
+ANALYTIC = ("hinf", "lin-brandt", "pd")
 
 
 def _kwarg(text: str) -> tuple[str, object]:
@@ -34,39 +40,174 @@ def _positive_int(text: str) -> int:
     return value
 
 
-def cmd_rollout(args) -> int:
-    if args.env not in E.ENV_IDS:
-        print(f"unknown environment {args.env!r}; valid: {', '.join(E.ENV_IDS)}", file=sys.stderr)
-        return 2
-    env = gym.make(args.env, **dict(args.env_kwarg))
-    policy = make_policy(args.policy, env)
-    print(f"{args.env}  policy={args.policy}  episodes={args.episodes}  seed={args.seed}")
-    print(f"{'episode':>7} {'load':>6} {'rms_error_deg':>14} {'max_error_deg':>14} {'final_error_deg':>16}")
-    for i in range(args.episodes):
-        ep = run_episode(env, policy, seed=args.seed + i)
-        s = tracking_summary(ep)
-        print(f"{i:>7} {env.unwrapped.load:>6.3f} {s['rms_error_deg']:>14.4f} {s['max_error_deg']:>14.4f} "
-              f"{s['final_error_deg']:>16.4f}" + ("  DIVERGED" if s["diverged"] else ""))
+def _jsonable(v):
+    if isinstance(v, float) and not math.isfinite(v):
+        return None if math.isnan(v) else ("inf" if v > 0 else "-inf")
+    if isinstance(v, dict):
+        return {k: _jsonable(x) for k, x in v.items()}
+    return v.item() if hasattr(v, "item") else v
+
+
+def cmd_compare(args) -> int:
+    from .compare import compare, format_table
+
+    res = compare(args.env, [p.strip() for p in args.policies.split(",") if p.strip()], args.episodes, args.seed,
+                  args.out, dict(args.env_kwarg), full=args.full, progress=not args.quiet)
+    print(f"{args.env}: {args.episodes} episodes per policy, seeds {args.seed}..{args.seed + args.episodes - 1}")
+    print(format_table(res["rows"]))
+    print("wrote " + ", ".join(res["files"]))
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="robustarms", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("rollout", help="roll out an analytic policy and print its tracking error")
-    p.add_argument("--env", default="robustarms/UArmII-AAA-v0", help="environment id")
-    p.add_argument("--policy", default="hinf", choices=sorted(POLICIES), help="analytic policy")
-    p.add_argument("--episodes", type=_positive_int, default=1)
+def cmd_eval(args) -> int:
+    from .evaluate import evaluate
+
+    row = evaluate(args.env, args.policy, args.episodes, args.seed, dict(args.env_kwarg), worst_case=not args.no_worst_case,
+                   robustness=not args.no_robustness, repetitions=args.repetitions, progress=not args.quiet)
+    width = max(len(k) for k in row)
+    for k, v in row.items():
+        if k != "robustness_detail":
+            print(f"{k:<{width}}  {v:.6g}" if isinstance(v, float) else f"{k:<{width}}  {v}")
+    if args.json:
+        lb.atomic_write(args.json, json.dumps(_jsonable(row), indent=2) + "\n")
+        print(f"wrote {args.json}")
+    return 0
+
+
+def discover_agents(folder: str) -> list[tuple[str, str]]:
+    """(env_id, model path) of trained agents stored as ``folder/<env short id>/<run>/model.zip``."""
+    import robustarms.envs as E
+
+    out = []
+    if not os.path.isdir(folder):
+        return out
+    for env_id in E.ENV_IDS:
+        d = os.path.join(folder, env_id.split("/")[-1])
+        if os.path.isdir(d):
+            out += [(env_id, os.path.join(d, r, "model.zip")) for r in sorted(os.listdir(d))
+                    if os.path.isfile(os.path.join(d, r, "model.zip"))]
+    return out
+
+
+def _job(spec):
+    from .evaluate import evaluate
+
+    env_id, policy, kw = spec
+    return evaluate(env_id, policy, progress=False, **kw)
+
+
+def cmd_leaderboard(args) -> int:
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    from tqdm.auto import tqdm
+
+    import robustarms.envs as E
+
+    from .evaluate import check_env_id
+
+    lb.read(args.out)  # a malformed file is refused before any work
+    envs = args.envs.split(",") if args.envs else list(E.ENV_IDS)
+    for e in envs:
+        check_env_id(e)
+    names = args.policies.split(",") if args.policies else list(ANALYTIC)
+    for p in names:
+        if p not in ANALYTIC:
+            raise ValueError(f"unknown policy {p!r}; valid: {', '.join(ANALYTIC)} (trained agents come from --agents)")
+    kw = dict(episodes=args.episodes, seed=args.seed, repetitions=args.repetitions,
+              population=args.population, iterations=args.iterations)
+    jobs = [(e, p, kw) for e in envs for p in names]
+    jobs += [(e, path, kw) for e, path in discover_agents(args.agents) if e in envs]
+    # longest first (the SCARA's 80 s episodes) so the pool ends together
+    jobs.sort(key=lambda j: "SCARA" not in j[0])
+    start = time.perf_counter()
+    workers = max(1, min(args.workers or os.cpu_count() or 1, len(jobs)))
+    with ProcessPoolExecutor(workers) as pool, tqdm(total=len(jobs), desc="leaderboard", unit="pair",
+                                                    disable=args.quiet) as bar:
+        futures = {pool.submit(_job, j): j for j in jobs}
+        for f in as_completed(futures):
+            row = f.result()
+            row["episodes"] = args.episodes
+            lb.update(args.out, [{k: v for k, v in row.items() if k in lb.COLUMNS}], args.markdown)
+            bar.update(1)
+            bar.set_postfix_str(f"{row['env_id'].split('/')[-1]} {row['policy']}")
+    rows = lb.read(args.out)
+    if args.readme:
+        _write_readme_table(args.readme, lb.to_markdown(rows))
+    print(f"wrote {args.out} ({len(rows)} rows) in {time.perf_counter() - start:.0f} s with {workers} workers"
+          + (f"; {args.markdown}" if args.markdown else ""))
+    return 0
+
+
+README_BEGIN, README_END = "<!-- leaderboard:begin -->", "<!-- leaderboard:end -->"
+
+
+def _write_readme_table(path: str, table: str) -> None:
+    text = open(path, encoding="utf-8").read()
+    if README_BEGIN not in text or README_END not in text:
+        raise ValueError(f"{path}: no {README_BEGIN} … {README_END} markers to put the table between")
+    head, rest = text.split(README_BEGIN, 1)
+    _, tail = rest.split(README_END, 1)
+    lb.atomic_write(path, f"{head}{README_BEGIN}\n{table}{README_END}{tail}")
+
+
+def _common(p, episodes: int):
+    p.add_argument("--episodes", type=_positive_int, default=episodes)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--env-kwarg", type=_kwarg, action="append", default=[], metavar="KEY=VALUE",
-                   help="environment keyword argument, repeatable (e.g. load=0.0, disturbance=paper)")
-    p.set_defaults(func=cmd_rollout)
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from .compare import DEFAULT_ENV, DEFAULT_POLICIES
+
+    parser = argparse.ArgumentParser(prog="robustarms", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    kwarg = dict(type=_kwarg, action="append", default=[], metavar="KEY=VALUE",
+                 help="environment keyword argument, repeatable (e.g. load=0.0, disturbance=paper)")
+
+    p = sub.add_parser("compare", help="several policies on one environment: table, compare.csv, figures")
+    p.add_argument("--env", default=DEFAULT_ENV)
+    p.add_argument("--policies", default=",".join(DEFAULT_POLICIES), help="comma-separated names or model paths")
+    p.add_argument("--out", default="compare", help="output folder")
+    p.add_argument("--full", action="store_true", help="add the worst-case L2 gain and the robustness suite")
+    p.add_argument("--env-kwarg", **kwarg)
+    _common(p, 5)
+    p.set_defaults(func=cmd_compare)
+
+    p = sub.add_parser("eval", help="every metric of one (environment, policy) pair")
+    p.add_argument("--env", required=True)
+    p.add_argument("--policy", required=True, help="hinf, lin-brandt, pd or the path of a saved SB3 model")
+    p.add_argument("--json", help="write the metrics to this JSON file")
+    p.add_argument("--repetitions", type=_positive_int, default=2, help="robustness runs per level")
+    p.add_argument("--no-worst-case", action="store_true")
+    p.add_argument("--no-robustness", action="store_true")
+    p.add_argument("--env-kwarg", **kwarg)
+    _common(p, 10)
+    p.set_defaults(func=cmd_eval)
+
+    p = sub.add_parser("leaderboard", help="every environment × every policy into a CSV")
+    p.add_argument("--out", default="leaderboard.csv")
+    p.add_argument("--markdown", default=None, help="also write the Markdown table here")
+    p.add_argument("--readme", default=None, help="put the Markdown table between the README's leaderboard markers")
+    p.add_argument("--envs", default=None, help="comma-separated ids (default: all)")
+    p.add_argument("--policies", default=None, help="comma-separated analytic names (default: all)")
+    p.add_argument("--agents", default="agents", help="folder of trained agents (<env>/<run>/model.zip)")
+    p.add_argument("--workers", type=_positive_int, default=None, help="processes (default: CPU count)")
+    p.add_argument("--repetitions", type=_positive_int, default=2)
+    p.add_argument("--population", type=_positive_int, default=8)
+    p.add_argument("--iterations", type=_positive_int, default=3)
+    _common(p, 10)
+    p.set_defaults(func=cmd_leaderboard)
     return parser
 
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
-    return args.func(args)
+    try:
+        return args.func(args)
+    except ValueError as e:  # bad input: one clear line, no traceback
+        print(f"robustarms {args.command}: error: {e}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

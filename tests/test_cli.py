@@ -1,21 +1,97 @@
+"""The command line end to end on tiny budgets, and its refusals of bad input."""
+
+import csv
+import json
+
+import gymnasium as gym
+import numpy as np
 import pytest
 
+import robustarms.envs  # noqa: F401
+from robustarms.eval import leaderboard as lb
+from robustarms.eval import load_policy
 from robustarms.eval.cli import main
 
-
-def test_rollout_prints_tracking_error(capsys):
-    assert main(["rollout", "--env", "robustarms/UArmII-AAA-v0", "--env-kwarg", "disturbance=none",
-                 "--env-kwarg", "load=0.0"]) == 0
-    out = capsys.readouterr().out.splitlines()
-    assert "rms_error_deg" in out[1]
-    rms, max_err, final = map(float, out[2].split()[2:5])
-    assert 0 < rms < max_err < 0.05 and final < 0.01
+AAA = "robustarms/UArmII-AAA-v0"
+TINY = ["--episodes", "1", "--repetitions", "1", "--quiet"]
 
 
-def test_rollout_rejects_bad_input(capsys):
-    assert main(["rollout", "--env", "robustarms/UArmII-XYZ-v0"]) == 2
-    assert "valid: robustarms/UArmII-AAA-v0" in capsys.readouterr().err
+def test_leaderboard_end_to_end_writes_the_design_columns_and_replaces_rows(tmp_path, capsys):
+    out, md = tmp_path / "lb.csv", tmp_path / "lb.md"
+    args = ["leaderboard", "--out", str(out), "--markdown", str(md), "--envs", AAA, "--policies", "pd,hinf",
+            "--population", "2", "--iterations", "1", "--workers", "1", "--agents", str(tmp_path / "none"), *TINY]
+    assert main(args) == 0
+    args[args.index("pd,hinf")] = "pd"
+    assert main(args) == 0  # a re-run replaces pd's row and keeps hinf's
+    with open(out, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        rows = list(reader)
+    assert tuple(header[: len(lb.COLUMNS)]) == lb.COLUMNS and len(rows) == 2
+    row = dict(zip(header, rows[1], strict=True))
+    assert row["policy"] == "pd" and row["kind"] == "baseline" and row["episodes"] == "1"
+    assert 0 <= float(row["robustness_score"]) <= 1 and float(row["l2_gain_worst"]) > 0
+    assert "| UArmII-AAA-v0 | hinf | analytic |" in md.read_text()
+
+
+def test_eval_writes_json_keyed_by_metric_names(tmp_path):
+    out = tmp_path / "m.json"
+    assert main(["eval", "--env", AAA, "--policy", "hinf", "--json", str(out), "--no-worst-case",
+                 "--env-kwarg", "load=0.0", "--env-kwarg", "disturbance=paper", *TINY]) == 0
+    m = json.loads(out.read_text())
+    assert set(lb.COLUMNS) <= set(m)
+    assert m["success_rate"] == 1.0 and m["final_error_deg"] < 0.5 and m["l2_gain_worst"] is None  # measured 0.17°
+    assert m["gamma"] == 3.0 and 0 < m["l2_gain"] < 10
+
+
+def test_compare_writes_table_csv_and_figures(tmp_path, capsys):
+    assert main(["compare", "--env", AAA, "--policies", "hinf,pd", "--out", str(tmp_path), "--episodes", "2",
+                 "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert "hinf" in text and "rms_error_deg" in text
+    with open(tmp_path / "compare.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert [r["policy"] for r in rows] == ["hinf", "pd"] and all(r["episodes"] == "2" for r in rows)
+    for name in ("hinf.png", "pd.png", "errors.png"):
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["eval", "--env", "robustarms/UArmII-XYZ-v0", "--policy", "pd"], "valid: robustarms/UArmII-AAA-v0"),
+    (["eval", "--env", AAA, "--policy", "magic"], "unknown policy 'magic'; valid: hinf, lin-brandt, pd"),
+    (["eval", "--env", AAA, "--policy", "missing/model.zip"], "does not exist"),
+    (["compare", "--policies", "hinf,lqr"], "unknown policy 'lqr'"),
+    (["leaderboard", "--envs", "robustarms/Nope-v0"], "unknown environment"),
+])
+def test_bad_names_list_the_valid_ones(argv, message, capsys):
+    assert main(argv) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_bad_episodes_are_refused_by_the_parser():
     with pytest.raises(SystemExit):
-        main(["rollout", "--episodes", "0"])
-    with pytest.raises(SystemExit):
-        main(["rollout", "--policy", "magic"])
+        main(["eval", "--env", AAA, "--policy", "pd", "--episodes", "0"])
+
+
+def test_malformed_leaderboard_is_refused_before_any_work(tmp_path, capsys):
+    out = tmp_path / "lb.csv"
+    out.write_text("not,a,leaderboard\n")
+    assert main(["leaderboard", "--out", str(out), "--envs", AAA, *TINY]) == 2
+    assert "malformed leaderboard header" in capsys.readouterr().err and out.read_text() == "not,a,leaderboard\n"
+
+
+def test_model_files_that_do_not_fit_are_refused(tmp_path):
+    bad = tmp_path / "junk.zip"
+    bad.write_text("not a zip")
+    env = gym.make(AAA)
+    with pytest.raises(ValueError, match="not a stable-baselines3 model"):
+        load_policy(str(bad), env)
+    sb3 = pytest.importorskip("stable_baselines3")
+    model = sb3.PPO("MlpPolicy", gym.make("robustarms/SCARA-v0"), n_steps=64, device="cpu")
+    model.save(tmp_path / "scara" / "model.zip")
+    with pytest.raises(ValueError, match=r"action shape expected \(3,\) but found \(2,\)"):
+        load_policy(str(tmp_path / "scara" / "model.zip"), env)
+    loaded = load_policy(str(tmp_path / "scara" / "model.zip"), gym.make("robustarms/SCARA-v0"))
+    assert loaded.kind == "rl" and loaded.name == "scara"
+    obs = np.zeros((4, gym.make("robustarms/SCARA-v0").observation_space.shape[0]))
+    assert loaded.predict(obs)[0].shape == (4, 2)

@@ -1,0 +1,76 @@
+"""``robustarms compare``: several policies on the same seeds of one environment — table, CSV, figures."""
+
+from __future__ import annotations
+
+import math
+import os
+
+import gymnasium as gym
+from tqdm.auto import tqdm
+
+from . import leaderboard as lb
+from .evaluate import check_env_id, check_episodes, version
+from .load_policy import load_policy
+from .metrics import aggregate, episode_metrics
+from .plots import episode_figure, error_figure
+from .robustness import CATEGORIES, robustness_suite
+from .rollout import make_envs, rollout
+from .worst_case import worst_case_gain
+
+DEFAULT_ENV = "robustarms/UArmII-APA-v0"
+DEFAULT_POLICIES = ("hinf", "lin-brandt", "pd")
+TABLE = ("rms_error_deg", "max_error_deg", "final_error_deg", "settle_time_s", "success_rate", "torque_rms",
+         "control_energy", "l2_gain", "l2_gain_worst", "robustness_score")
+
+
+def compare(env_id: str = DEFAULT_ENV, policies=DEFAULT_POLICIES, episodes: int = 5, seed: int = 0,
+            out: str = "compare", env_kwargs: dict | None = None, full: bool = False, progress: bool = True) -> dict:
+    """Run every policy on episodes with seeds ``seed, …, seed + episodes − 1``; write ``out/compare.csv``,
+    ``out/<policy>.png`` (episode ``seed``: positions and references, velocities, torques, disturbances,
+    phases marked) and ``out/errors.png`` (the tracking errors overlaid). ``full`` adds the worst-case
+    L2 gain and the robustness suite. Returns ``{"rows": [...], "files": [...]}``."""
+    check_env_id(env_id)
+    episodes = check_episodes(episodes)
+    env_kwargs = dict(env_kwargs or {})
+    probe = gym.make(env_id, **env_kwargs)
+    loaded = [load_policy(p, probe) for p in policies]  # every name/path is checked before any work
+    if not loaded:
+        raise ValueError("compare needs at least one policy")
+    rows, records, files = [], {}, []
+    for pol in tqdm(loaded, desc="policies", unit="policy", disable=not progress):
+        rec = rollout(make_envs(env_id, episodes, env_kwargs), pol, [seed + i for i in range(episodes)])
+        row = {"env_id": env_id, "policy": pol.name, "kind": pol.kind, "seed": seed, **aggregate(episode_metrics(rec))}
+        row["l2_gain_worst"] = worst_case_gain(env_id, pol, env_kwargs, seed=seed)["gain"] if full else math.nan
+        rob = robustness_suite(env_id, pol, env_kwargs, seed=seed) if full else {}
+        for c in ("score",) + CATEGORIES:
+            row[f"robustness_{c}"] = rob.get(f"robustness_{c}", math.nan)
+        row.update(version=version(), created_at="")
+        rows.append(row)
+        records[pol.name] = rec
+        short = env_id.split("/")[-1]
+        files.append(episode_figure(rec, 0, f"{short}, {pol.name}, seed {seed}, load ε = {rec['load'][0]:.2f}",
+                                    os.path.join(out, f"{_safe(pol.name)}.png")))
+    files.append(error_figure(records, 0, f"{env_id.split('/')[-1]}: tracking error, seed {seed}",
+                              os.path.join(out, "errors.png")))
+    csv_path = os.path.join(out, "compare.csv")
+    lb.atomic_write(csv_path, lb.to_csv(rows))
+    files.insert(0, csv_path)
+    return {"rows": rows, "files": files}
+
+
+def _safe(name: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name)
+
+
+def format_table(rows: list[dict], columns=TABLE) -> str:
+    head = f"{'policy':<14}" + "".join(f"{c:>17}" for c in columns)
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        lines.append(f"{r['policy']:<14}" + "".join(f"{_num(r.get(c)):>17}" for c in columns))
+    return "\n".join(lines)
+
+
+def _num(v) -> str:
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "–"
+    return f"{v:.4g}" if isinstance(v, float) else str(v)

@@ -1,0 +1,71 @@
+"""Evaluate one (environment, policy) pair: the metrics of a leaderboard row."""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+from importlib import metadata
+
+import gymnasium as gym
+import numpy as np
+from tqdm.auto import tqdm
+
+import robustarms.envs as E
+
+from .load_policy import load_policy
+from .metrics import aggregate, episode_metrics
+from .robustness import CATEGORIES, robustness_suite, suite_size
+from .rollout import make_envs, rollout
+from .worst_case import worst_case_gain
+
+
+def version() -> str:
+    try:
+        return metadata.version("robustarms")
+    except metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def check_env_id(env_id: str) -> None:
+    if env_id not in E.ENV_IDS:
+        raise ValueError(f"unknown environment {env_id!r}; valid: {', '.join(E.ENV_IDS)}")
+
+
+def check_episodes(episodes) -> int:
+    if isinstance(episodes, bool) or not isinstance(episodes, (int, np.integer)) or episodes < 1:
+        raise ValueError(f"episodes must be an integer >= 1, found {episodes!r}")
+    return int(episodes)
+
+
+def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kwargs: dict | None = None,
+             worst_case: bool = True, robustness: bool = True, population: int = 8, iterations: int = 3,
+             repetitions: int = 2, progress: bool = True) -> dict:
+    """Every DESIGN.md §6 metric of ``policy`` (a name or a model path) on ``env_id``.
+
+    ``episodes`` episodes with seeds ``seed, seed + 1, …`` under the environment's own randomization
+    (``env_kwargs`` on top) give the tracking metrics and ``l2_gain`` (they start on the reference);
+    ``l2_gain_worst`` comes from :func:`worst_case_gain` (``population × iterations`` episodes) and the
+    robustness columns from :func:`robustness_suite` (``repetitions`` per level). Skipped parts are NaN.
+    Returns a dict with the leaderboard's columns plus ``gamma`` (the H∞ design's largest γ) and
+    ``robustness_detail``.
+    """
+    check_env_id(env_id)
+    episodes = check_episodes(episodes)
+    env_kwargs = dict(env_kwargs or {})
+    probe = gym.make(env_id, **env_kwargs)  # bad kwargs fail here, before any work
+    pol = load_policy(policy, probe)
+    total = episodes + (population * iterations if worst_case else 0) + (suite_size(repetitions) if robustness else 0)
+    with tqdm(total=total, desc=f"{env_id.split('/')[-1]} {pol.name}", unit="ep", disable=not progress,
+              leave=False) as bar:
+        rec = rollout(make_envs(env_id, episodes, env_kwargs), pol, [seed + i for i in range(episodes)], progress=bar)
+        row = aggregate(episode_metrics(rec))
+        row["l2_gain_worst"] = (worst_case_gain(env_id, pol, env_kwargs, population=population, iterations=iterations,
+                                                seed=seed, progress=bar)["gain"] if worst_case else math.nan)
+        rob = robustness_suite(env_id, pol, env_kwargs, repetitions, seed, progress=bar) if robustness else {}
+    for c in ("score",) + CATEGORIES:
+        row[f"robustness_{c}"] = rob.get(f"robustness_{c}", math.nan)
+    designs = getattr(pol.policy, "designs", None)
+    return {"env_id": env_id, "policy": pol.name, "kind": pol.kind, "seed": int(seed), **row,
+            "version": version(), "created_at": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+            "gamma": max(d["gamma"] for d in designs) if designs else None,
+            "robustness_detail": rob.get("robustness_detail")}

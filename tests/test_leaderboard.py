@@ -1,0 +1,91 @@
+"""Leaderboard CSV: exact columns, keyed merge, atomic writes, malformed files refused."""
+
+import csv
+import os
+
+import pytest
+
+from robustarms.eval import leaderboard as lb
+
+DESIGN_COLUMNS = ("env_id, policy, kind, episodes, seed, rms_error_deg, max_error_deg, final_error_deg, "
+                  "settle_time_s, success_rate, torque_rms, control_energy, l2_gain, l2_gain_worst, robustness_score, "
+                  "robustness_model, robustness_velocity_noise, robustness_torque_noise, robustness_actuator_lag, "
+                  "robustness_delay, robustness_perturbation, version, created_at").split(", ")
+
+
+def _row(env="robustarms/UArmII-AAA-v0", policy="pd", rms=1.0):
+    r = {c: 0.5 for c in lb.COLUMNS}
+    r.update(env_id=env, policy=policy, kind="baseline", episodes=2, seed=0, rms_error_deg=rms, version="0.1.0",
+             created_at="2026-12-12T00:00:00+00:00")
+    return r
+
+
+def test_columns_are_designs_in_order():
+    assert list(lb.COLUMNS) == DESIGN_COLUMNS
+    header = lb.to_csv([_row()]).splitlines()[0].split(",")
+    assert header[: len(DESIGN_COLUMNS)] == DESIGN_COLUMNS
+
+
+def test_rerun_replaces_rows_and_keeps_others(tmp_path):
+    path = str(tmp_path / "lb.csv")
+    lb.update(path, [_row(policy="pd", rms=1.0), _row(policy="hinf", rms=2.0)])
+    lb.update(path, [_row(policy="pd", rms=3.0), _row(env="robustarms/SCARA-v0", policy="pd")])
+    rows = lb.read(path)
+    assert [(r["env_id"], r["policy"]) for r in rows] == [("robustarms/UArmII-AAA-v0", "hinf"),
+                                                          ("robustarms/UArmII-AAA-v0", "pd"), ("robustarms/SCARA-v0", "pd")]
+    assert float(rows[1]["rms_error_deg"]) == 3.0 and float(rows[0]["rms_error_deg"]) == 2.0
+
+
+def test_interrupted_write_leaves_the_old_file_intact(tmp_path, monkeypatch):
+    path = str(tmp_path / "lb.csv")
+    lb.update(path, [_row(rms=1.0)])
+    before = open(path).read()
+
+    def crash(src, dst):
+        raise KeyboardInterrupt  # killed between writing the temporary file and the rename
+
+    monkeypatch.setattr(os, "replace", crash)
+    with pytest.raises(KeyboardInterrupt):
+        lb.update(path, [_row(rms=9.0)])
+    assert open(path).read() == before
+    assert os.listdir(tmp_path) == ["lb.csv"]  # no temporary file left behind
+
+
+@pytest.mark.parametrize("content, message", [
+    ("", "empty file"),
+    ("env_id,policy,score\nx,y,1\n", "malformed leaderboard header"),
+    (",".join(DESIGN_COLUMNS) + "\n" + "a,b\n", "line 2 has 2 fields"),
+])
+def test_malformed_file_is_refused_and_not_overwritten(tmp_path, content, message):
+    path = tmp_path / "lb.csv"
+    path.write_text(content)
+    with pytest.raises(lb.LeaderboardError, match=message):
+        lb.update(str(path), [_row()])
+    assert path.read_text() == content
+
+
+def test_duplicate_rows_are_refused(tmp_path):
+    path = tmp_path / "lb.csv"
+    text = lb.to_csv([_row()])
+    path.write_text(text + text.splitlines()[1] + "\n")
+    with pytest.raises(lb.LeaderboardError, match="repeats the row"):
+        lb.read(str(path))
+
+
+def test_bad_rows_are_refused():
+    bad = _row()
+    del bad["l2_gain"]
+    with pytest.raises(ValueError, match=r"lacks the columns \['l2_gain'\]"):
+        lb.merge([], [bad])
+    with pytest.raises(ValueError, match="kind must be one of"):
+        lb.merge([], [{**_row(), "kind": "magic"}])
+
+
+def test_markdown_and_csv_round_trip(tmp_path):
+    path, md = str(tmp_path / "lb.csv"), str(tmp_path / "lb.md")
+    lb.update(path, [_row(rms=1.25)], markdown=md)
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert rows[0]["rms_error_deg"] == "1.25"
+    table = open(md).read().splitlines()
+    assert table[0].startswith("| env_id | policy |") and "UArmII-AAA-v0 | pd | baseline | 1.25" in table[2]

@@ -1,0 +1,102 @@
+"""Metric functions against hand-computed cases, and the L2 gains of the H∞ law."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import robustarms.envs  # noqa: F401
+from robustarms.baselines import HInfPolicy
+from robustarms.eval import metrics as M
+from robustarms.eval.certificate import hinf_certificate
+from robustarms.eval.metrics import aggregate, episode_metrics
+from robustarms.eval.rollout import make_envs, rollout
+from robustarms.eval.worst_case import worst_case_gain
+
+DT = 0.001
+T = np.arange(1, 2001) * DT  # 2 s
+
+
+def test_rms_and_max_of_known_signals():
+    # joint 0: A sin(2π t) over whole periods (RMS A/√2); joint 1 not controlled (ignored, however large)
+    A = 0.3
+    e = np.stack([A * np.sin(2 * np.pi * T), 100 * np.ones_like(T)], axis=-1)[None]
+    ctrl = np.zeros_like(e, bool)
+    ctrl[..., 0] = True
+    valid = np.ones(e.shape[:2], bool)
+    assert M.rms_error(e, ctrl, valid)[0] == pytest.approx(A / np.sqrt(2), rel=1e-6)
+    assert M.max_error(e, ctrl, valid)[0] == pytest.approx(A, rel=1e-6)
+    # two controlled joints with constant errors 3 and 4: mean over joints of e² = 12.5
+    e2 = np.broadcast_to([3.0, 4.0], (1, 10, 2))
+    assert M.rms_error(e2, np.ones_like(e2, bool), np.ones((1, 10), bool))[0] == pytest.approx(np.sqrt(12.5))
+
+
+def test_settle_time_of_known_signals():
+    t = T[None]
+    valid = np.ones_like(t, bool)
+    decay = np.exp(-T)[None]  # enters 0.2 at t = ln 5 and stays
+    assert M.settle_time(t, decay, valid, 0.2)[0] == pytest.approx(np.log(5), abs=DT)
+    bump = decay + 0.5 * ((T > 1.7) & (T < 1.8))[None]  # leaves the band again until 1.8 s
+    assert M.settle_time(t, bump, valid, 0.2)[0] == pytest.approx(1.8, abs=DT)
+    never = np.full_like(t, 0.3)
+    assert np.isnan(M.settle_time(t, never, valid, 0.2)[0])
+    # an episode that stopped early is judged on its valid steps: outside the band at its end
+    short = valid.copy()
+    short[0, 1000:] = False
+    assert np.isnan(M.settle_time(t, decay, short, 0.2)[0])  # exp(−1) = 0.37 at its last step
+    assert M.settle_time(t, decay, short, 0.4)[0] == pytest.approx(-np.log(0.4), abs=DT)
+
+
+def test_l2_gain_energy_and_torque_of_known_signals():
+    w = np.stack([np.sin(3 * T), np.cos(5 * T)], axis=-1)[None]
+    x = 2.5 * w  # a static gain of 2.5
+    valid = np.ones((1, len(T)), bool)
+    assert M.l2_gain(x, w, valid, DT)[0] == pytest.approx(2.5, rel=1e-12)
+    assert np.isnan(M.l2_gain(x, 0 * w, valid, DT)[0])  # no disturbance energy: no gain
+    tau, qd = np.full((1, 1000, 2), [2.0, -1.0]), np.full((1, 1000, 2), [3.0, 3.0])
+    ok = np.ones((1, 1000), bool)
+    assert M.control_energy(tau, qd, ok, DT)[0] == pytest.approx(3.0)  # |2·3 − 1·3| over 1 s
+    assert M.torque_rms(tau, np.array([True, False]), ok)[0] == pytest.approx(2.0)  # active joint only
+    assert M.torque_rms(tau, np.array([True, True]), ok)[0] == pytest.approx(np.sqrt(2.5))
+
+
+def test_aggregate_takes_worst_for_max_and_gain():
+    per = {"rms_error_deg": np.array([1.0, 3.0]), "max_error_deg": np.array([2.0, 5.0]),
+           "final_error_deg": np.array([0.5, 1.5]), "settle_time_s": np.array([2.0, np.nan]),
+           "success": np.array([True, False]), "torque_rms": np.array([1.0, 1.0]),
+           "control_energy": np.array([1.0, 3.0]), "l2_gain": np.array([0.5, 4.0])}
+    a = aggregate(per)
+    assert (a["rms_error_deg"], a["max_error_deg"], a["success_rate"], a["settle_time_s"], a["l2_gain"]) == (
+        2.0, 5.0, 0.5, 2.0, 4.0)
+
+
+def _paper_aaa(**kwargs):
+    return make_envs("robustarms/UArmII-AAA-v0", 1, {"load": 0.0, "disturbance": "paper", **kwargs})
+
+
+def test_hinf_l2_gain_on_nominal_aaa_and_its_certificate():
+    envs = _paper_aaa()
+    policy = HInfPolicy.from_env(envs[0])
+    gain = episode_metrics(rollout(envs, policy, [0]))["l2_gain"][0]
+    assert np.isfinite(gain) and 0 < gain < 10  # measured 3.24 (x̃ in rad and rad/s, w in N·m)
+    # the certificate's weighted gain sqrt(∫x̃ᵀQx̃ + uᵀRu / ∫dᵀd) is bounded by the design's γ = 3
+    env = _paper_aaa(frame_skip=1, max_episode_steps=10**6)[0]
+    cert = hinf_certificate(env, HInfPolicy.from_env(env), seed=0)
+    assert cert["ratio"] <= cert["gamma"] == 3.0  # measured 1.85
+
+
+def test_worst_case_search_beats_the_paper_disturbance():
+    envs = _paper_aaa()
+    policy = HInfPolicy.from_env(envs[0])
+    paper = episode_metrics(rollout(envs, policy, [0]))["l2_gain"][0]
+    worst = worst_case_gain("robustarms/UArmII-AAA-v0", policy, population=4, iterations=2, seed=0)
+    assert worst["gain"] >= paper  # measured 3.9 (24 episodes) against 3.2
+    assert np.abs(worst["values"]).max() <= worst["amplitude"] == pytest.approx(0.1)
+    assert worst["history"] == sorted(worst["history"]) and worst["episodes"] == 8
+
+
+def test_metrics_of_a_rollout_match_the_episode_it_ran():
+    env = gym.make("robustarms/UArmII-AAA-v0", load=0.0, disturbance="none")
+    policy = HInfPolicy.from_env(env)
+    m = episode_metrics(rollout([env], policy, [0]))
+    assert m["success"][0] and m["final_error_deg"][0] < 0.01 and m["max_error_deg"][0] < 0.05
+    assert 3.0 < m["settle_time_s"][0] < 4.0  # within 1° of 20° once the quintic is nearly there

@@ -1,0 +1,107 @@
+"""The robustness wrappers change what a policy sees or applies as specified, and are seeded."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import robustarms.envs  # noqa: F401
+from robustarms.baselines import make_policy
+from robustarms.eval.robustness import (
+    CATEGORIES,
+    ActuatorLag,
+    ObservationDelay,
+    RandomTorquePulses,
+    TorqueNoise,
+    VelocityNoise,
+    robustness_suite,
+)
+
+AAA = "robustarms/UArmII-AAA-v0"
+
+
+def _quiet(**kw):
+    return gym.make(AAA, load=0.0, disturbance="none", **kw)
+
+
+def _run(env, actions, seed):
+    obs = [env.reset(seed=seed)[0]]
+    infos = []
+    for a in actions:
+        o, _, _, _, info = env.step(a)
+        obs.append(o)
+        infos.append(info)
+    return np.array(obs), infos
+
+
+def test_velocity_noise_touches_only_velocities_with_the_given_std_and_is_seeded():
+    env = VelocityNoise(_quiet(), std=0.05)
+    sl = env.unwrapped.obs_slices["qd"]
+    actions = np.zeros((400, 3), np.float32)
+    noisy, _ = _run(env, actions, seed=3)
+    clean, _ = _run(_quiet(), actions, seed=3)
+    diff = noisy - clean
+    others = np.ones(diff.shape[1], bool)
+    others[sl] = False
+    assert np.all(diff[:, others] == 0)
+    assert np.std(diff[:, sl]) == pytest.approx(0.05, rel=0.1)
+    again, _ = _run(env, actions, seed=3)
+    other, _ = _run(env, actions, seed=4)
+    np.testing.assert_array_equal(noisy, again)
+    assert not np.allclose(noisy, other)
+
+
+def test_torque_noise_is_added_to_the_command_in_units_of_the_limit():
+    env = TorqueNoise(_quiet(), std=0.1)
+    a = np.full((300, 3), 0.2, np.float32)
+    _, infos = _run(env, a, seed=0)
+    applied = np.array([i["torque"] for i in infos]) / env.unwrapped.torque_limits
+    assert np.mean(applied) == pytest.approx(0.2, abs=0.02) and np.std(applied) == pytest.approx(0.1, rel=0.15)
+    _, again = _run(env, a, seed=0)
+    np.testing.assert_array_equal(applied, np.array([i["torque"] for i in again]) / env.unwrapped.torque_limits)
+
+
+def test_actuator_lag_is_a_first_order_step_response():
+    env = ActuatorLag(_quiet(), tau=0.02)
+    _, infos = _run(env, np.ones((10, 3), np.float32), seed=0)
+    applied = np.array([i["torque"][0] for i in infos]) / env.unwrapped.torque_limits[0]
+    alpha = 1 - np.exp(-0.005 / 0.02)
+    np.testing.assert_allclose(applied, 1 - (1 - alpha) ** np.arange(1, 11), rtol=1e-6)
+
+
+def test_observation_delay_returns_the_observation_of_k_steps_ago():
+    actions = np.random.default_rng(0).uniform(-0.3, 0.3, (50, 3)).astype(np.float32)
+    delayed, _ = _run(ObservationDelay(_quiet(), delay=0.015), actions, seed=0)
+    clean, _ = _run(_quiet(), actions, seed=0)
+    np.testing.assert_array_equal(delayed[3:], clean[:-3])  # 15 ms = 3 control steps
+    np.testing.assert_array_equal(delayed[:3], np.repeat(clean[:1], 3, axis=0))
+
+
+def test_torque_pulses_are_bounded_pulses_on_top_of_the_disturbance_and_seeded():
+    env = RandomTorquePulses(_quiet(), amplitude=0.3, rate=4.0)
+    actions = np.zeros((1000, 3), np.float32)  # 5 s
+    _, infos = _run(env, actions, seed=1)
+    w = np.array([i["disturbance"] for i in infos])
+    # rectangular ±0.3 N·m pulses on a zero base; two may overlap on one joint
+    assert np.all(np.isin(np.round(np.abs(w), 9), [0.0, 0.3, 0.6])) and np.abs(w).max() >= 0.3
+    assert 5 <= np.count_nonzero(np.diff((np.abs(w) > 0).any(axis=1).astype(int)) == 1) <= 40  # ≈ 20 pulses
+    _, again = _run(env, actions, seed=1)
+    np.testing.assert_array_equal(w, [i["disturbance"] for i in again])
+    _, other = _run(env, actions, seed=2)
+    assert not np.array_equal(w, [i["disturbance"] for i in other])
+
+
+def test_bad_wrapper_levels_are_refused():
+    with pytest.raises(ValueError, match="std must be a finite number >= 0"):
+        VelocityNoise(_quiet(), std=-1)
+    with pytest.raises(ValueError, match="delay must be a finite number >= 0"):
+        ObservationDelay(_quiet(), delay=float("nan"))
+
+
+def test_suite_scores_are_fractions_and_pd_fails_under_large_torque_noise():
+    env = gym.make(AAA)
+    r = robustness_suite(AAA, make_policy("pd", env), repetitions=1, seed=0)
+    assert set(r) >= {f"robustness_{c}" for c in CATEGORIES} | {"robustness_score"}
+    assert all(0.0 <= r[f"robustness_{c}"] <= 1.0 for c in CATEGORIES)
+    assert r["robustness_score"] == pytest.approx(np.mean([r[f"robustness_{c}"] for c in CATEGORIES]))
+    assert r["robustness_detail"]["model"]["load=1.0"] == 1.0  # measured: PD holds 1° at full load
+    assert r["robustness_detail"]["torque_noise"]["std=0.1 of limit"] == 0.0  # 0.6 N·m of noise on joint 1
