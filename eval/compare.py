@@ -8,13 +8,15 @@ import os
 import gymnasium as gym
 from tqdm.auto import tqdm
 
+from robustarms.envs.batched import BatchedArmEnv
+
 from . import leaderboard as lb
 from .evaluate import check_env_id, check_episodes, version
 from .load_policy import load_policy
 from .metrics import aggregate, episode_metrics
 from .plots import episode_figure, error_figure
 from .robustness import CATEGORIES, robustness_suite
-from .rollout import make_envs, rollout
+from .rollout import rollout_batched
 from .worst_case import worst_case_gain
 
 DEFAULT_ENV = "robustarms/UArmII-APA-v0"
@@ -38,7 +40,7 @@ def compare(env_id: str = DEFAULT_ENV, policies=DEFAULT_POLICIES, episodes: int 
         raise ValueError("compare needs at least one policy")
     rows, records, files = [], {}, []
     for pol in tqdm(loaded, desc="policies", unit="policy", disable=not progress):
-        rec = rollout(make_envs(env_id, episodes, env_kwargs), pol, [seed + i for i in range(episodes)])
+        rec = rollout_batched(BatchedArmEnv(env_id, episodes, **env_kwargs), pol, [seed + i for i in range(episodes)])
         row = {"env_id": env_id, "policy": pol.name, "kind": pol.kind, "seed": seed, **aggregate(episode_metrics(rec))}
         row["l2_gain_worst"] = worst_case_gain(env_id, pol, env_kwargs, seed=seed)["gain"] if full else math.nan
         rob = robustness_suite(env_id, pol, env_kwargs, seed=seed) if full else {}

@@ -11,11 +11,12 @@ import numpy as np
 from tqdm.auto import tqdm
 
 import robustarms.envs as E
+from robustarms.envs.batched import BatchedArmEnv
 
 from .load_policy import load_policy
 from .metrics import aggregate, episode_metrics
 from .robustness import CATEGORIES, robustness_suite, suite_size
-from .rollout import make_envs, rollout
+from .rollout import rollout_batched
 from .worst_case import worst_case_gain
 
 
@@ -57,7 +58,8 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
     total = episodes + (population * iterations if worst_case else 0) + (suite_size(repetitions) if robustness else 0)
     with tqdm(total=total, desc=f"{env_id.split('/')[-1]} {pol.name}", unit="ep", disable=not progress,
               leave=False) as bar:
-        rec = rollout(make_envs(env_id, episodes, env_kwargs), pol, [seed + i for i in range(episodes)], progress=bar)
+        venv = BatchedArmEnv(env_id, episodes, **env_kwargs)
+        rec = rollout_batched(venv, pol, [seed + i for i in range(episodes)], progress=bar)
         row = aggregate(episode_metrics(rec))
         row["l2_gain_worst"] = (worst_case_gain(env_id, pol, env_kwargs, population=population, iterations=iterations,
                                                 seed=seed, progress=bar)["gain"] if worst_case else math.nan)

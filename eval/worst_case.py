@@ -4,7 +4,7 @@ Method (cross-entropy search, seeded): a candidate disturbance is piecewise cons
 equal pieces of the episode, per joint, with every value in [−A, A] (A: the environment's
 ``random`` disturbance bound, 0.1 N·m on the UArm II, 0.002 N·m on the SCARA, unless given). Each
 iteration draws ``population`` candidates from a Gaussian over the values (clipped to the bound),
-runs them as one lockstep batch on the nominal load from x̃(0) = 0, and refits the Gaussian to the
+runs them in one :class:`~robustarms.envs.batched.BatchedArmEnv` on the nominal load from x̃(0) = 0, and refits the Gaussian to the
 ``elite`` best; the result is the largest gain seen. Budget: ``population × iterations`` episodes
 (default 8 × 3 = 24). Low-frequency, bang-bang-like signals tend to win: the error of a tracking
 loop responds most to slow torques.
@@ -14,10 +14,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from robustarms.envs.batched import BatchedArmEnv
 from robustarms.envs.disturbances import PiecewiseConstant
 
 from .metrics import episode_metrics
-from .rollout import make_envs, rollout
+from .rollout import rollout_batched
 
 
 def worst_case_gain(env_id: str, policy, env_kwargs: dict | None = None, amplitude: float | None = None,
@@ -28,8 +29,8 @@ def worst_case_gain(env_id: str, policy, env_kwargs: dict | None = None, amplitu
     if min(segments, population, iterations, elite) < 1 or elite > population:
         raise ValueError(f"need segments, population, iterations >= 1 and 1 <= elite <= population; found "
                          f"{segments}, {population}, {iterations}, {elite}")
-    envs = make_envs(env_id, population, env_kwargs)
-    u = envs[0].unwrapped
+    venv = BatchedArmEnv(env_id, population, **(env_kwargs or {}))
+    u = venv.proto
     A = float(u.robot.random_amplitude if amplitude is None else amplitude)
     if not (np.isfinite(A) and A > 0):
         raise ValueError(f"amplitude must be > 0 N·m, found {amplitude!r}")
@@ -40,8 +41,8 @@ def worst_case_gain(env_id: str, policy, env_kwargs: dict | None = None, amplitu
     history = []
     for it in range(iterations):
         cand = np.clip(mean + std * rng.standard_normal((population, u.n, segments)), -A, A)
-        options = [{"load": u.nominal_load, "disturbance": PiecewiseConstant(v, horizon)} for v in cand]
-        rec = rollout(envs, policy, [seed + 1000 * it + i for i in range(population)], options, progress=progress)
+        options = {"load": u.nominal_load, "disturbance": [PiecewiseConstant(v, horizon) for v in cand]}
+        rec = rollout_batched(venv, policy, [seed + 1000 * it + i for i in range(population)], options, progress)
         gains = episode_metrics(rec)["l2_gain"]
         gains = np.where(np.isnan(gains), -np.inf, gains)
         order = np.argsort(gains)[::-1]
