@@ -132,6 +132,7 @@ class ArmEnv(gym.Env, EzPickle):
         self._warned_limit = False
         self.load = self.load_range[0]
         self._episode_disturbance = self.disturbance
+        self._w_table = np.zeros((self.episode_steps + 1, n))  # filled by reset()
         self._start_episode(self.q0, self.load)
 
     # --- MuJoCo handles as in Gymnasium's MujocoEnv -------------------------------------------
@@ -228,6 +229,8 @@ class ArmEnv(gym.Env, EzPickle):
         self._episode_disturbance = self.disturbance if "disturbance" not in options else make_disturbance(
             options["disturbance"], self.n, None, self.robot.paper_amplitude, self.robot.random_amplitude)
         self._episode_disturbance.reset(self.np_random, self.duration)
+        # the whole episode's zero-order-held values at once: one vectorised call instead of one per step
+        self._w_table = np.asarray(self._episode_disturbance(np.arange(self.episode_steps + 1) * self.dt), float)
         self._check_time_limit()
         self._start_episode(q0, load)
         if self.render_mode == "human":
@@ -251,7 +254,7 @@ class ArmEnv(gym.Env, EzPickle):
         a = np.clip(a, -1.0, 1.0)  # out-of-range actions are clipped, as documented
         torque = np.zeros(self.n)
         torque[self.active] = a * self.torque_limits[self.active]
-        w = np.array(self._episode_disturbance(self._time()), float)  # copy: ZOH over the control period
+        w = self._w_table[min(self._step_count, len(self._w_table) - 1)].copy()  # ZOH over the control period
         stable = self.physics.step(torque, w, self.frame_skip)
         self._step_count += 1
         t = self._time()
@@ -260,7 +263,9 @@ class ArmEnv(gym.Env, EzPickle):
         q, qd = self.physics.q, self.physics.qd
         diverged = (not stable) or not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))) \
             or bool(np.max(np.abs(qd)) > self.max_speed)
-        obs = np.nan_to_num(self._obs(q, qd), nan=0.0, posinf=1e6, neginf=-1e6)
+        obs = self._obs(q, qd)
+        if diverged:
+            obs = np.nan_to_num(obs, nan=0.0, posinf=1e6, neginf=-1e6)
         e, ed = self._errors(obs)
         terms = {"reward_tracking": -self.weights["tracking"] * float(e @ e),
                  "reward_velocity": -self.weights["velocity"] * float(ed @ ed),

@@ -17,6 +17,7 @@ ASSETS = Path(__file__).with_name("assets")
 
 _BAD_STATE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
                        mujoco.mjtWarning.mjWARN_BADQACC)
+_BAD_IDX = np.array([int(w) for w in _BAD_STATE_WARNINGS])
 
 
 class ArmPhysics:
@@ -113,7 +114,7 @@ class ArmPhysics:
 
     # --- stepping ---------------------------------------------------------------------------
     def _bad_state_count(self) -> int:
-        return int(sum(self.data.warning[w].number for w in _BAD_STATE_WARNINGS))
+        return int(self.data.warning.number[_BAD_IDX].sum())
 
     def step(self, torque: np.ndarray, disturbance: np.ndarray, nstep: int) -> bool:
         """Hold motor torques and exogenous joint torques for ``nstep`` physics steps.

@@ -3,6 +3,7 @@
   robustarms compare      several policies on one environment: table, compare.csv, figures
   robustarms eval         one (environment, policy) pair: every metric, optionally as JSON
   robustarms leaderboard  every environment × every policy into leaderboard.csv (+ Markdown)
+  robustarms bench        speed against Gymnasium and raw MuJoCo, into bench.json
 """
 
 from __future__ import annotations
@@ -97,6 +98,7 @@ def _job(spec):
 
 
 def cmd_leaderboard(args) -> int:
+    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
     from tqdm.auto import tqdm
@@ -121,7 +123,9 @@ def cmd_leaderboard(args) -> int:
     jobs.sort(key=lambda j: "SCARA" not in j[0])
     start = time.perf_counter()
     workers = max(1, min(args.workers or os.cpu_count() or 1, len(jobs)))
-    with ProcessPoolExecutor(workers) as pool, tqdm(total=len(jobs), desc="leaderboard", unit="pair",
+    # spawn, not fork: a forked child inherits mujoco.rollout's thread pool without its threads and hangs
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(workers, mp_context=ctx) as pool, tqdm(total=len(jobs), desc="leaderboard", unit="pair",
                                                     disable=args.quiet) as bar:
         futures = {pool.submit(_job, j): j for j in jobs}
         for f in as_completed(futures):
@@ -131,10 +135,40 @@ def cmd_leaderboard(args) -> int:
             bar.update(1)
             bar.set_postfix_str(f"{row['env_id'].split('/')[-1]} {row['policy']}")
     rows = lb.read(args.out)
+    wall = time.perf_counter() - start
+    from .bench import machine
+
+    meta = {"wall_s": wall, "workers": workers, "pairs": len(jobs), "rows": len(rows), "machine": machine(),
+            "command": "robustarms " + " ".join(sys.argv[1:] if argv_is_cli() else ["leaderboard", "--out", args.out]),
+            "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+    lb.atomic_write(args.out + ".meta.json", json.dumps(meta, indent=2) + "\n")
     if args.readme:
         _write_readme_table(args.readme, lb.to_markdown(rows))
-    print(f"wrote {args.out} ({len(rows)} rows) in {time.perf_counter() - start:.0f} s with {workers} workers"
+    print(f"wrote {args.out} ({len(rows)} rows) in {wall:.0f} s with {workers} workers"
           + (f"; {args.markdown}" if args.markdown else ""))
+    return 0
+
+
+def argv_is_cli() -> bool:
+    return os.path.basename(sys.argv[0]).startswith("robustarms")
+
+
+def cmd_bench(args) -> int:
+    from .bench import bench
+
+    out = bench(tiny=args.tiny, leaderboard_meta=args.leaderboard_meta, run_leaderboard=args.run_leaderboard,
+                progress=not args.quiet)
+    lb.atomic_write(args.out, json.dumps(_jsonable(out), indent=2) + "\n")
+    print(f"{'environment':<28}{'steps/s':>12}")
+    for k, v in out["env_steps_per_s"].items():
+        print(f"{k:<28}{v:>12.0f}")
+    print(f"{'Reacher-v5':<28}{out['reacher_v5_steps_per_s']:>12.0f}")
+    print(f"{'raw mj_step (1 ms)':<28}{out['raw_mj_step_per_s']:>12.0f}")
+    print("batched steps/s " + ", ".join(f"N={n}: {v:.0f}" for n, v in out["batched_steps_per_s"].items()))
+    print("SyncVectorEnv " + ", ".join(f"N={n}: {v:.0f}" for n, v in out["sync_vector_steps_per_s"].items())
+          + "; AsyncVectorEnv " + ", ".join(f"N={n}: {v:.0f}" for n, v in out["async_vector_steps_per_s"].items()))
+    print(f"predict: H∞ {out['hinf_predict_us']:.0f} µs, Lin–Brandt {out['lin_brandt_predict_us']:.0f} µs (one observation)")
+    print(f"leaderboard wall: {out['leaderboard_wall_s']} s; wrote {args.out}")
     return 0
 
 
@@ -198,6 +232,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--iterations", type=_positive_int, default=3)
     _common(p, 10)
     p.set_defaults(func=cmd_leaderboard)
+
+    p = sub.add_parser("bench", help="speed against Gymnasium and raw MuJoCo, written to bench.json")
+    p.add_argument("--out", default="bench.json")
+    p.add_argument("--tiny", action="store_true", help="token budget (for tests and smoke runs)")
+    p.add_argument("--leaderboard-meta", default="leaderboard.csv.meta.json",
+                   help="where the leaderboard command recorded its wall time")
+    p.add_argument("--run-leaderboard", action="store_true", help="time a full leaderboard run (minutes)")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_bench)
     return parser
 
 

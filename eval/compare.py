@@ -11,7 +11,7 @@ from tqdm.auto import tqdm
 from robustarms.envs.batched import BatchedArmEnv
 
 from . import leaderboard as lb
-from .evaluate import check_env_id, check_episodes, version
+from .evaluate import check_env_id, check_episodes, l2_gain_nominal, version
 from .load_policy import load_policy
 from .metrics import aggregate, episode_metrics
 from .plots import episode_figure, error_figure
@@ -40,9 +40,12 @@ def compare(env_id: str = DEFAULT_ENV, policies=DEFAULT_POLICIES, episodes: int 
         raise ValueError("compare needs at least one policy")
     rows, records, files = [], {}, []
     for pol in tqdm(loaded, desc="policies", unit="policy", disable=not progress):
-        rec = rollout_batched(BatchedArmEnv(env_id, episodes, **env_kwargs), pol, [seed + i for i in range(episodes)])
+        venv, seeds = BatchedArmEnv(env_id, episodes, **env_kwargs), [seed + i for i in range(episodes)]
+        rec = rollout_batched(venv, pol, seeds)
         row = {"env_id": env_id, "policy": pol.name, "kind": pol.kind, "seed": seed, **aggregate(episode_metrics(rec))}
-        row["l2_gain_worst"] = worst_case_gain(env_id, pol, env_kwargs, seed=seed)["gain"] if full else math.nan
+        row["l2_gain"] = l2_gain_nominal(venv, pol, seeds)
+        worst = worst_case_gain(env_id, pol, env_kwargs, seed=seed)["gain"] if full else math.nan
+        row["l2_gain_worst"] = max(worst, row["l2_gain"]) if full else math.nan
         rob = robustness_suite(env_id, pol, env_kwargs, seed=seed) if full else {}
         for c in ("score",) + CATEGORIES:
             row[f"robustness_{c}"] = rob.get(f"robustness_{c}", math.nan)

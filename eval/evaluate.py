@@ -14,10 +14,10 @@ import robustarms.envs as E
 from robustarms.envs.batched import BatchedArmEnv
 
 from .load_policy import load_policy
-from .metrics import aggregate, episode_metrics
+from .metrics import aggregate, disturbance_gain, episode_metrics
 from .robustness import CATEGORIES, robustness_suite, suite_size
 from .rollout import rollout_batched
-from .worst_case import worst_case_gain
+from .worst_case import on_reference_start, worst_case_gain
 
 
 def version() -> str:
@@ -38,13 +38,27 @@ def check_episodes(episodes) -> int:
     return int(episodes)
 
 
+def l2_gain_nominal(venv, policy, seeds) -> float:
+    """``l2_gain``: the same seeds (so the same disturbance draws) on the nominal load, started on the
+    reference (x̃(0) = 0; the SCARA, whose step reference starts away from the arm, starts on its
+    targets and holds them), scored by :func:`disturbance_gain` against the same start without w.
+    Largest over the episodes."""
+    options = {**on_reference_start(venv.proto), "load": venv.proto.nominal_load}
+    rec = rollout_batched(venv, policy, seeds, options)
+    calm = rollout_batched(venv, policy, seeds, {**options, "disturbance": "none"})
+    gains = disturbance_gain(rec, calm)
+    gains = gains[~np.isnan(gains)]
+    return float(np.max(gains)) if len(gains) else float("nan")
+
+
 def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kwargs: dict | None = None,
              worst_case: bool = True, robustness: bool = True, population: int = 8, iterations: int = 3,
              repetitions: int = 2, progress: bool = True) -> dict:
     """Every DESIGN.md §6 metric of ``policy`` (a name or a model path) on ``env_id``.
 
     ``episodes`` episodes with seeds ``seed, seed + 1, …`` under the environment's own randomization
-    (``env_kwargs`` on top) give the tracking metrics and ``l2_gain`` (they start on the reference);
+    (``env_kwargs`` on top) give the tracking metrics; ``l2_gain`` comes from the same seeds on the
+    nominal load started on the reference (:func:`l2_gain_nominal`);
     ``l2_gain_worst`` comes from :func:`worst_case_gain` (``population × iterations`` episodes) and the
     robustness columns from :func:`robustness_suite` (``repetitions`` per level). Skipped parts are NaN.
     Returns a dict with the leaderboard's columns plus ``gamma`` (the H∞ design's largest γ) and
@@ -59,10 +73,13 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
     with tqdm(total=total, desc=f"{env_id.split('/')[-1]} {pol.name}", unit="ep", disable=not progress,
               leave=False) as bar:
         venv = BatchedArmEnv(env_id, episodes, **env_kwargs)
-        rec = rollout_batched(venv, pol, [seed + i for i in range(episodes)], progress=bar)
-        row = aggregate(episode_metrics(rec))
-        row["l2_gain_worst"] = (worst_case_gain(env_id, pol, env_kwargs, population=population, iterations=iterations,
-                                                seed=seed, progress=bar)["gain"] if worst_case else math.nan)
+        seeds = [seed + i for i in range(episodes)]
+        row = aggregate(episode_metrics(rollout_batched(venv, pol, seeds, progress=bar)))
+        row["l2_gain"] = l2_gain_nominal(venv, pol, seeds)
+        # the environment's own random draws are bounded disturbances too: the worst case is at least their gain
+        row["l2_gain_worst"] = (max(worst_case_gain(env_id, pol, env_kwargs, population=population, iterations=iterations,
+                                                    seed=seed, progress=bar)["gain"], row["l2_gain"])
+                                if worst_case else math.nan)
         rob = robustness_suite(env_id, pol, env_kwargs, repetitions, seed, progress=bar) if robustness else {}
     for c in ("score",) + CATEGORIES:
         row[f"robustness_{c}"] = rob.get(f"robustness_{c}", math.nan)

@@ -15,7 +15,8 @@ they are converted.
 | ``torque_rms`` | sqrt(mean over steps of mean over active joints of τ²), N·m |
 | ``control_energy`` | ∫ \\|τ · q̇\\| dt, J |
 | ``l2_gain`` | sqrt(∫ x̃ᵀx̃ dt / ∫ wᵀw dt), x̃ = [q − q_ref; q̇ − q̇_ref] on the controlled joints (rad, rad/s), |
-|  | w the applied exogenous torque (N·m) |
+|  | w the applied exogenous torque (N·m); the harness uses :func:`disturbance_gain` (x̃ minus the |
+|  | same episode's x̃ without w) |
 """
 
 from __future__ import annotations
@@ -82,15 +83,35 @@ def l2_gain(x_tilde: np.ndarray, w: np.ndarray, valid: np.ndarray, dt: float) ->
         return np.where(den > 0, np.sqrt(num / den), np.nan)
 
 
+def tracking_state_error(rec: dict) -> np.ndarray:
+    """x̃ = [q − q_ref; q̇ − q̇_ref] on the joints controlled at each step, (B, T, 2n)."""
+    ctrl = rec["controlled"]
+    return np.concatenate([np.where(ctrl, rec["q"] - rec["q_ref"], 0.0), np.where(ctrl, rec["qd"] - rec["qd_ref"], 0.0)],
+                          axis=-1)
+
+
+def disturbance_gain(rec: dict, undisturbed: dict) -> np.ndarray:
+    """Per-episode sqrt(∫|x̃_w − x̃_0|² dt / ∫|w|² dt): the error the disturbance causes.
+
+    ``undisturbed`` holds the same episodes (same seeds, load and start) with w = 0, or one episode
+    that stands for all; x̃_0 is its error. A controller that tracks exactly without disturbance has
+    x̃_0 = 0 and this is DESIGN.md's sqrt(∫x̃ᵀx̃ / ∫wᵀw); one that does not (an underactuated phase,
+    a saturating torque) would otherwise score its own tracking error as gain, largest for the
+    smallest w. NaN without disturbance energy, inf for a diverged episode.
+    """
+    dx = tracking_state_error(rec) - tracking_state_error(undisturbed)
+    valid = rec["valid"] & undisturbed["valid"]
+    gain = l2_gain(dx, rec["disturbance"], valid, rec["dt"])
+    return np.where(rec["diverged"] | undisturbed["diverged"], np.inf, gain)
+
+
 def episode_metrics(rec: dict, tolerance_deg: float = SUCCESS_TOLERANCE_DEG) -> dict[str, np.ndarray]:
     """Per-episode metrics (each of shape (B,)) from a batch record of :func:`~robustarms.eval.rollout.rollout`."""
     valid, ctrl, dt = rec["valid"], rec["controlled"], rec["dt"]
     e = rec["q"] - rec["q_ref"]
-    ed = rec["qd"] - rec["qd_ref"]
     final_dist = np.max(np.abs(rec["q"] - rec["final_targets"][:, None, :]), axis=-1)
     final = last_valid(final_dist, valid)
-    x_tilde = np.concatenate([np.where(ctrl, e, 0.0), np.where(ctrl, ed, 0.0)], axis=-1)
-    gain = l2_gain(x_tilde, rec["disturbance"], valid, dt)
+    gain = l2_gain(tracking_state_error(rec), rec["disturbance"], valid, dt)
     tol = np.deg2rad(tolerance_deg)
     return {
         "rms_error_deg": np.rad2deg(rms_error(e, ctrl, valid)),

@@ -95,3 +95,15 @@ def test_model_files_that_do_not_fit_are_refused(tmp_path):
     assert loaded.kind == "rl" and loaded.name == "scara"
     obs = np.zeros((4, gym.make("robustarms/SCARA-v0").observation_space.shape[0]))
     assert loaded.predict(obs)[0].shape == (4, 2)
+
+
+def test_bench_tiny_writes_every_field(tmp_path):
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--tiny", "--quiet", "--out", str(out), "--leaderboard-meta", str(tmp_path / "none")]) == 0
+    b = json.loads(out.read_text())
+    keys = {"env_steps_per_s", "reacher_v5_steps_per_s", "raw_mj_step_per_s", "hinf_predict_us", "lin_brandt_predict_us",
+            "batched_steps_per_s", "sync_vector_steps_per_s", "async_vector_steps_per_s", "leaderboard_wall_s", "machine"}
+    assert keys <= set(b)
+    assert set(b["env_steps_per_s"]) == set(robustarms.envs.ENV_IDS) and all(v > 0 for v in b["env_steps_per_s"].values())
+    assert b["raw_mj_step_per_s"] > 0 and b["hinf_predict_us"] > 0 and b["leaderboard_wall_s"] is None
+    assert set(b["batched_steps_per_s"]) == {"1", "4"} and b["machine"]["cpus"] >= 1

@@ -100,3 +100,14 @@ def test_metrics_of_a_rollout_match_the_episode_it_ran():
     m = episode_metrics(rollout([env], policy, [0]))
     assert m["success"][0] and m["final_error_deg"][0] < 0.01 and m["max_error_deg"][0] < 0.05
     assert 3.0 < m["settle_time_s"][0] < 4.0  # within 1° of 20° once the quintic is nearly there
+
+
+def test_disturbance_gain_removes_the_undisturbed_tracking_error():
+    n, steps = 2, len(T)
+    w = np.stack([np.sin(3 * T), np.cos(5 * T)], axis=-1)[None]
+    base = {"controlled": np.ones((1, steps, n), bool), "q_ref": np.zeros((1, steps, n)), "qd_ref": np.zeros((1, steps, n)),
+            "valid": np.ones((1, steps), bool), "diverged": np.array([False]), "dt": DT}
+    calm = {**base, "q": np.full((1, steps, n), 1.0), "qd": np.zeros((1, steps, n)), "disturbance": 0 * w}
+    hit = {**base, "q": 1.0 + 1.5 * w, "qd": np.zeros((1, steps, n)), "disturbance": w}
+    assert M.disturbance_gain(hit, calm)[0] == pytest.approx(1.5, rel=1e-12)
+    assert M.l2_gain(M.tracking_state_error(hit), w, base["valid"], DT)[0] > 2.0  # the plain ratio counts the 1 rad too
