@@ -3,6 +3,8 @@
   robustarms compare      several policies on one environment: table, compare.csv, figures
   robustarms eval         one (environment, policy) pair: every metric, optionally as JSON
   robustarms leaderboard  every environment × every policy into leaderboard.csv (+ Markdown)
+  robustarms train        train a stable-baselines3 agent (PPO, SAC, TD3, residual over H∞)
+  robustarms sweep        a grid of train-and-evaluate jobs, locally or on Ray
   robustarms bench        speed against Gymnasium and raw MuJoCo, into bench.json
 """
 
@@ -75,21 +77,6 @@ def cmd_eval(args) -> int:
     return 0
 
 
-def discover_agents(folder: str) -> list[tuple[str, str]]:
-    """(env_id, model path) of trained agents stored as ``folder/<env short id>/<run>/model.zip``."""
-    import robustarms.envs as E
-
-    out = []
-    if not os.path.isdir(folder):
-        return out
-    for env_id in E.ENV_IDS:
-        d = os.path.join(folder, env_id.split("/")[-1])
-        if os.path.isdir(d):
-            out += [(env_id, os.path.join(d, r, "model.zip")) for r in sorted(os.listdir(d))
-                    if os.path.isfile(os.path.join(d, r, "model.zip"))]
-    return out
-
-
 def _job(spec):
     from .evaluate import evaluate
 
@@ -111,14 +98,20 @@ def cmd_leaderboard(args) -> int:
     envs = args.envs.split(",") if args.envs else list(E.ENV_IDS)
     for e in envs:
         check_env_id(e)
-    names = args.policies.split(",") if args.policies else list(ANALYTIC)
-    for p in names:
-        if p not in ANALYTIC:
-            raise ValueError(f"unknown policy {p!r}; valid: {', '.join(ANALYTIC)} (trained agents come from --agents)")
+    from .load_policy import shipped_agents
+
+    names = args.policies.split(",") if args.policies else list(ANALYTIC) + ["agents"]
     kw = dict(episodes=args.episodes, seed=args.seed, repetitions=args.repetitions,
               population=args.population, iterations=args.iterations)
-    jobs = [(e, p, kw) for e in envs for p in names]
-    jobs += [(e, path, kw) for e, path in discover_agents(args.agents) if e in envs]
+    jobs = []
+    for e in envs:
+        for p in names:
+            if p == "agents":  # every shipped agent of this environment
+                jobs += [(e, a, kw) for a in shipped_agents(e)]
+            elif p in ANALYTIC or p in shipped_agents(e):
+                jobs.append((e, p, kw))
+            elif not any(p in shipped_agents(x) for x in envs):
+                raise ValueError(f"unknown policy {p!r}; valid: {', '.join(ANALYTIC)}, agents, or a shipped agent's name")
     # longest first (the SCARA's 80 s episodes) so the pool ends together
     jobs.sort(key=lambda j: "SCARA" not in j[0])
     start = time.perf_counter()
@@ -169,6 +162,25 @@ def cmd_bench(args) -> int:
           + "; AsyncVectorEnv " + ", ".join(f"N={n}: {v:.0f}" for n, v in out["async_vector_steps_per_s"].items()))
     print(f"predict: H∞ {out['hinf_predict_us']:.0f} µs, Lin–Brandt {out['lin_brandt_predict_us']:.0f} µs (one observation)")
     print(f"leaderboard wall: {out['leaderboard_wall_s']} s; wrote {args.out}")
+    return 0
+
+
+def cmd_train(args) -> int:
+    from robustarms.train.train import train
+
+    run = train(args.algo, args.env, args.timesteps, args.seed, args.residual, args.scale, args.device, args.out,
+                args.resume, args.checkpoint_freq, args.hyperparams, progress=not args.quiet)
+    print(f"trained {args.algo}{' residual over ' + args.residual if args.residual else ''} on {args.env}: {run}")
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from robustarms.train.sweep import sweep
+
+    rows = sweep(args.file, args.backend, args.workers, args.address, progress=not args.quiet)
+    for r in rows:
+        print(f"{r['env_id']:<28} {r['policy']:<22} rms {r['rms_error_deg']:.3g}° final {r['final_error_deg']:.3g}° "
+              f"success {r['success_rate']:.2f}")
     return 0
 
 
@@ -224,14 +236,38 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--markdown", default=None, help="also write the Markdown table here")
     p.add_argument("--readme", default=None, help="put the Markdown table between the README's leaderboard markers")
     p.add_argument("--envs", default=None, help="comma-separated ids (default: all)")
-    p.add_argument("--policies", default=None, help="comma-separated analytic names (default: all)")
-    p.add_argument("--agents", default="agents", help="folder of trained agents (<env>/<run>/model.zip)")
+    p.add_argument("--policies", default=None,
+                   help="comma-separated names: analytic ones, shipped agents (sac, residual-sac, …) or 'agents' for "
+                        "every shipped agent (default: all analytic and all agents)")
     p.add_argument("--workers", type=_positive_int, default=None, help="processes (default: CPU count)")
     p.add_argument("--repetitions", type=_positive_int, default=2)
     p.add_argument("--population", type=_positive_int, default=8)
     p.add_argument("--iterations", type=_positive_int, default=3)
     _common(p, 10)
     p.set_defaults(func=cmd_leaderboard)
+
+    p = sub.add_parser("train", help="train a stable-baselines3 agent (PPO, SAC, TD3; residual over H∞)")
+    p.add_argument("--algo", required=True, help="ppo, sac or td3")
+    p.add_argument("--env", required=True)
+    p.add_argument("--timesteps", type=_positive_int, default=None, help="default: the hyperparameter file's n_timesteps")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--residual", default=None, help="learn a bounded residual over this analytic policy (hinf)")
+    p.add_argument("--scale", type=float, default=0.2, help="bound of the residual, a fraction of the torque limits")
+    p.add_argument("--device", default="auto")
+    p.add_argument("--out", default="runs")
+    p.add_argument("--resume", action="store_true", help="continue from the last checkpoint to the same total steps")
+    p.add_argument("--checkpoint-freq", type=_positive_int, default=10000)
+    p.add_argument("--hyperparams", default=None, help="a YAML file instead of train/hyperparams/<algo>.yml")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("sweep", help="a grid of train-and-evaluate jobs from a YAML file, locally or on Ray")
+    p.add_argument("file")
+    p.add_argument("--backend", default="local", help="local (process pool) or ray")
+    p.add_argument("--address", default=None, help="Ray cluster address (default: start a local instance)")
+    p.add_argument("--workers", type=_positive_int, default=None)
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("bench", help="speed against Gymnasium and raw MuJoCo, written to bench.json")
     p.add_argument("--out", default="bench.json")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import zipfile
 
@@ -26,28 +27,57 @@ class LoadedPolicy:
         return getattr(self.policy, item)
 
 
+def models_folder() -> str:
+    """Where shipped agents live: ``$ROBUSTARMS_MODELS``, else ``models/`` of the source tree, else ./models."""
+    if os.environ.get("ROBUSTARMS_MODELS"):
+        return os.environ["ROBUSTARMS_MODELS"]
+    here = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "models")
+    return here if os.path.isdir(here) else "models"
+
+
+def shipped_agents(env_id: str) -> list[str]:
+    """Names of the shipped agents of ``env_id`` (``models/<env>/<name>/model.zip``)."""
+    d = os.path.join(models_folder(), env_id.split("/")[-1])
+    return sorted(n for n in os.listdir(d) if os.path.isfile(os.path.join(d, n, "model.zip"))) if os.path.isdir(d) else []
+
+
 def load_policy(name_or_path: str, env) -> LoadedPolicy:
-    """Resolve ``hinf``, ``lin-brandt``, ``pd`` or the path of a saved SB3 model (``.zip``) for ``env``.
+    """Resolve ``hinf``, ``lin-brandt``, ``pd``, a shipped agent's name (``sac``, ``ppo``, ``residual-sac``, …,
+    from ``models/<env>/<name>/``) or the path of a saved SB3 model (``.zip``) for ``env``.
 
     A model's algorithm is read from ``algo.txt`` beside it (written by ``robustarms train``) or found by
-    trying PPO, SAC and TD3. Raises ``ValueError`` — before any work starts — for an unknown name, an
-    unreadable file, or a model whose observation or action space does not match the environment.
+    trying PPO, SAC and TD3; ``residual.json`` beside it makes it the residual over that analytic policy.
+    Raises ``ValueError`` — before any work starts — for an unknown name, an unreadable file, or a model
+    whose observation or action space does not match the environment.
     """
     if name_or_path in POLICIES:
         return LoadedPolicy(make_policy(name_or_path, env), name_or_path, KINDS[name_or_path])
     path = str(name_or_path)
+    env_id = env.spec.id if env.spec is not None else ""
+    if path in shipped_agents(env_id):
+        path = os.path.join(models_folder(), env_id.split("/")[-1], path, "model.zip")
     if not (path.endswith(".zip") or os.path.sep in path or os.path.exists(path)):
-        raise ValueError(f"unknown policy {name_or_path!r}; valid: {', '.join(POLICIES)}, or the path of a saved "
-                         f"stable-baselines3 model (.zip)")
+        agents = shipped_agents(env_id)
+        raise ValueError(f"unknown policy {name_or_path!r}; valid: {', '.join(POLICIES)}"
+                         + (f", the shipped agents {', '.join(agents)}" if agents else "")
+                         + ", or the path of a saved stable-baselines3 model (.zip)")
     if not os.path.isfile(path):
         raise ValueError(f"policy file {path!r} does not exist")
     if not zipfile.is_zipfile(path):
         raise ValueError(f"policy file {path!r} is not a stable-baselines3 model (not a zip archive)")
     model, algo = _load_sb3(path)
     _check_spaces(model, env, path)
-    meta = os.path.join(os.path.dirname(path), "kind.txt")
-    kind = open(meta).read().strip() if os.path.exists(meta) else "rl"
-    name = os.path.basename(os.path.dirname(os.path.abspath(path))) or algo.lower()
+    folder = os.path.dirname(os.path.abspath(path))
+    read = lambda f: open(os.path.join(folder, f)).read().strip() if os.path.exists(os.path.join(folder, f)) else None  # noqa: E731
+    kind = read("kind.txt") or "rl"
+    name = read("name.txt") or os.path.basename(folder) or algo.lower()
+    residual = read("residual.json")
+    if residual:
+        from robustarms.train.residual import ResidualPolicy
+
+        spec = json.loads(residual)
+        model = ResidualPolicy(model, make_policy(spec["base"], env), spec["scale"])
+        kind = "residual"
     return LoadedPolicy(model, name, kind)
 
 

@@ -19,7 +19,7 @@ TINY = ["--episodes", "1", "--repetitions", "1", "--quiet"]
 def test_leaderboard_end_to_end_writes_the_design_columns_and_replaces_rows(tmp_path, capsys):
     out, md = tmp_path / "lb.csv", tmp_path / "lb.md"
     args = ["leaderboard", "--out", str(out), "--markdown", str(md), "--envs", AAA, "--policies", "pd,hinf",
-            "--population", "2", "--iterations", "1", "--workers", "1", "--agents", str(tmp_path / "none"), *TINY]
+            "--population", "2", "--iterations", "1", "--workers", "1", *TINY]
     assert main(args) == 0
     args[args.index("pd,hinf")] = "pd"
     assert main(args) == 0  # a re-run replaces pd's row and keeps hinf's

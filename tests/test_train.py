@@ -1,0 +1,114 @@
+"""Training: hyperparameter lookup, smoke runs of every algorithm and the residual, resume, shipped agents."""
+
+import json
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import robustarms.envs as E
+
+pytest.importorskip("stable_baselines3")
+
+from robustarms.eval import load_policy  # noqa: E402
+from robustarms.eval.evaluate import evaluate  # noqa: E402
+from robustarms.eval.load_policy import shipped_agents  # noqa: E402
+from robustarms.train.train import load_hyperparams, train  # noqa: E402
+
+AAA = "robustarms/UArmII-AAA-v0"
+
+
+def test_hyperparameter_lookup_rules(tmp_path):
+    hp = load_hyperparams("sac", "robustarms/SCARA-v0")
+    assert hp["gamma"] == 0.995 and hp["batch_size"] == 256  # the env's entry over default
+    assert load_hyperparams("sac", AAA)["gamma"] == 0.99  # no entry: default
+    f = tmp_path / "x.yml"
+    f.write_text("robustarms/SCARA-v0: {gamma: 0.9}\n")
+    with pytest.raises(ValueError, match="no entry for 'robustarms/UArmII-AAA-v0' and no 'default' entry"):
+        load_hyperparams("sac", AAA, f)
+    with pytest.raises(ValueError, match="unknown algorithm 'dqn'; valid: ppo, sac, td3"):
+        load_hyperparams("dqn", AAA)
+
+
+@pytest.mark.parametrize("algo, residual", [("ppo", None), ("sac", None), ("td3", None), ("sac", "hinf")])
+def test_smoke_training_writes_a_loadable_run(tmp_path, algo, residual):
+    hp = tmp_path / "hp.yml"
+    start = "n_steps: 64" if algo == "ppo" else "learning_starts: 50"  # PPO collects rollouts; the others warm up
+    hp.write_text(f"default: {{policy: MlpPolicy, {start}, batch_size: 32, policy_kwargs: {{net_arch: [16]}}}}\n")
+    run = train(algo, AAA, timesteps=256, seed=1, residual=residual, out=str(tmp_path), checkpoint_freq=128,
+                hyperparams=str(hp), progress=False)
+    for name in ("model.zip", "config.yml", "command.txt", "train.json"):
+        assert (run / name).exists(), name
+    assert (run / "tb").is_dir() and list((run / "checkpoints").glob("model_*_steps.zip"))
+    assert json.loads((run / "train.json").read_text())["steps"] >= 256
+    policy = load_policy(str(run / "model.zip"), gym.make(AAA))
+    assert policy.kind == ("residual" if residual else "rl")
+    a, _ = policy.predict(np.zeros((3, gym.make(AAA).observation_space.shape[0])))
+    assert a.shape == (3, 3) and np.all(np.abs(a) <= 1)
+
+
+def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_path):
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, learning_starts: 50, batch_size: 32, policy_kwargs: {net_arch: [16]}}\n")
+    kw = dict(seed=0, out=str(tmp_path), checkpoint_freq=100, hyperparams=str(hp), progress=False)
+    with pytest.raises(ValueError, match="--resume: no checkpoint"):
+        train("sac", AAA, timesteps=200, resume=True, **kw)
+    run = train("sac", AAA, timesteps=200, **kw)
+    with pytest.raises(ValueError, match="already holds a trained model"):
+        train("sac", AAA, timesteps=200, **kw)
+    run = train("sac", AAA, timesteps=400, resume=True, **kw)
+    info = json.loads((run / "train.json").read_text())
+    assert info["resumed_from"] == 200 and info["steps"] == 400
+    (run / "checkpoints" / "model_400_steps.zip").write_bytes(b"garbage")
+    with pytest.raises(ValueError, match="corrupted or unreadable"):
+        train("sac", AAA, timesteps=600, resume=True, **kw)
+
+
+@pytest.mark.parametrize("env_id", E.ENV_IDS)
+def test_every_environment_ships_an_agent_that_evaluates_to_finite_metrics(env_id):
+    names = shipped_agents(env_id)
+    assert names, f"no shipped agent for {env_id}"
+    for name in names:
+        m = evaluate(env_id, name, episodes=1, worst_case=False, robustness=False, progress=False)
+        assert m["kind"] in ("rl", "residual") and m["policy"] == name
+        assert all(math.isfinite(m[k]) for k in ("rms_error_deg", "max_error_deg", "final_error_deg", "torque_rms"))
+
+
+def _tiny_sweep(tmp_path, backend):
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, learning_starts: 50, batch_size: 32, policy_kwargs: {net_arch: [16]}}\n")
+    out = tmp_path / backend
+    spec = tmp_path / f"{backend}.yml"
+    spec.write_text(f"algos: [sac]\nenvs: [{AAA}]\nseeds: [0, 1]\ntimesteps: 150\nhyperparams: {hp}\nout: {out}\n"
+                    f"eval: {{episodes: 1, worst_case: false, robustness: false}}\n")
+    from robustarms.eval import leaderboard as lb
+    from robustarms.train.sweep import sweep
+
+    sweep(str(spec), backend, workers=2, progress=False)
+    return {(r["env_id"], r["policy"]): r for r in lb.read(str(out / "leaderboard.csv"))}
+
+
+def test_tiny_sweep_agrees_on_both_backends(tmp_path):
+    pytest.importorskip("ray")
+    local, remote = _tiny_sweep(tmp_path, "local"), _tiny_sweep(tmp_path, "ray")
+    assert set(local) == set(remote) == {(AAA, "sac-seed0"), (AAA, "sac-seed1")}
+    for key in local:  # same seeds, one torch thread per job: the same agents, the same metrics
+        for m in ("rms_error_deg", "final_error_deg", "torque_rms"):
+            assert float(local[key][m]) == pytest.approx(float(remote[key][m]), rel=1e-9), (key, m)
+    assert local[(AAA, "sac-seed0")]["rms_error_deg"] != local[(AAA, "sac-seed1")]["rms_error_deg"]
+
+
+def test_bad_sweep_files(tmp_path):
+    from robustarms.train.sweep import load_sweep
+
+    f = tmp_path / "s.yml"
+    f.write_text("algos: [dqn]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\n")
+    with pytest.raises(ValueError, match="unknown algorithm 'dqn'"):
+        load_sweep(str(f))
+    f.write_text("algos: [sac]\nenvs: [robustarms/Nope-v0]\nseeds: [0]\n")
+    with pytest.raises(ValueError, match="unknown environment 'robustarms/Nope-v0'; valid"):
+        load_sweep(str(f))
+    f.write_text("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: []\nextra: 1\n")
+    with pytest.raises(ValueError, match="unknown keys"):
+        load_sweep(str(f))

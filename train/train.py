@@ -1,0 +1,192 @@
+"""Train a stable-baselines3 agent on a robustarms environment (``robustarms train``).
+
+Read top to bottom: hyperparameters from ``hyperparams/<algo>.yml`` (the env's entry over
+``default``), a vectorised training environment with the environment's own randomization (load,
+disturbance), optionally the residual wrapper over an analytic policy, the SB3 model, periodic
+checkpoints, and the run folder ``<out>/<name>/<env>_<seed>/`` holding ``model.zip``, ``config.yml``,
+``command.txt``, ``train.json`` (steps, wall time), ``checkpoints/`` and TensorBoard logs in ``tb/``.
+``resume=True`` continues from the last checkpoint to the same total number of steps.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shlex
+import sys
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import yaml
+
+import robustarms.envs as E
+
+ALGOS = ("ppo", "sac", "td3")
+HYPERPARAMS = Path(__file__).with_name("hyperparams")
+
+
+def load_hyperparams(algo: str, env_id: str, path: str | os.PathLike | None = None) -> dict:
+    """The env's entry of ``<algo>.yml`` over its ``default`` entry (a shallow merge)."""
+    if algo not in ALGOS:
+        raise ValueError(f"unknown algorithm {algo!r}; valid: {', '.join(ALGOS)}")
+    path = Path(path) if path is not None else HYPERPARAMS / f"{algo}.yml"
+    with open(path, encoding="utf-8") as f:
+        table = yaml.safe_load(f) or {}
+    if not isinstance(table, dict) or (env_id not in table and "default" not in table):
+        raise ValueError(f"{path}: no entry for {env_id!r} and no 'default' entry")
+    hp = dict(table.get("default") or {})
+    hp.update(table.get(env_id) or {})
+    return hp
+
+
+def policy_name(algo: str, residual: str | None) -> str:
+    return f"residual-{algo}" if residual else algo
+
+
+def run_folder(out: str, algo: str, env_id: str, seed: int, residual: str | None = None) -> Path:
+    return Path(out) / policy_name(algo, residual) / f"{env_id.split('/')[-1]}_{seed}"
+
+
+def latest_checkpoint(folder: Path) -> Path | None:
+    """The checkpoint with the most steps (``model_<steps>_steps.zip``), or None."""
+    found = [(int(m.group(1)), p) for p in folder.glob("model_*_steps.zip") if (m := re.match(r"model_(\d+)_steps", p.stem))]
+    return max(found)[1] if found else None
+
+
+def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, scale: float):
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from robustarms.baselines import make_policy
+
+    from .residual import ResidualWrapper
+
+    def make():
+        env = gym.make(env_id)
+        if residual:
+            env = ResidualWrapper(env, make_policy(residual, env), scale)
+        return Monitor(env)
+
+    venv = DummyVecEnv([make] * n_envs)
+    venv.seed(seed)
+    return venv
+
+
+def _checkpoints(save_freq: int, folder: Path, buffers: bool):
+    """SB3's CheckpointCallback, keeping only the newest replay buffer (each is tens of MB)."""
+    from stable_baselines3.common.callbacks import CheckpointCallback
+
+    class Checkpoints(CheckpointCallback):
+        def _on_step(self) -> bool:
+            ok = super()._on_step()
+            if buffers and self.n_calls % self.save_freq == 0:
+                old = sorted(folder.glob("model_replay_buffer_*_steps.pkl"), key=lambda p: int(re.findall(r"\d+", p.stem)[0]))
+                for p in old[:-1]:
+                    p.unlink()
+            return ok
+
+    return Checkpoints(save_freq=save_freq, save_path=str(folder), name_prefix="model", save_replay_buffer=buffers)
+
+
+class _Progress:
+    """A tqdm bar as an SB3 callback (SB3's own bar needs ``rich``)."""
+
+    def __new__(cls, total: int, initial: int, enabled: bool):
+        from stable_baselines3.common.callbacks import BaseCallback
+        from tqdm.auto import tqdm
+
+        class Bar(BaseCallback):
+            def _on_training_start(self):
+                self.bar = tqdm(total=total, initial=initial, unit="step", disable=not enabled, desc="train")
+
+            def _on_step(self):
+                self.bar.update(self.num_timesteps - self.bar.n)
+                return True
+
+            def _on_training_end(self):
+                self.bar.close()
+
+        return Bar()
+
+
+def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, residual: str | None = None,
+          scale: float = 0.2, device: str = "auto", out: str = "runs", resume: bool = False,
+          checkpoint_freq: int = 10000, hyperparams: str | None = None, progress: bool = True) -> Path:
+    """Train (or resume) one agent; returns its run folder."""
+    import stable_baselines3 as sb3
+    from stable_baselines3.common.callbacks import CallbackList
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    if env_id not in E.ENV_IDS:
+        raise ValueError(f"unknown environment {env_id!r}; valid: {', '.join(E.ENV_IDS)}")
+    if residual is not None and residual not in ("hinf", "lin-brandt", "pd"):
+        raise ValueError(f"--residual must name an analytic policy (hinf, lin-brandt, pd), found {residual!r}")
+    hp = load_hyperparams(algo, env_id, hyperparams)
+    total = int(timesteps if timesteps is not None else hp.pop("n_timesteps", 100000))
+    hp.pop("n_timesteps", None)
+    if total < 1:
+        raise ValueError(f"timesteps must be >= 1, found {total}")
+    n_envs = int(hp.pop("n_envs", 1))
+    noise_std = hp.pop("action_noise_std", None)
+    run = run_folder(out, algo, env_id, seed, residual)
+    ckpts = run / "checkpoints"
+    latest = latest_checkpoint(ckpts) if ckpts.exists() else None
+    if resume and latest is None:
+        raise ValueError(f"--resume: no checkpoint in {ckpts}")
+    if not resume and (run / "model.zip").exists():
+        raise ValueError(f"{run} already holds a trained model; pass --resume, another --seed or another --out")
+    run.mkdir(parents=True, exist_ok=True)
+    config = {"algo": algo, "env_id": env_id, "seed": seed, "timesteps": total, "residual": residual, "scale": scale,
+              "device": device, "hyperparameters": hp}
+    _atomic(run / "config.yml", yaml.safe_dump(config, sort_keys=False))
+    _atomic(run / "command.txt", " ".join(shlex.quote(a) for a in ["robustarms"] + sys.argv[1:]) + "\n"
+            if os.path.basename(sys.argv[0]).startswith("robustarms") else f"train({config})\n")
+
+    import torch
+
+    torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
+    venv = make_train_env(env_id, n_envs, seed, residual, scale)
+    cls = getattr(sb3, algo.upper())
+    if resume:
+        try:
+            model = cls.load(latest, env=venv, device=device, tensorboard_log=str(run / "tb"))
+        except Exception as e:  # noqa: BLE001 - any failure to read it means it is not usable
+            raise ValueError(f"checkpoint {latest} is corrupted or unreadable ({type(e).__name__}: {e}); "
+                             f"not retraining over it") from e
+        buffer = latest.with_name(latest.stem.replace("model_", "model_replay_buffer_") + ".pkl")
+        if hasattr(model, "load_replay_buffer") and buffer.exists():
+            model.load_replay_buffer(buffer)
+    else:
+        extra = {}
+        if noise_std is not None:
+            n = venv.action_space.shape[0]
+            extra["action_noise"] = NormalActionNoise(np.zeros(n), float(noise_std) * np.ones(n))
+        model = cls(env=venv, seed=seed, device=device, tensorboard_log=str(run / "tb"), verbose=0, **hp, **extra)
+    done = int(model.num_timesteps)
+    start = time.perf_counter()
+    callbacks = CallbackList([_checkpoints(max(1, checkpoint_freq // n_envs), ckpts, hasattr(model, "replay_buffer")),
+                              _Progress(total, done, progress)])
+    if total > done:
+        model.learn(total_timesteps=total - done, reset_num_timesteps=False, callback=callbacks, tb_log_name="tb")
+    tmp = run / ".model.tmp.zip"
+    model.save(tmp)
+    os.replace(tmp, run / "model.zip")
+    for name, text in (("algo.txt", algo), ("kind.txt", "residual" if residual else "rl"),
+                       ("name.txt", policy_name(algo, residual))):
+        _atomic(run / name, text + "\n")
+    if residual:
+        _atomic(run / "residual.json", json.dumps({"base": residual, "scale": scale}) + "\n")
+    prev = json.loads((run / "train.json").read_text()) if resume and (run / "train.json").exists() else {}
+    wall = time.perf_counter() - start + float(prev.get("wall_s", 0.0))
+    _atomic(run / "train.json", json.dumps({"steps": int(model.num_timesteps), "wall_s": wall, "resumed_from": done,
+                                            "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}, indent=2))
+    return run
+
+
+def _atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
