@@ -29,19 +29,25 @@ def test_hyperparameter_lookup_rules(tmp_path):
         load_hyperparams("sac", AAA, f)
     with pytest.raises(ValueError, match="unknown algorithm 'dqn'; valid: ppo, sac, td3"):
         load_hyperparams("dqn", AAA)
+    with pytest.raises(ValueError, match="unknown environment 'robustarms/Nope-v0'; valid: robustarms/UArmII-AAA-v0"):
+        train("sac", "robustarms/Nope-v0", timesteps=10, out=str(tmp_path), progress=False)
+    with pytest.raises(ValueError, match="--residual must name an analytic policy"):
+        train("sac", AAA, timesteps=10, residual="sac", out=str(tmp_path), progress=False)
 
 
 @pytest.mark.parametrize("algo, residual", [("ppo", None), ("sac", None), ("td3", None), ("sac", "hinf")])
 def test_smoke_training_writes_a_loadable_run(tmp_path, algo, residual):
     hp = tmp_path / "hp.yml"
     start = "n_steps: 64" if algo == "ppo" else "learning_starts: 50"  # PPO collects rollouts; the others warm up
-    hp.write_text(f"default: {{policy: MlpPolicy, {start}, batch_size: 32, policy_kwargs: {{net_arch: [16]}}}}\n")
+    norm = ", normalize_reward: true" if residual else ""  # VecNormalize on rewards, statistics saved
+    hp.write_text(f"default: {{policy: MlpPolicy, {start}, batch_size: 32{norm}, policy_kwargs: {{net_arch: [16]}}}}\n")
     run = train(algo, AAA, timesteps=256, seed=1, residual=residual, out=str(tmp_path), checkpoint_freq=128,
                 hyperparams=str(hp), progress=False)
     for name in ("model.zip", "config.yml", "command.txt", "train.json"):
         assert (run / name).exists(), name
     assert (run / "tb").is_dir() and list((run / "checkpoints").glob("model_*_steps.zip"))
     assert json.loads((run / "train.json").read_text())["steps"] >= 256
+    assert (run / "vecnormalize.pkl").exists() == bool(residual)
     policy = load_policy(str(run / "model.zip"), gym.make(AAA))
     assert policy.kind == ("residual" if residual else "rl")
     a, _ = policy.predict(np.zeros((3, gym.make(AAA).observation_space.shape[0])))

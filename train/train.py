@@ -56,9 +56,12 @@ def latest_checkpoint(folder: Path) -> Path | None:
     return max(found)[1] if found else None
 
 
-def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, scale: float):
+def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, scale: float,
+                   normalize_reward: bool = False, gamma: float = 0.99):
+    """DummyVecEnv of monitored envs; ``normalize_reward`` wraps it in VecNormalize on rewards only (the
+    tracking reward reaches −1e6 per episode early on; the observation, and so the policy, is unchanged)."""
     from stable_baselines3.common.monitor import Monitor
-    from stable_baselines3.common.vec_env import DummyVecEnv
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
     from robustarms.baselines import make_policy
 
@@ -72,7 +75,7 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
 
     venv = DummyVecEnv([make] * n_envs)
     venv.seed(seed)
-    return venv
+    return VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=gamma) if normalize_reward else venv
 
 
 def _checkpoints(save_freq: int, folder: Path, buffers: bool):
@@ -131,6 +134,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
         raise ValueError(f"timesteps must be >= 1, found {total}")
     n_envs = int(hp.pop("n_envs", 1))
     noise_std = hp.pop("action_noise_std", None)
+    normalize_reward = bool(hp.pop("normalize_reward", False))
     run = run_folder(out, algo, env_id, seed, residual)
     ckpts = run / "checkpoints"
     latest = latest_checkpoint(ckpts) if ckpts.exists() else None
@@ -148,7 +152,11 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     import torch
 
     torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
-    venv = make_train_env(env_id, n_envs, seed, residual, scale)
+    venv = make_train_env(env_id, n_envs, seed, residual, scale, normalize_reward, hp.get("gamma", 0.99))
+    if resume and normalize_reward and (run / "vecnormalize.pkl").exists():
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        venv = VecNormalize.load(str(run / "vecnormalize.pkl"), venv.venv)
     cls = getattr(sb3, algo.upper())
     if resume:
         try:
@@ -174,6 +182,8 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     tmp = run / ".model.tmp.zip"
     model.save(tmp)
     os.replace(tmp, run / "model.zip")
+    if normalize_reward:  # the reward statistics, for --resume (evaluation does not need them)
+        venv.save(str(run / "vecnormalize.pkl"))
     for name, text in (("algo.txt", algo), ("kind.txt", "residual" if residual else "rl"),
                        ("name.txt", policy_name(algo, residual))):
         _atomic(run / name, text + "\n")

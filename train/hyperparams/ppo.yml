@@ -1,6 +1,7 @@
 # PPO hyperparameters, keyed by environment id (see sac.yml for the rules).
 default:
   policy: MlpPolicy
+  normalize_reward: true   # VecNormalize on rewards only; observations are left as they are
   n_timesteps: 100000
   n_envs: 4
   n_steps: 1024

@@ -2,6 +2,7 @@
 # the base an entry overrides. Read with yaml.safe_load. Small networks keep shipped models small.
 default:
   policy: MlpPolicy
+  normalize_reward: true   # VecNormalize on rewards only; observations are left as they are
   n_timesteps: 100000
   learning_rate: 0.0003
   buffer_size: 200000

@@ -1,6 +1,7 @@
 # TD3 hyperparameters, keyed by environment id (see sac.yml for the rules).
 default:
   policy: MlpPolicy
+  normalize_reward: true   # VecNormalize on rewards only; observations are left as they are
   n_timesteps: 100000
   learning_rate: 0.001
   buffer_size: 200000
