@@ -47,6 +47,14 @@ class NominalModel:
         self._bodies = [(k, params.coms[k], params.masses[k], params.inertias[k]) for k in range(self.n)]
         if params.load_mass > 0 or params.load_inertia > 0:
             self._bodies.append((self.n - 1, params.lengths[-1], params.load_mass, params.load_inertia))
+        # Λ[b, a]: lever of link a in body b's position; later[c, j] = max(c, j) (see _jacobians)
+        self._lever = np.zeros((len(self._bodies), self.n))
+        for b, (k, r, _, _) in enumerate(self._bodies):
+            self._lever[b, :k] = params.lengths[:k]
+            self._lever[b, k] = r
+        self._later = np.maximum.outer(np.arange(self.n), np.arange(self.n))
+        self._mass = np.array([b[2] for b in self._bodies])
+        self._inertia = np.array([b[3] for b in self._bodies])
 
     def __repr__(self) -> str:
         return f"NominalModel(n={self.n}, load_mass={self.params.load_mass:.4g}, gravity={self.params.gravity})"
@@ -60,22 +68,18 @@ class NominalModel:
         """Linear-velocity Jacobians of every point body and their derivatives w.r.t. q.
 
         Returns ``jv`` of shape (nb, B, 2, n) and ``djv`` of shape (nb, B, n_c, 2, n) with
-        ``djv[.., c, :, j] = ∂ jv[.., :, j] / ∂q_c``.
+        ``djv[.., c, :, j] = ∂ jv[.., :, j] / ∂q_c``. With the lever Λ[b, a] of link a in body b's
+        position (L_a before the body's link, its distance r on it, 0 after), column j of the Jacobian
+        is Σ_{a≥j} Λ[b, a] (−sin θ_a, cos θ_a), and ∂/∂q_c of it is −Σ_{a≥max(j, c)} Λ[b, a] (cos θ_a, sin θ_a):
+        reverse cumulative sums, no loop over bodies or links.
         """
-        B, n = q.shape
-        c, s = self._angles(q)
-        L = np.asarray(self.params.lengths)
-        jv = np.zeros((len(self._bodies), B, 2, n))
-        djv = np.zeros((len(self._bodies), B, n, 2, n))
-        for b, (k, r, _, _) in enumerate(self._bodies):
-            arm = np.append(L[:k], r)  # lever of each link up to body's own link
-            for a in range(k + 1):  # link a contributes to the columns j <= a
-                ex, ey = arm[a] * c[:, a], arm[a] * s[:, a]
-                jv[b, :, 0, : a + 1] -= ey[:, None]
-                jv[b, :, 1, : a + 1] += ex[:, None]
-                # ∂(−ℓ sinθ_a, ℓ cosθ_a)/∂q_cc = (−ℓ cosθ_a, −ℓ sinθ_a) for cc <= a
-                djv[b, :, : a + 1, 0, : a + 1] -= ex[:, None, None]
-                djv[b, :, : a + 1, 1, : a + 1] -= ey[:, None, None]
+        c, s = self._angles(q)  # (B, n)
+        lc = self._lever[:, None, :] * c[None]  # (nb, B, n)
+        ls = self._lever[:, None, :] * s[None]
+        Rc = np.flip(np.cumsum(np.flip(lc, -1), -1), -1)  # Σ_{a≥j}
+        Rs = np.flip(np.cumsum(np.flip(ls, -1), -1), -1)
+        jv = np.stack([-Rs, Rc], axis=2)  # (nb, B, 2, n)
+        djv = -np.stack([Rc[..., self._later], Rs[..., self._later]], axis=3)  # (nb, B, n_c, 2, n)
         return jv, djv
 
     def _omega(self) -> np.ndarray:
@@ -90,8 +94,7 @@ class NominalModel:
         return self._mass_from(*self._jacobians(q))
 
     def _mass_from(self, jv: np.ndarray, djv: np.ndarray):
-        m = np.array([b[2] for b in self._bodies])
-        inertia = np.array([b[3] for b in self._bodies])
+        m, inertia = self._mass, self._inertia
         w = self._omega()
         M = np.einsum("b,bkxi,bkxj->kij", m, jv, jv) + np.einsum("b,bi,bj->ij", inertia, w, w)[None]
         dMh = np.einsum("b,bkcxi,bkxj->kcij", m, djv, jv)
