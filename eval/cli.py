@@ -134,7 +134,8 @@ def cmd_leaderboard(args) -> int:
     meta = {"wall_s": wall, "workers": workers, "pairs": len(jobs), "rows": len(rows), "machine": machine(),
             "command": "robustarms " + " ".join(sys.argv[1:] if argv_is_cli() else ["leaderboard", "--out", args.out]),
             "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
-    lb.atomic_write(args.out + ".meta.json", json.dumps(meta, indent=2) + "\n")
+    if args.envs is None and args.policies is None:  # only a whole run says how long the whole leaderboard takes
+        lb.atomic_write(args.out + ".meta.json", json.dumps(meta, indent=2) + "\n")
     if args.readme:
         _write_readme_table(args.readme, lb.to_markdown(rows))
     print(f"wrote {args.out} ({len(rows)} rows) in {wall:.0f} s with {workers} workers"

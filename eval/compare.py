@@ -39,6 +39,11 @@ def compare(env_id: str = DEFAULT_ENV, policies=DEFAULT_POLICIES, episodes: int 
     if not loaded:
         raise ValueError("compare needs at least one policy")
     rows, records, files = [], {}, []
+    seen = {}
+    for pol in loaded:  # two models with one name (two "ppo" runs) get distinct rows and figures
+        seen[pol.name] = seen.get(pol.name, 0) + 1
+        if seen[pol.name] > 1:
+            pol.name = f"{pol.name}-{seen[pol.name]}"
     for pol in tqdm(loaded, desc="policies", unit="policy", disable=not progress):
         venv, seeds = BatchedArmEnv(env_id, episodes, **env_kwargs), [seed + i for i in range(episodes)]
         rec = rollout_batched(venv, pol, seeds)

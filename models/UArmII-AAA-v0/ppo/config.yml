@@ -1,7 +1,7 @@
 algo: ppo
 env_id: robustarms/UArmII-AAA-v0
 seed: 0
-timesteps: 100000
+timesteps: 1000000
 residual: null
 scale: 0.2
 device: auto
