@@ -186,7 +186,8 @@ class BatchedArmEnv(VectorEnv):
         run = ~done_before
         self.step_count[run] += 1
         self.time[run] = self.step_count[run] * self.dt
-        for i in np.flatnonzero(run):  # phase changes: rare, so a loop over the few that switch
+        due = run & (self.phase + 1 < len(self.plan)) & (self.time >= self._ends[self.phase] - 1e-9)
+        for i in np.flatnonzero(due):  # phase changes are rare: loop over the few instances that switch
             while self.phase[i] + 1 < len(self.plan) and self.time[i] >= self._ends[self.phase[i]] - 1e-9:
                 self._enter_phase(i, self.phase[i] + 1)
         diverged = run & ~(np.all(np.isfinite(self.q), axis=1) & np.all(np.isfinite(self.qd), axis=1)
