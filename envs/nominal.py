@@ -134,16 +134,22 @@ class NominalModel:
         q, single = _batch(q, self.n, "q")
         qd, _ = _batch(qd, self.n, "qd")
         js = self._check_joints(joints)
-        if js is not None:  # locked joints do not move
-            keep = np.zeros(self.n, bool)
-            keep[js] = True
-            qd = np.where(keep, qd, 0.0)
-        dM = self._full_M_dM(q)[1]  # [b, c, i, j] = ∂M_ij/∂q_c
-        # C_kj = ½ Σ_i (∂_i M_kj + ∂_j M_ki − ∂_k M_ij) q̇_i
-        C = 0.5 * (np.einsum("bikj,bi->bkj", dM, qd) + np.einsum("bjki,bi->bkj", dM, qd)
-                   - np.einsum("bkij,bi->bkj", dM, qd))
-        out = self._select(C, js, 2)
+        out = self._select(self._christoffel(self._full_M_dM(q)[1], self._at_rest_outside(qd, js)), js, 2)
         return out[0] if single else out
+
+    def _at_rest_outside(self, qd: np.ndarray, js) -> np.ndarray:
+        """q̇ with the joints outside ``js`` (locked ones) set to zero: they do not move."""
+        if js is None:
+            return qd
+        keep = np.zeros(self.n, bool)
+        keep[js] = True
+        return np.where(keep, qd, 0.0)
+
+    @staticmethod
+    def _christoffel(dM: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """C_kj = ½ Σ_i (∂_i M_kj + ∂_j M_ki − ∂_k M_ij) q̇_i, with dM[b, c, i, j] = ∂M_ij/∂q_c."""
+        return 0.5 * (np.einsum("bikj,bi->bkj", dM, qd) + np.einsum("bjki,bi->bkj", dM, qd)
+                      - np.einsum("bkij,bi->bkj", dM, qd))
 
     def F(self, qd, joints=None) -> np.ndarray:
         """Viscous friction torques ``f ⊙ q̇``."""
@@ -158,8 +164,7 @@ class NominalModel:
             out = np.zeros_like(q)
         else:
             jv, _ = self._jacobians(q)
-            m = np.array([b[2] for b in self._bodies])
-            out = self.params.gravity * np.einsum("b,bkj->kj", m, jv[:, :, 1, :])
+            out = self.params.gravity * np.einsum("b,bkj->kj", self._mass, jv[:, :, 1, :])
         out = self._select(out, self._check_joints(joints), 1)
         return out[0] if single else out
 
@@ -167,13 +172,7 @@ class NominalModel:
         """``C(q, q̇) q̇ + F(q̇) + G(q)`` on the selected joints (locked joints at rest)."""
         q2, single = _batch(q, self.n, "q")
         qd2, _ = _batch(qd, self.n, "qd")
-        js = self._check_joints(joints)
-        if js is not None:
-            keep = np.zeros(self.n, bool)
-            keep[js] = True
-            qd2 = np.where(keep, qd2, 0.0)
-        b = np.einsum("bkj,bj->bk", self.C(q2, qd2), qd2) + self.F(qd2) + self.G(q2)
-        out = self._select(b, js, 1)
+        out = self.dynamics(q2, qd2, joints)[2]
         return out[0] if single else out
 
     def dynamics(self, q, qd, joints=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -184,14 +183,10 @@ class NominalModel:
         q, _ = _batch(q, self.n, "q")
         qd, _ = _batch(qd, self.n, "qd")
         js = self._check_joints(joints)
-        if js is not None:
-            keep = np.zeros(self.n, bool)
-            keep[js] = True
-            qd = np.where(keep, qd, 0.0)
+        qd = self._at_rest_outside(qd, js)
         jv, djv = self._jacobians(q)
         M, dM = self._mass_from(jv, djv)
-        C = 0.5 * (np.einsum("bikj,bi->bkj", dM, qd) + np.einsum("bjki,bi->bkj", dM, qd)
-                   - np.einsum("bkij,bi->bkj", dM, qd))
+        C = self._christoffel(dM, qd)
         b = np.einsum("bkj,bj->bk", C, qd) + qd * np.asarray(self.params.friction)
         if self.params.gravity != 0.0:
             m = np.array([bd[2] for bd in self._bodies])
