@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .hinf_design import hinf_design
+from .single_obs_kernel import HINF, LINEAR, SingleObsKernel
 from .underactuated import PhaseStructure, active_torques
 
 
@@ -22,6 +23,7 @@ class PhasePolicy:
         self.nominal, self.layout, self.plan = u.nominal, u.layout, u.plan
         self.active, self.torque_limits, self.n = np.asarray(u.active), np.asarray(u.torque_limits), u.n
         self.structures = [PhaseStructure(u.n, tuple(self.active), ph.controlled, ph.locked) for ph in u.plan]
+        self._kernel = None
 
     @classmethod
     def from_env(cls, env, **kwargs):
@@ -53,9 +55,30 @@ class PhasePolicy:
             tau[rows] = active_torques(self.nominal, self.structures[k], q, qd, qdd_c, dynamics=dyn)
         return tau[0] if single else tau
 
+    def kernel_law(self):
+        """``(laws, mode)`` for :class:`SingleObsKernel` (one tuple of arrays per phase), or None when
+        the law has no compiled form (then one observation takes the numpy path too)."""
+        return None
+
+    def _single(self, observation):
+        """Torques of one observation through the compiled kernel, or None where it does not apply."""
+        if np.ndim(observation) != 1 or not SingleObsKernel.available:
+            return None
+        if self._kernel is None:
+            law = self.kernel_law()
+            if law is None:
+                return None
+            self._kernel = SingleObsKernel(self, *law)
+        obs = np.asarray(observation, float)
+        if obs.shape != (self.layout.size,):
+            return None  # the numpy path raises the shape error
+        return self._kernel.torques(obs)
+
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         """SB3's signature: normalized actions of the active joints, clipped to [-1, 1]."""
-        tau = self.torques(observation)
+        tau = self._single(observation)
+        if tau is None:
+            tau = self.torques(observation)
         action = np.clip(tau[..., self.active] / self.torque_limits[self.active], -1.0, 1.0)
         return action.astype(np.float32), state
 
@@ -69,6 +92,9 @@ class PDPolicy(PhasePolicy):
 
     def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics):
         return qdd_ref - self.kd * ed - self.kp * e
+
+    def kernel_law(self):
+        return [(self.kp * np.eye(m), self.kd * np.eye(m)) for m in (len(ph.controlled) for ph in self.plan)], LINEAR
 
 
 # (γ, Q1, Q2, R) per phase, each a multiple of the identity (Siqueira & Terra Section 5; DESIGN.md §5).
@@ -147,6 +173,9 @@ class HInfPolicy(PhasePolicy):
         return {"phase": k, "e": e, "ed": ed, "z1": z1, "u": -z1 @ d["R_inv"].T,
                 "qdd_c": self.acceleration(k, e, ed, s["qdd_ref"][:, c], q, qd, dyn),
                 "M_cc": dyn[0][:, pos][:, :, pos], "T11": d["T11"], "Q": Q, "R": d["R"], "gamma": d["gamma"]}
+
+    def kernel_law(self):
+        return [(d["T11"], d["T12"], d["T11_inv"], d["R_inv"], d["T11_inv"] @ d["T12"]) for d in self.designs], HINF
 
     def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics):
         d, c = self.designs[k], list(self.plan[k].controlled)
@@ -232,3 +261,6 @@ class LinBrandtPolicy(PhasePolicy):
 
     def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics):
         return qdd_ref - np.concatenate([e, ed], axis=1) @ self.gains[k].T
+
+    def kernel_law(self):
+        return [(g[:, :len(g)], g[:, len(g):]) for g in self.gains], LINEAR

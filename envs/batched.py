@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import copy
 import os
+from typing import Sequence
 
 import gymnasium as gym
 import mujoco
@@ -33,6 +34,7 @@ from .physics import ArmPhysics
 
 _CONTROL = int(mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_QFRC_APPLIED | mujoco.mjtState.mjSTATE_EQ_ACTIVE)
 _STATE = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
+INSTANCE_KWARGS = ("load", "mass_scale", "inertia_scale", "friction_scale", "disturbance")
 
 
 class BatchedArmEnv(VectorEnv):
@@ -46,6 +48,11 @@ class BatchedArmEnv(VectorEnv):
         Number of instances.
     threads : int, optional
         Threads of the physics rollout (default: the CPU count).
+    instance_kwargs : sequence of dict, optional
+        One dict per instance overriding the plant and its randomization for that instance only
+        (keys among ``INSTANCE_KWARGS``: load range, mass/inertia/friction scales, disturbance); the
+        task (plan, timing, reward) stays the same for all. The robustness suite's model category
+        runs its settings side by side this way.
     **kwargs
         Keyword arguments of the environment, the same for every instance.
 
@@ -59,12 +66,14 @@ class BatchedArmEnv(VectorEnv):
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
-    def __init__(self, env_id: str, num_envs: int, threads: int | None = None, **kwargs):
+    def __init__(self, env_id: str, num_envs: int, threads: int | None = None,
+                 instance_kwargs: Sequence[dict] | None = None, **kwargs):
         if not (isinstance(num_envs, (int, np.integer)) and num_envs >= 1):
             raise ValueError(f"num_envs must be an integer >= 1, found {num_envs!r}")
         self.spec_id, self.kwargs = env_id, dict(kwargs)
         proto = gym.make(env_id, **kwargs).unwrapped
         self.proto = proto
+        self._protos = self._instance_protos(env_id, int(num_envs), instance_kwargs, kwargs)
         self.num_envs, self.n, self.dt = int(num_envs), proto.n, proto.dt
         self.single_observation_space, self.single_action_space = proto.observation_space, proto.action_space
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
@@ -73,11 +82,11 @@ class BatchedArmEnv(VectorEnv):
         self.active, self.torque_limits = np.asarray(proto.active), np.asarray(proto.torque_limits)
         self._plan_arrays()
         N = self.num_envs
-        self.physics = [ArmPhysics(proto.robot.asset, proto.plant_params) for _ in range(N)]
+        self.physics = [ArmPhysics(proto.robot.asset, u.plant_params) for u in self._protos]
         self._models = [p.model for p in self.physics]
         self._threads = int(threads or os.cpu_count() or 1)
         self._datas = [mujoco.MjData(self._models[0]) for _ in range(self._threads)]
-        self._disturbances = [copy.deepcopy(proto.disturbance) for _ in range(N)]
+        self._disturbances = [copy.deepcopy(u.disturbance) for u in self._protos]
         self._rngs = [None] * N
         self._steps = proto.episode_steps
         self.q, self.qd = np.zeros((N, self.n)), np.zeros((N, self.n))
@@ -88,6 +97,35 @@ class BatchedArmEnv(VectorEnv):
         self.load = np.zeros(N)
         self._w = np.zeros((N, self._steps + 1, self.n))
         self._autoreset = np.zeros(N, bool)
+
+    def _instance_protos(self, env_id: str, N: int, instance_kwargs, kwargs) -> list:
+        """The unwrapped env each instance draws its plant from: ``proto`` itself, or one per distinct
+        override (made once each: a sweep of 9 settings × 2 repetitions builds 9)."""
+        if instance_kwargs is None:
+            return [self.proto] * N
+        instance_kwargs = list(instance_kwargs)
+        if len(instance_kwargs) != N:
+            raise ValueError(f"instance_kwargs: expected {N} dicts (one per instance), found {len(instance_kwargs)}")
+        made = {}
+        for ik in instance_kwargs:
+            bad = set(ik) - set(INSTANCE_KWARGS)
+            if bad:
+                raise ValueError(f"instance_kwargs may set only {', '.join(INSTANCE_KWARGS)}; found {sorted(bad)}")
+            key = repr(sorted(ik.items()))
+            if key not in made:
+                made[key] = gym.make(env_id, **{**kwargs, **ik}).unwrapped if ik else self.proto
+        return [made[repr(sorted(ik.items()))] for ik in instance_kwargs]
+
+    def disturbance(self, i: int):
+        """Instance ``i``'s own disturbance (what its resets draw from unless options name another)."""
+        return self._disturbances[i]
+
+    def set_disturbance(self, i: int, disturbance) -> None:
+        """Replace instance ``i``'s own disturbance from its next reset on (any spec ``make_disturbance``
+        accepts), e.g. the robustness suite's torque pulses."""
+        u = self._protos[i]
+        self._disturbances[i] = make_disturbance(disturbance, self.n, None, u.robot.paper_amplitude,
+                                                 u.robot.random_amplitude)
 
     # --- the plan as arrays indexed by phase ---------------------------------------------------
     def _plan_arrays(self) -> None:
@@ -128,7 +166,7 @@ class BatchedArmEnv(VectorEnv):
                                         np.zeros(self.num_envs, bool), None)
 
     def _reset_one(self, i: int, seed, load, q0, disturbance) -> None:
-        u = self.proto
+        u = self._protos[i]
         if seed is not None or self._rngs[i] is None:
             self._rngs[i], _ = seeding.np_random(seed)
         rng = self._rngs[i]

@@ -253,7 +253,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--timesteps", type=_positive_int, default=None, help="default: the hyperparameter file's n_timesteps")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--residual", default=None, help="learn a bounded residual over this analytic policy (hinf)")
-    p.add_argument("--scale", type=float, default=0.2, help="bound of the residual, a fraction of the torque limits")
+    p.add_argument("--scale", type=float, default=None,
+                   help="bound of the learned action, a fraction of the torque limits (default: the hyperparameter "
+                        "file's residual_scale, else 0.2, with --residual; its action_scale, else 1, without)")
     p.add_argument("--device", default="auto")
     p.add_argument("--out", default="runs")
     p.add_argument("--resume", action="store_true", help="continue from the last checkpoint to the same total steps")

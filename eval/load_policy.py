@@ -75,9 +75,9 @@ def load_policy(name_or_path: str, env) -> LoadedPolicy:
     if residual:
         from robustarms.train.residual import ResidualPolicy
 
-        spec = json.loads(residual)
-        model = ResidualPolicy(model, make_policy(spec["base"], env), spec["scale"])
-        kind = "residual"
+        spec = json.loads(residual)  # base None: a plain agent acting on a fraction of the torque range
+        model = ResidualPolicy(model, make_policy(spec["base"], env) if spec["base"] else None, spec["scale"])
+        kind = "residual" if spec["base"] else kind
     return LoadedPolicy(model, name, kind)
 
 

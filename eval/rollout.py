@@ -98,15 +98,16 @@ def rollout_batched(venv, policy, seeds: Sequence[int], options: dict | None = N
     record has the same keys and meaning as :func:`rollout`'s; an instance's steps after its episode
     ends (when the vector env autoresets it) are not recorded.
     """
-    B, n = venv.num_envs, venv.n
+    base = venv.unwrapped  # the BatchedArmEnv under any vector wrappers: the true state
+    B, n = venv.num_envs, base.n
     if len(seeds) != B:
         raise ValueError(f"rollout_batched: expected {B} seeds, found {len(seeds)}")
-    T = venv.proto.episode_steps
+    T = base.proto.episode_steps
     rec = {k: np.zeros((B, T, n)) for k in ("q", "qd", "q_ref", "qd_ref", "torque", "disturbance")}
     rec.update(time=np.zeros((B, T)), phase=np.zeros((B, T), int), controlled=np.zeros((B, T, n), bool),
                valid=np.zeros((B, T), bool))
     obs, _ = venv.reset(seed=list(seeds), options=options)
-    final_targets, loads = np.repeat(venv.proto.final_targets[None], B, axis=0), venv.load.copy()
+    final_targets, loads = np.repeat(base.proto.final_targets[None], B, axis=0), base.load.copy()
     running = np.ones(B, bool)
     diverged, steps = np.zeros(B, bool), np.zeros(B, int)
     for k in range(T):
@@ -114,9 +115,9 @@ def rollout_batched(venv, policy, seeds: Sequence[int], options: dict | None = N
             break
         actions, _ = policy.predict(obs, deterministic=True)
         obs, _, terminated, truncated, info = venv.step(actions)
-        q_ref, qd_ref, _ = venv.reference()
+        q_ref, qd_ref, _ = base.reference()
         r = running
-        rec["q"][r, k], rec["qd"][r, k], rec["q_ref"][r, k], rec["qd_ref"][r, k] = venv.q[r], venv.qd[r], q_ref[r], qd_ref[r]
+        rec["q"][r, k], rec["qd"][r, k], rec["q_ref"][r, k], rec["qd_ref"][r, k] = base.q[r], base.qd[r], q_ref[r], qd_ref[r]
         rec["torque"][r, k], rec["disturbance"][r, k] = info["torque"][r], info["disturbance"][r]
         rec["time"][r, k], rec["phase"][r, k], rec["controlled"][r, k] = info["time"][r], info["phase"][r], info["controlled"][r]
         rec["valid"][r, k] = True
@@ -126,7 +127,7 @@ def rollout_batched(venv, policy, seeds: Sequence[int], options: dict | None = N
         if progress is not None and ended.any():
             progress.update(int(ended.sum()))
         running = r & ~ended
-    rec.update(diverged=diverged, steps=steps, final_targets=final_targets, active=np.asarray(venv.active), dt=venv.dt,
+    rec.update(diverged=diverged, steps=steps, final_targets=final_targets, active=np.asarray(base.active), dt=base.dt,
                load=loads)
     return rec
 

@@ -35,3 +35,26 @@ def test_policy_never_sees_the_true_plant(policy_name):
     a = make_policy(policy_name, light).predict(obs)[0]
     b = make_policy(policy_name, heavy).predict(obs)[0]
     np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("policy_name", sorted(POLICIES))
+@pytest.mark.parametrize("env_id", E.ENV_IDS)
+def test_compiled_single_observation_path_equals_the_batched_numpy_path(env_id, policy_name):
+    # states along a closed-loop episode (every phase, brakes engaged and released) and off it
+    env = gym.make(env_id)
+    policy = make_policy(policy_name, env)
+    obs, _ = env.reset(seed=1)
+    states, done = [obs], False
+    while not done:
+        obs, _, term, trunc, _ = env.step(policy.predict(obs)[0])
+        states.append(obs)
+        done = term or trunc
+    states = np.array(states[::13])
+    shaken = states.copy()
+    sl = env.unwrapped.obs_slices
+    shaken[:, sl["q"]] += np.random.default_rng(0).uniform(-0.3, 0.3, shaken[:, sl["q"]].shape)
+    shaken[:, sl["qd"]] += np.random.default_rng(1).uniform(-2, 2, shaken[:, sl["qd"]].shape)
+    for batch in (states, shaken):
+        compiled = np.array([policy._single(x) for x in batch])
+        np.testing.assert_allclose(compiled, policy.torques(batch), rtol=1e-10, atol=1e-12)
+    assert len(np.unique(states[:, sl["phase"]])) == len(env.unwrapped.plan)

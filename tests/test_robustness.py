@@ -6,15 +6,17 @@ import pytest
 
 import robustarms.envs  # noqa: F401
 from robustarms.baselines import make_policy
-from robustarms.eval.robustness import (
-    CATEGORIES,
+from robustarms.envs.batched import BatchedArmEnv
+from robustarms.eval.perturbations import (
     ActuatorLag,
+    BatchedPerturbations,
     ObservationDelay,
     RandomTorquePulses,
     TorqueNoise,
     VelocityNoise,
-    robustness_suite,
+    perturb,
 )
+from robustarms.eval.robustness import CATEGORIES, robustness_suite
 
 AAA = "robustarms/UArmII-AAA-v0"
 
@@ -105,3 +107,52 @@ def test_suite_scores_are_fractions_and_pd_fails_under_large_torque_noise():
     assert r["robustness_score"] == pytest.approx(np.mean([r[f"robustness_{c}"] for c in CATEGORIES]))
     assert r["robustness_detail"]["model"]["load=1.0"] == 1.0  # measured: PD holds 1° at full load
     assert r["robustness_detail"]["torque_noise"]["std=0.1 of limit"] == 0.0  # 0.6 N·m of noise on joint 1
+
+
+def _perturbed_lockstep(env_id, specs, steps, seed=5, instance_kwargs=None, **kwargs):
+    """Largest |obs| difference between BatchedPerturbations and single perturbed envs, and the episode ends."""
+    instance_kwargs = instance_kwargs or [{}] * len(specs)
+    batched = BatchedPerturbations(BatchedArmEnv(env_id, len(specs), instance_kwargs=instance_kwargs, **kwargs), specs)
+    single = gym.vector.SyncVectorEnv([lambda s=s, ik=ik: perturb(gym.make(env_id, **{**kwargs, **ik}), s)
+                                       for s, ik in zip(specs, instance_kwargs, strict=True)])
+    policy = make_policy("hinf", gym.make(env_id, **kwargs))
+    ob, _ = batched.reset(seed=seed)
+    os_, _ = single.reset(seed=seed)
+    worst, ends = float(np.abs(ob - os_).max()), 0
+    restarting = np.zeros(len(specs), bool)
+    for _ in range(steps):
+        a, _ = policy.predict(os_)
+        ob, rb, tb, trb, ib = batched.step(a)
+        os_, rs, ts, trs, is_ = single.step(a)
+        np.testing.assert_array_equal(tb | trb, ts | trs)
+        ran = ~restarting  # on an autoreset step the infos are the reset's
+        np.testing.assert_allclose(ib["torque"][ran], is_["torque"][ran], rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(ib["disturbance"][ran], is_["disturbance"][ran], rtol=1e-9, atol=1e-12)
+        restarting = tb | trb
+        worst = max(worst, float(np.abs(ob - os_).max()))
+        ends += int(np.sum(tb | trb))
+    return worst, ends
+
+
+def test_batched_perturbations_match_single_wrappers_through_autoreset():
+    specs = [{"velocity_std": 0.03}, {"torque_std": 0.05, "lag_tau": 0.01}, {"delay": 0.015, "velocity_std": 0.01},
+             {"pulses": 0.3}, {}]
+    steps = gym.spec(AAA).max_episode_steps + 30  # every instance truncates once, then autoresets
+    worst, ends = _perturbed_lockstep(AAA, specs, steps, disturbance="none")
+    assert ends == len(specs)
+    assert worst < 1e-9
+
+
+def test_batched_instances_take_their_own_plant():
+    kwargs = [{"mass_scale": 0.75}, {"friction_scale": 1.25}, {"load": 1.0}]
+    worst, _ = _perturbed_lockstep(AAA, [{}] * 3, 300, instance_kwargs=kwargs, disturbance="none")
+    assert worst < 1e-9
+    with pytest.raises(ValueError, match="instance_kwargs may set only"):
+        BatchedArmEnv(AAA, 1, instance_kwargs=[{"frame_skip": 2}])
+    with pytest.raises(ValueError, match="expected 2 dicts"):
+        BatchedArmEnv(AAA, 2, instance_kwargs=[{}])
+
+
+def test_unknown_perturbation_is_refused():
+    with pytest.raises(ValueError, match="unknown perturbations \\['noise'\\]; allowed: velocity_std"):
+        perturb(_quiet(), {"noise": 0.1})

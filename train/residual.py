@@ -3,6 +3,9 @@
 The learned part is bounded by ``scale`` (a fraction of the torque limits), so the agent can only
 correct the analytic law, never replace it. :class:`ResidualWrapper` makes the training environment
 (the agent's action is the residual); :class:`ResidualPolicy` is the same composition for evaluation.
+With ``base=None`` the same pair is a plain agent whose action range is ``scale`` of the torque
+limits (``action_scale`` in the hyperparameters): the arms need a few per cent of their limits,
+and an agent exploring over the full range mostly learns to shake the arm.
 """
 
 from __future__ import annotations
@@ -21,7 +24,8 @@ def _check_scale(scale: float) -> float:
 
 
 class ResidualWrapper(gym.Wrapper):
-    """Training environment whose action is a residual on top of ``base`` (an analytic policy)."""
+    """Training environment whose action is a residual on top of ``base`` (an analytic policy, or
+    None: zero)."""
 
     def __init__(self, env, base, scale: float = DEFAULT_SCALE):
         super().__init__(env)
@@ -33,7 +37,7 @@ class ResidualWrapper(gym.Wrapper):
         return self._obs, info
 
     def step(self, action):
-        base, _ = self.base.predict(self._obs)
+        base = self.base.predict(self._obs)[0] if self.base is not None else 0.0
         a = np.clip(base + self.scale * np.asarray(action, float), -1.0, 1.0).astype(np.float32)
         self._obs, r, term, trunc, info = self.env.step(a)
         return self._obs, r, term, trunc, info
@@ -48,5 +52,5 @@ class ResidualPolicy:
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         residual, _ = self.model.predict(observation, deterministic=deterministic)
-        base, _ = self.base.predict(observation)
+        base = self.base.predict(observation)[0] if self.base is not None else 0.0
         return np.clip(base + self.scale * residual, -1.0, 1.0).astype(np.float32), state

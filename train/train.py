@@ -24,6 +24,8 @@ import yaml
 
 import robustarms.envs as E
 
+from .residual import DEFAULT_SCALE
+
 ALGOS = ("ppo", "sac", "td3")
 HYPERPARAMS = Path(__file__).with_name("hyperparams")
 
@@ -57,7 +59,7 @@ def latest_checkpoint(folder: Path) -> Path | None:
 
 
 def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, scale: float,
-                   normalize_reward: bool = False, gamma: float = 0.99):
+                   normalize_reward: bool = False, gamma: float = 0.99, env_kwargs: dict | None = None):
     """DummyVecEnv of monitored envs; ``normalize_reward`` wraps it in VecNormalize on rewards only (the
     tracking reward reaches −1e6 per episode early on; the observation, and so the policy, is unchanged)."""
     from stable_baselines3.common.monitor import Monitor
@@ -68,9 +70,9 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
     from .residual import ResidualWrapper
 
     def make():
-        env = gym.make(env_id)
-        if residual:
-            env = ResidualWrapper(env, make_policy(residual, env), scale)
+        env = gym.make(env_id, **(env_kwargs or {}))
+        if residual or scale != 1.0:
+            env = ResidualWrapper(env, make_policy(residual, env) if residual else None, scale)
         return Monitor(env)
 
     venv = DummyVecEnv([make] * n_envs)
@@ -116,7 +118,7 @@ class _Progress:
 
 
 def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, residual: str | None = None,
-          scale: float = 0.2, device: str = "auto", out: str = "runs", resume: bool = False,
+          scale: float | None = None, device: str = "auto", out: str = "runs", resume: bool = False,
           checkpoint_freq: int = 10000, hyperparams: str | None = None, progress: bool = True) -> Path:
     """Train (or resume) one agent; returns its run folder."""
     import stable_baselines3 as sb3
@@ -135,6 +137,14 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     n_envs = int(hp.pop("n_envs", 1))
     noise_std = hp.pop("action_noise_std", None)
     normalize_reward = bool(hp.pop("normalize_reward", False))
+    # reward weights etc. for training only (evaluation scores metrics, not the reward)
+    env_kwargs = dict(hp.pop("env_kwargs", None) or {})
+    # the learned action's bound as a fraction of the torque limits: of the residual, or of a plain agent
+    hp_scale, action_scale = hp.pop("residual_scale", None), float(hp.pop("action_scale", 1.0))
+    if not residual:
+        scale = action_scale if scale is None else float(scale)
+    elif scale is None:
+        scale = float(hp_scale) if hp_scale is not None else DEFAULT_SCALE
     run = run_folder(out, algo, env_id, seed, residual)
     ckpts = run / "checkpoints"
     latest = latest_checkpoint(ckpts) if ckpts.exists() else None
@@ -144,7 +154,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
         raise ValueError(f"{run} already holds a trained model; pass --resume, another --seed or another --out")
     run.mkdir(parents=True, exist_ok=True)
     config = {"algo": algo, "env_id": env_id, "seed": seed, "timesteps": total, "residual": residual, "scale": scale,
-              "device": device, "hyperparameters": hp}
+              "device": device, "env_kwargs": env_kwargs, "hyperparameters": hp}
     _atomic(run / "config.yml", yaml.safe_dump(config, sort_keys=False))
     _atomic(run / "command.txt", " ".join(shlex.quote(a) for a in ["robustarms"] + sys.argv[1:]) + "\n"
             if os.path.basename(sys.argv[0]).startswith("robustarms") else f"train({config})\n")
@@ -152,7 +162,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     import torch
 
     torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
-    venv = make_train_env(env_id, n_envs, seed, residual, scale, normalize_reward, hp.get("gamma", 0.99))
+    venv = make_train_env(env_id, n_envs, seed, residual, scale, normalize_reward, hp.get("gamma", 0.99), env_kwargs)
     if resume and normalize_reward and (run / "vecnormalize.pkl").exists():
         from stable_baselines3.common.vec_env import VecNormalize
 
@@ -187,7 +197,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     for name, text in (("algo.txt", algo), ("kind.txt", "residual" if residual else "rl"),
                        ("name.txt", policy_name(algo, residual))):
         _atomic(run / name, text + "\n")
-    if residual:
+    if residual or scale != 1.0:
         _atomic(run / "residual.json", json.dumps({"base": residual, "scale": scale}) + "\n")
     prev = json.loads((run / "train.json").read_text()) if resume and (run / "train.json").exists() else {}
     wall = time.perf_counter() - start + float(prev.get("wall_s", 0.0))
