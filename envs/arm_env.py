@@ -163,12 +163,16 @@ class ArmEnv(gym.Env, EzPickle):
             self._hold[list(prev.controlled)] = self._phase_target(prev)
         self._phase = k
         self._phase_start_time = 0.0 if k == 0 else float(self._phase_ends[k - 1])
-        self._phase_q0 = q[list(ph.controlled)]
+        # what the step loop reads every step, computed once per phase
+        self._idx, self._target = np.array(ph.controlled, int), self._phase_target(ph)
+        self._phase_q0 = q[self._idx]
         self._controlled = np.zeros(self.n, bool)
-        self._controlled[list(ph.controlled)] = True
+        self._controlled[self._idx] = True
         locked = np.zeros(self.n, bool)
         locked[list(ph.locked)] = True
         self.physics.set_brakes(locked)
+        self._locked = self.physics.locked
+        self._masks = np.concatenate([self._controlled, self._locked]).astype(float)
 
     def _phase_target(self, ph: Phase) -> np.ndarray:
         return self.setpoint[list(ph.controlled)] if ph.target is None else np.asarray(ph.target, float)
@@ -180,7 +184,7 @@ class ArmEnv(gym.Env, EzPickle):
         """Reference (q_ref, q̇_ref, q̈_ref) of every joint now."""
         ph = self.plan[self._phase]
         q_ref, qd_ref, qdd_ref = self._hold.copy(), np.zeros(self.n), np.zeros(self.n)
-        idx, target = list(ph.controlled), self._phase_target(ph)
+        idx, target = self._idx, self._target
         if ph.profile == "step":
             q_ref[idx] = target
         else:
@@ -202,12 +206,11 @@ class ArmEnv(gym.Env, EzPickle):
 
     def _progress(self) -> float:
         ph = self.plan[self._phase]
-        return float(np.clip((self._time() - self._phase_start_time) / ph.duration, 0.0, 1.0))
+        return min(max((self._time() - self._phase_start_time) / ph.duration, 0.0), 1.0)
 
     def _obs(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         q_ref, qd_ref, qdd_ref = self.reference()
-        return np.concatenate([q, qd, q_ref, qd_ref, qdd_ref, self._controlled.astype(float),
-                               self.physics.locked.astype(float), [float(self._phase)], [self._progress()]])
+        return np.concatenate([q, qd, q_ref, qd_ref, qdd_ref, self._masks, (float(self._phase), self._progress())])
 
     # --- Gymnasium API ---------------------------------------------------------------------------
     def reset(self, *, seed=None, options=None):
@@ -261,8 +264,8 @@ class ArmEnv(gym.Env, EzPickle):
         while self._phase + 1 < len(self.plan) and t >= self._phase_ends[self._phase] - 1e-9:
             self._enter_phase(self._phase + 1)
         q, qd = self.physics.q, self.physics.qd
-        diverged = (not stable) or not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))) \
-            or bool(np.max(np.abs(qd)) > self.max_speed)
+        # a NaN or infinite speed fails the comparison too
+        diverged = (not stable) or not (np.abs(qd).max() <= self.max_speed and np.isfinite(q).all())
         obs = self._obs(q, qd)
         if diverged:
             obs = np.nan_to_num(obs, nan=0.0, posinf=1e6, neginf=-1e6)
@@ -287,7 +290,7 @@ class ArmEnv(gym.Env, EzPickle):
             e = self._errors(self._obs(self.physics.q, self.physics.qd))[0]
         return {"time": self._time(), "phase": self._phase, "load": self.load, "disturbance": np.asarray(w, float),
                 "torque": np.asarray(torque, float), "tracking_error": e, "controlled": self._controlled.copy(),
-                "locked": self.physics.locked, "diverged": bool(diverged), **terms}
+                "locked": self._locked.copy(), "diverged": bool(diverged), **terms}
 
     # --- rendering -------------------------------------------------------------------------------
     def render(self):

@@ -180,7 +180,10 @@ def quintic(q0, qf, T: float, t):
 
     ``q0``/``qf`` broadcast against ``t``; beyond T the target is held.
     """
-    tau = np.clip(np.asarray(t, float) / T, 0.0, 1.0)
+    if np.ndim(t) == 0:  # one time (the env's step): Python floats, same values, no array overhead
+        tau = min(max(float(t) / T, 0.0), 1.0)
+    else:
+        tau = np.clip(np.asarray(t, float) / T, 0.0, 1.0)
     s = tau**3 * (10 - 15 * tau + 6 * tau**2)
     ds = 30 * tau**2 * (1 - tau) ** 2 / T
     dds = 60 * tau * (1 - tau) * (1 - 2 * tau) / T**2

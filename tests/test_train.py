@@ -54,6 +54,31 @@ def test_smoke_training_writes_a_loadable_run(tmp_path, algo, residual):
     assert a.shape == (3, 3) and np.all(np.abs(a) <= 1)
 
 
+def test_action_and_residual_scales_from_the_hyperparameters_bound_the_learned_action(tmp_path):
+    import yaml
+
+    from robustarms.baselines import make_policy
+
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, learning_starts: 50, batch_size: 32, action_scale: 0.05, "
+                  "residual_scale: 0.01, env_kwargs: {tracking_weight: 50.0}, policy_kwargs: {net_arch: [16]}}\n")
+    env = gym.make(AAA)
+    obs = np.stack([env.reset(seed=s)[0] for s in range(4)])
+    obs[:, env.unwrapped.obs_slices["q"]] += 0.5  # far from the reference: H∞ pushes, the agent could too
+    plain = train("sac", AAA, timesteps=120, seed=0, out=str(tmp_path), hyperparams=str(hp), progress=False)
+    config = yaml.safe_load((plain / "config.yml").read_text())
+    assert config["scale"] == 0.05 and config["env_kwargs"] == {"tracking_weight": 50.0}
+    a, _ = load_policy(str(plain / "model.zip"), env).predict(obs)
+    assert np.all(np.abs(a) <= 0.05 + 1e-7) and np.any(np.abs(a) > 1e-4)
+    assert load_policy(str(plain / "model.zip"), env).kind == "rl"
+    res = train("sac", AAA, timesteps=120, seed=0, residual="hinf", out=str(tmp_path), hyperparams=str(hp),
+                progress=False)
+    base, _ = make_policy("hinf", env).predict(obs)
+    a, _ = load_policy(str(res / "model.zip"), env).predict(obs)
+    inside = np.abs(base) < 0.99  # where H∞ is not at its limit, the residual is what moves a
+    assert np.all(np.abs(a - base)[inside] <= 0.01 + 1e-6)
+
+
 def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_path):
     hp = tmp_path / "hp.yml"
     hp.write_text("default: {policy: MlpPolicy, learning_starts: 50, batch_size: 32, policy_kwargs: {net_arch: [16]}}\n")

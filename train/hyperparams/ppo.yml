@@ -1,8 +1,11 @@
-# PPO hyperparameters, keyed by environment id (see sac.yml for the rules).
+# PPO hyperparameters, keyed by environment id (see sac.yml for the rules and for action_scale and
+# residual_scale). log_std_init −1 explores with σ ≈ 0.37 of the scaled range (≈ 4 % of the limits).
 default:
   policy: MlpPolicy
   normalize_reward: true   # VecNormalize on rewards only; observations are left as they are
-  n_timesteps: 100000
+  n_timesteps: 1500000
+  action_scale: 0.1
+  residual_scale: 0.02
   n_envs: 4
   n_steps: 1024
   batch_size: 256
@@ -14,5 +17,6 @@ default:
   ent_coef: 0.0
   policy_kwargs:
     net_arch: [64, 64]
+    log_std_init: -1.0
 robustarms/SCARA-v0:
   gamma: 0.995

@@ -1,19 +1,44 @@
 # SAC hyperparameters, keyed by environment id; `default` applies where an id has no entry and is
 # the base an entry overrides. Read with yaml.safe_load. Small networks keep shipped models small.
+#
+# action_scale: the agent's action range as a fraction of the torque limits (plain agents only).
+#   The arms need a few per cent of their limits (H∞'s torque RMS on AAA is 0.04 N·m of 6); over the
+#   full range SAC spent 100 000 steps shaking the arm (1300° RMS on AAA), at 0.1 it tracked to 3°
+#   after 80 000 steps.
+# residual_scale: the bound of the residual over H∞ (--residual hinf), same units; 0.2 let the
+#   exploring residual swamp H∞ (AAA got worse, 8° against 1.25°).
+# ent_coef / target_entropy: start the entropy weight low and aim for about −3 nats per action
+#   dimension, so exploration stays small next to the torques the task needs.
 default:
   policy: MlpPolicy
   normalize_reward: true   # VecNormalize on rewards only; observations are left as they are
-  n_timesteps: 100000
+  n_timesteps: 200000
+  action_scale: 0.1
+  residual_scale: 0.02
   learning_rate: 0.0003
   buffer_size: 200000
   batch_size: 256
-  learning_starts: 1000
+  learning_starts: 5000
   gamma: 0.99
   tau: 0.005
   train_freq: 4       # one gradient step per 4 env steps (about 540 steps/s on one core here)
   gradient_steps: 1
+  ent_coef: auto_0.01
+  target_entropy: -9.0   # three active joints
   policy_kwargs:
     net_arch: [64, 64]
+robustarms/UArmII-AAP-v0:
+  target_entropy: -6.0
+robustarms/UArmII-APA-v0:
+  target_entropy: -6.0
+robustarms/UArmII-PAA-v0:
+  target_entropy: -6.0
+robustarms/UArmII-APP-v0:
+  target_entropy: -3.0
+robustarms/UArmII-PAP-v0:
+  target_entropy: -3.0
+robustarms/UArmII-PPA-v0:
+  target_entropy: -3.0
 robustarms/SCARA-v0:
   gamma: 0.995   # 10 ms steps and an 80 s regulation: a longer horizon
-  n_timesteps: 160000
+  target_entropy: -6.0
