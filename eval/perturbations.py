@@ -60,10 +60,10 @@ class _Seeded(gym.Wrapper):
     def _reset(self, seed, options):
         return self.env.reset(seed=seed, options=options)
 
-    def _table(self) -> np.ndarray:
-        """Standard normal noise for a whole episode: row k is used after k steps."""
-        u = self.env.unwrapped
-        return self.rng.standard_normal((u.episode_steps + 1, u.n))
+    def _table(self, width: int) -> np.ndarray:
+        """Standard normal noise for a whole episode, ``width`` values a step: row k is used after k
+        steps (the same stream as drawing ``width`` values at every step)."""
+        return self.rng.standard_normal((self.env.unwrapped.episode_steps + 1, width))
 
 
 class VelocityNoise(_Seeded):
@@ -83,7 +83,7 @@ class VelocityNoise(_Seeded):
 
     def _reset(self, seed, options):
         obs, info = self.env.reset(seed=seed, options=options)
-        self._noise, self._k = self._table(), 0
+        self._noise, self._k = self._table(self.env.unwrapped.n), 0
         return self._noisy(obs), info
 
     def step(self, action):
@@ -101,11 +101,10 @@ class TorqueNoise(_Seeded):
         super().__init__(env)
         self.std = _nonneg("std", std)
         self._noise, self._k = None, 0
-        self._active = np.asarray(env.unwrapped.active)
 
     def _reset(self, seed, options):
         out = self.env.reset(seed=seed, options=options)
-        self._noise, self._k = self._table()[:, self._active], 0
+        self._noise, self._k = self._table(self.env.action_space.shape[0]), 0  # one value per active joint
         return out
 
     def step(self, action):
@@ -219,7 +218,8 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
         self._delay = _delay_steps(self.levels["delay"], u.dt)
         self._rngs = {k: [None] * N for k in _TAGS}
         self._T, self._active = u.episode_steps, np.asarray(u.active)
-        self._noise = {k: np.zeros((N, self._T + 1, u.n)) for k in ("velocity_std", "torque_std")}
+        self._width = {"velocity_std": u.n, "torque_std": int(self._active.sum())}  # joints, active joints
+        self._noise = {k: np.zeros((N, self._T + 1, w)) for k, w in self._width.items()}
         self._k = np.zeros(N, int)
         self._a = np.zeros((N, int(self._active.sum())))
         self._buf = np.zeros((int(self._delay.max()) + 1, N, venv.single_observation_space.shape[0]))
@@ -232,7 +232,6 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
     def _start(self, idx, seeds, obs) -> np.ndarray:
         """New episodes of instances ``idx``: streams, noise tables, lag and delay state; returns
         ``obs`` with those rows noised."""
-        n = self.env.n
         for i in idx:
             for k in ("velocity_std", "torque_std"):  # the pulses' stream lives in their disturbance
                 tag = _TAGS[k]
@@ -241,7 +240,7 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
                 elif self._rngs[k][i] is None:
                     self._rngs[k][i] = np.random.default_rng()
                 if self.levels[k][i] > 0:
-                    self._noise[k][i] = self._rngs[k][i].standard_normal((self._T + 1, n))
+                    self._noise[k][i] = self._rngs[k][i].standard_normal((self._T + 1, self._width[k]))
         self._k[idx], self._a[idx] = 0, 0.0
         obs = np.array(obs, float)
         obs[idx] = self._noisy(obs)[idx]
@@ -275,7 +274,7 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
 
     def step(self, actions):
         N = self.num_envs
-        rows = self._noise["torque_std"][np.arange(N), np.minimum(self._k, self._T)][:, self._active]
+        rows = self._noise["torque_std"][np.arange(N), np.minimum(self._k, self._T)]
         a = np.asarray(actions, float)
         # float32 after the noise and after the lag, as TorqueNoise and ActuatorLag hand it on
         noisy = (a + self.levels["torque_std"][:, None] * rows).astype(np.float32).astype(float)

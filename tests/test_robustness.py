@@ -134,11 +134,12 @@ def _perturbed_lockstep(env_id, specs, steps, seed=5, instance_kwargs=None, **kw
     return worst, ends
 
 
-def test_batched_perturbations_match_single_wrappers_through_autoreset():
+@pytest.mark.parametrize("env_id", [AAA, "robustarms/UArmII-APA-v0"])  # APA: two active joints of three
+def test_batched_perturbations_match_single_wrappers_through_autoreset(env_id):
     specs = [{"velocity_std": 0.03}, {"torque_std": 0.05, "lag_tau": 0.01}, {"delay": 0.015, "velocity_std": 0.01},
              {"pulses": 0.3}, {}]
-    steps = gym.spec(AAA).max_episode_steps + 30  # every instance truncates once, then autoresets
-    worst, ends = _perturbed_lockstep(AAA, specs, steps, disturbance="none")
+    steps = gym.spec(env_id).max_episode_steps + 30  # every instance truncates once, then autoresets
+    worst, ends = _perturbed_lockstep(env_id, specs, steps, disturbance="none")
     assert ends == len(specs)
     assert worst < 1e-9
 

@@ -20,3 +20,7 @@ default:
     log_std_init: -1.0
 robustarms/SCARA-v0:
   gamma: 0.995
+  action_scale: 0.02   # see sac.yml
+  residual_scale: 0.005
+  env_kwargs:   # training only: ending the episode by spinning up past max_speed must cost more
+    divergence_penalty: 100000.0   # than tracking badly for the rest of it (8000 steps of e² up to ~10)

@@ -42,3 +42,7 @@ robustarms/UArmII-PPA-v0:
 robustarms/SCARA-v0:
   gamma: 0.995   # 10 ms steps and an 80 s regulation: a longer horizon
   target_entropy: -6.0
+  action_scale: 0.02   # a fifth of the UArm's: at 0.1 the light arm spins (PPO: 3700° RMS)
+  residual_scale: 0.005  # H∞'s torque RMS here is 0.0014 N·m
+  env_kwargs:   # training only: ending the episode by spinning up past max_speed must cost more
+    divergence_penalty: 100000.0   # than tracking badly for the rest of it (8000 steps of e² up to ~10)

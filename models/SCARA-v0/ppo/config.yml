@@ -1,10 +1,12 @@
 algo: ppo
 env_id: robustarms/SCARA-v0
 seed: 0
-timesteps: 100000
+timesteps: 1500000
 residual: null
-scale: 0.2
+scale: 0.02
 device: auto
+env_kwargs:
+  divergence_penalty: 100000.0
 hyperparameters:
   policy: MlpPolicy
   n_steps: 1024
@@ -19,3 +21,4 @@ hyperparameters:
     net_arch:
     - 64
     - 64
+    log_std_init: -1.0

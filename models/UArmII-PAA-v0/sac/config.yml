@@ -1,20 +1,23 @@
 algo: sac
 env_id: robustarms/UArmII-PAA-v0
 seed: 0
-timesteps: 100000
+timesteps: 200000
 residual: null
-scale: 0.2
+scale: 0.1
 device: auto
+env_kwargs: {}
 hyperparameters:
   policy: MlpPolicy
   learning_rate: 0.0003
   buffer_size: 200000
   batch_size: 256
-  learning_starts: 1000
+  learning_starts: 5000
   gamma: 0.99
   tau: 0.005
   train_freq: 4
   gradient_steps: 1
+  ent_coef: auto_0.01
+  target_entropy: -6.0
   policy_kwargs:
     net_arch:
     - 64
