@@ -23,7 +23,7 @@ LINEAR, HINF = 0, 1
 
 def _model_arrays(nominal):
     """The nominal model as the kernel's arrays: lever, later, masses, inertias, ω rows, friction, g."""
-    return (nominal._lever, nominal._later.astype(np.int64), nominal._mass, nominal._inertia, nominal._omega(),
+    return (nominal._lever, nominal._later.astype(np.int64), nominal._mass, nominal._inertia, nominal._omega,
             np.asarray(nominal.params.friction, float), float(nominal.params.gravity))
 
 

@@ -55,6 +55,8 @@ class NominalModel:
         self._later = np.maximum.outer(np.arange(self.n), np.arange(self.n))
         self._mass = np.array([b[2] for b in self._bodies])
         self._inertia = np.array([b[3] for b in self._bodies])
+        # angular-velocity Jacobian rows (nb, n): a body on link k turns with joints 0..k
+        self._omega = (np.arange(self.n)[None, :] <= np.array([b[0] for b in self._bodies])[:, None]).astype(float)
 
     def __repr__(self) -> str:
         return f"NominalModel(n={self.n}, load_mass={self.params.load_mass:.4g}, gravity={self.params.gravity})"
@@ -82,20 +84,13 @@ class NominalModel:
         djv = -np.stack([Rc[..., self._later], Rs[..., self._later]], axis=3)  # (nb, B, n_c, 2, n)
         return jv, djv
 
-    def _omega(self) -> np.ndarray:
-        """Angular-velocity Jacobian rows (nb, n): body on link k turns with joints 0..k."""
-        w = np.zeros((len(self._bodies), self.n))
-        for b, (k, *_rest) in enumerate(self._bodies):
-            w[b, : k + 1] = 1.0
-        return w
-
     # --- dynamics ---------------------------------------------------------------------------
     def _full_M_dM(self, q: np.ndarray):
         return self._mass_from(*self._jacobians(q))
 
     def _mass_from(self, jv: np.ndarray, djv: np.ndarray):
         m, inertia = self._mass, self._inertia
-        w = self._omega()
+        w = self._omega
         M = np.einsum("b,bkxi,bkxj->kij", m, jv, jv) + np.einsum("b,bi,bj->ij", inertia, w, w)[None]
         dMh = np.einsum("b,bkcxi,bkxj->kcij", m, djv, jv)
         return M, dMh + np.swapaxes(dMh, -1, -2)
@@ -189,8 +184,7 @@ class NominalModel:
         C = self._christoffel(dM, qd)
         b = np.einsum("bkj,bj->bk", C, qd) + qd * np.asarray(self.params.friction)
         if self.params.gravity != 0.0:
-            m = np.array([bd[2] for bd in self._bodies])
-            b = b + self.params.gravity * np.einsum("b,bkj->kj", m, jv[:, :, 1, :])
+            b = b + self.params.gravity * np.einsum("b,bkj->kj", self._mass, jv[:, :, 1, :])
         return self._select(M, js, 2), self._select(C, js, 2), self._select(b, js, 1)
 
     def kinetic_energy(self, q, qd) -> np.ndarray:

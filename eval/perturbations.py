@@ -220,7 +220,8 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
         self._T, self._active = u.episode_steps, np.asarray(u.active)
         self._width = {"velocity_std": u.n, "torque_std": int(self._active.sum())}  # joints, active joints
         self._noise = {k: np.zeros((N, self._T + 1, w)) for k, w in self._width.items()}
-        self._k = np.zeros(N, int)
+        self._k, self._rows = np.zeros(N, int), np.arange(N)
+        self._noised = self.levels["torque_std"] > 0
         self._a = np.zeros((N, int(self._active.sum())))
         self._buf = np.zeros((int(self._delay.max()) + 1, N, venv.single_observation_space.shape[0]))
         self._ptr = 0
@@ -252,7 +253,7 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
         use = self.levels["velocity_std"] > 0
         if use.any():
             sl = self.env.obs_slices["qd"]
-            rows = self._noise["velocity_std"][np.arange(self.num_envs), np.minimum(self._k, self._T)]
+            rows = self._noise["velocity_std"][self._rows, np.minimum(self._k, self._T)]
             obs[use, sl] += self.levels["velocity_std"][use, None] * rows[use]
         return obs
 
@@ -274,11 +275,11 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
 
     def step(self, actions):
         N = self.num_envs
-        rows = self._noise["torque_std"][np.arange(N), np.minimum(self._k, self._T)]
         a = np.asarray(actions, float)
-        # float32 after the noise and after the lag, as TorqueNoise and ActuatorLag hand it on
-        noisy = (a + self.levels["torque_std"][:, None] * rows).astype(np.float32).astype(float)
-        a = np.where((self.levels["torque_std"] > 0)[:, None], noisy, a)
+        if self._noised.any():  # float32 after the noise and after the lag, as TorqueNoise and ActuatorLag hand it on
+            rows = self._noise["torque_std"][self._rows, np.minimum(self._k, self._T)]
+            noisy = (a + self.levels["torque_std"][:, None] * rows).astype(np.float32).astype(float)
+            a = np.where(self._noised[:, None], noisy, a)
         self._a = np.where(self._lag[:, None], self._a + self._alpha * (a - self._a), a)
         sent = np.where(self._lag[:, None], self._a.astype(np.float32).astype(float), self._a)
         raw, r, term, trunc, info = self.env.step(sent)
@@ -294,5 +295,5 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
 
     def _delayed(self, obs) -> np.ndarray:
         rows = (self._ptr - self._delay) % len(self._buf)
-        out = self._buf[rows, np.arange(self.num_envs)]
+        out = self._buf[rows, self._rows]
         return np.where((self._delay > 0)[:, None], out, obs)

@@ -14,15 +14,7 @@ import numpy as np
 from robustarms.envs.batched import BatchedArmEnv
 
 from .metrics import episode_metrics
-from .perturbations import (  # noqa: F401  (re-exported: the wrappers were first defined here)
-    ActuatorLag,
-    BatchedPerturbations,
-    ObservationDelay,
-    RandomTorquePulses,
-    TorqueNoise,
-    VelocityNoise,
-    perturb,
-)
+from .perturbations import BatchedPerturbations
 from .rollout import rollout_batched
 
 
