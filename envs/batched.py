@@ -1,17 +1,18 @@
 """A batched vector environment: N instances of one robustarms task stepped in one call.
 
-The task logic (phases, references, brakes, rewards, observations) runs on arrays with a leading
-instance axis, and the physics of all instances advances in one ``mujoco.rollout`` call over a
-persistent thread pool: one MjModel per instance (each holds its own load and brake positions), a few
-MjData shared by the threads. Motor torques, exogenous torques and brake states enter as rollout
-controls (``ctrl``, ``qfrc_applied``, ``eq_active``), held over the ``frame_skip`` physics steps of a
-control period, exactly as :class:`~robustarms.envs.arm_env.ArmEnv` holds them. Brake engagement (the
-inelastic impulse) and resets touch only the instances concerned.
+The task logic is the single environment's own (:class:`~robustarms.envs.task.Task`, with N
+instances instead of one), and the physics of all instances advances in one ``mujoco.rollout`` call
+over a persistent thread pool: one MjModel per instance (each holds its own load and brake
+positions), a few MjData shared by the threads. Motor torques, exogenous torques and brake states
+enter as rollout controls (``ctrl``, ``qfrc_applied``, ``eq_active``), held over the ``frame_skip``
+physics steps of a control period, exactly as :class:`~robustarms.envs.arm_env.ArmEnv` holds them.
+Brake engagement (the inelastic impulse) and resets touch only the instances concerned.
 
 Each instance draws from its own generator seeded as Gymnasium seeds a single environment, in the
-same order (load, start noise, disturbance), so ``BatchedArmEnv(id, N).reset(seed=s)`` gives the
-trajectories of N ``gym.make(id)`` reset with seeds ``s, s + 1, …`` — the tests check this, through
-autoreset and brake switching. Autoreset follows Gymnasium's default ``NEXT_STEP`` mode.
+same order (:func:`~robustarms.envs.task.draw_episode`), so ``BatchedArmEnv(id, N).reset(seed=s)``
+gives the trajectories of N ``gym.make(id)`` reset with seeds ``s, s + 1, …`` — the tests check
+this for every id, through autoreset and brake switching. Autoreset follows Gymnasium's default
+``NEXT_STEP`` mode.
 """
 
 from __future__ import annotations
@@ -28,13 +29,15 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from mujoco import rollout
 
-from .arm_env import _joint_vector, _load_range
-from .disturbances import make_disturbance
+from .arm_env import RESET_OPTIONS
 from .physics import ArmPhysics
 
 _CONTROL = int(mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_QFRC_APPLIED | mujoco.mjtState.mjSTATE_EQ_ACTIVE)
-_STATE = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
 INSTANCE_KWARGS = ("load", "mass_scale", "inertia_scale", "friction_scale", "disturbance")
+# MuJoCo resets an instance whose state it finds unstable, which sets its time to 0. Each rollout
+# starts every instance at this time (which nothing in the models depends on), so a reset shows as
+# an end time below it: the batched form of ArmPhysics.step's warning counter.
+_CLOCK = 1.0
 
 
 class BatchedArmEnv(VectorEnv):
@@ -61,7 +64,8 @@ class BatchedArmEnv(VectorEnv):
     ``reset(seed, options)``: ``seed`` an int (instance i gets ``seed + i``) or a list; ``options``
     may hold ``load`` (a number or one per instance), ``q0``, ``disturbance`` (one spec, or a list of
     one per instance) and ``reset_mask`` (reset only those instances). ``infos`` hold arrays of
-    ``time, phase, load, disturbance, torque, tracking_error, diverged`` and the reward terms.
+    ``time, phase, load, disturbance, torque, tracking_error, controlled, locked, diverged`` and the
+    reward terms, as the single env's ``info`` with a leading instance axis.
     """
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
@@ -80,7 +84,7 @@ class BatchedArmEnv(VectorEnv):
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.layout, self.obs_slices, self.plan = proto.layout, proto.obs_slices, proto.plan
         self.active, self.torque_limits = np.asarray(proto.active), np.asarray(proto.torque_limits)
-        self._plan_arrays()
+        self.task = proto.make_task(self.num_envs)
         N = self.num_envs
         self.physics = [ArmPhysics(proto.robot.asset, u.plant_params) for u in self._protos]
         self._models = [p.model for p in self.physics]
@@ -88,14 +92,7 @@ class BatchedArmEnv(VectorEnv):
         self._datas = [mujoco.MjData(self._models[0]) for _ in range(self._threads)]
         self._disturbances = [copy.deepcopy(u.disturbance) for u in self._protos]
         self._rngs = [None] * N
-        self._steps = proto.episode_steps
         self.q, self.qd = np.zeros((N, self.n)), np.zeros((N, self.n))
-        self.time = np.zeros(N)
-        self.step_count, self.phase = np.zeros(N, int), np.zeros(N, int)
-        self.phase_q0, self.hold = np.zeros((N, self.n)), np.zeros((N, self.n))
-        self.locked = np.zeros((N, self.n), bool)
-        self.load = np.zeros(N)
-        self._w = np.zeros((N, self._steps + 1, self.n))
         self._autoreset = np.zeros(N, bool)
 
     def _instance_protos(self, env_id: str, N: int, instance_kwargs, kwargs) -> list:
@@ -116,6 +113,31 @@ class BatchedArmEnv(VectorEnv):
                 made[key] = gym.make(env_id, **{**kwargs, **ik}).unwrapped if ik else self.proto
         return [made[repr(sorted(ik.items()))] for ik in instance_kwargs]
 
+    # --- the task's state, as the single env exposes it --------------------------------------------
+    @property
+    def time(self) -> np.ndarray:
+        return self.task.time
+
+    @property
+    def step_count(self) -> np.ndarray:
+        return self.task.step_count
+
+    @property
+    def phase(self) -> np.ndarray:
+        return self.task.phase
+
+    @property
+    def load(self) -> np.ndarray:
+        return self.task.load
+
+    @property
+    def locked(self) -> np.ndarray:
+        return self.proto.plan_table.locked[self.task.phase]
+
+    def reference(self):
+        """(q_ref, q̇_ref, q̈_ref) of every instance, (N, n) each."""
+        return self.task.reference()
+
     def disturbance(self, i: int):
         """Instance ``i``'s own disturbance (what its resets draw from unless options name another)."""
         return self._disturbances[i]
@@ -123,33 +145,15 @@ class BatchedArmEnv(VectorEnv):
     def set_disturbance(self, i: int, disturbance) -> None:
         """Replace instance ``i``'s own disturbance from its next reset on (any spec ``make_disturbance``
         accepts), e.g. the robustness suite's torque pulses."""
-        u = self._protos[i]
-        self._disturbances[i] = make_disturbance(disturbance, self.n, None, u.robot.paper_amplitude,
-                                                 u.robot.random_amplitude)
-
-    # --- the plan as arrays indexed by phase ---------------------------------------------------
-    def _plan_arrays(self) -> None:
-        P, n = len(self.plan), self.n
-        self._ctrl = np.zeros((P, n), bool)
-        self._lock = np.zeros((P, n), bool)
-        self._target = np.zeros((P, n))
-        self._step_profile = np.array([ph.profile == "step" for ph in self.plan])
-        self._dur = np.array([ph.duration for ph in self.plan])
-        self._ends = np.cumsum(self._dur)
-        self._starts = np.r_[0.0, self._ends[:-1]]
-        for k, ph in enumerate(self.plan):
-            c = list(ph.controlled)
-            self._ctrl[k, c] = True
-            self._lock[k, list(ph.locked)] = True
-            self._target[k, c] = self.proto._phase_target(ph)
+        self._disturbances[i] = self._protos[i].make_disturbance(disturbance)
 
     # --- reset -----------------------------------------------------------------------------------
     def reset(self, *, seed=None, options=None):
         options = dict(options or {})
         mask = np.asarray(options.pop("reset_mask", np.ones(self.num_envs, bool)), bool)
-        unknown = set(options) - {"load", "q0", "disturbance"}
+        unknown = set(options) - set(RESET_OPTIONS)
         if unknown:
-            raise ValueError(f"unknown reset options {sorted(unknown)}; allowed: load, q0, disturbance, reset_mask")
+            raise ValueError(f"unknown reset options {sorted(unknown)}; allowed: {', '.join(RESET_OPTIONS)}, reset_mask")
         idx = np.flatnonzero(mask)
         seeds = [None] * self.num_envs if seed is None else (
             [seed + i for i in range(self.num_envs)] if np.ndim(seed) == 0 else list(seed))
@@ -159,50 +163,34 @@ class BatchedArmEnv(VectorEnv):
                            len(options[key]) == self.num_envs and key != "q0" else [options.get(key)] * self.num_envs)
         loads, dists = per("load"), per("disturbance")
         for i in idx:
-            self._reset_one(i, seeds[i], loads[i] if "load" in options else None, options.get("q0"),
-                            dists[i] if "disturbance" in options else None)
+            self._reset_one(i, seeds[i], {"load": loads[i], "q0": options.get("q0")}, dists[i])
         self._autoreset[idx] = False
-        return self._obs(), self._infos(np.zeros((self.num_envs, self.n)), np.zeros((self.num_envs, self.n)),
-                                        np.zeros(self.num_envs, bool), None)
+        obs = self.task.observation(self.q, self.qd)
+        zeros = np.zeros((self.num_envs, self.n))
+        return obs, self.task.infos(zeros, zeros, np.zeros(self.num_envs, bool), None, self.task.errors(obs)[0])
 
-    def _reset_one(self, i: int, seed, load, q0, disturbance) -> None:
+    def _reset_one(self, i: int, seed, options: dict, disturbance) -> None:
         u = self._protos[i]
         if seed is not None or self._rngs[i] is None:
             self._rngs[i], _ = seeding.np_random(seed)
-        rng = self._rngs[i]
-        if load is not None:
-            load = _load_range(load)[0]
-        else:
-            lo, hi = u.load_range
-            load = float(rng.uniform(lo, hi)) if hi > lo else lo
-        q0 = _joint_vector("q0", u.q0 if q0 is None else q0, self.n)
-        if u.reset_noise_scale > 0:
-            q0 = q0 + rng.uniform(-u.reset_noise_scale, u.reset_noise_scale, self.n)
-        dist = self._disturbances[i] if disturbance is None else make_disturbance(
-            disturbance, self.n, None, u.robot.paper_amplitude, u.robot.random_amplitude)
-        dist.reset(rng, u.duration)
-        self._w[i] = dist(np.arange(self._steps + 1) * self.dt)  # the whole episode's ZOH values
+        dist = self._disturbances[i] if disturbance is None else u.make_disturbance(disturbance)
+        load, q0, w = u.draw_episode(self._rngs[i], options, dist)
         ph = self.physics[i]
-        self.load[i] = load
-        ph.set_params(u._plant_at(load))
+        ph.set_params(u.plant_at(load))
         ph.reset(q0)
-        self.q[i], self.qd[i], self.time[i] = q0, 0.0, 0.0
-        self.step_count[i], self.hold[i], self.locked[i] = 0, q0, False
-        self.phase[i] = -1
+        self.q[i], self.qd[i] = q0, 0.0
+        self.task.start(i, q0, load, w)
         self._enter_phase(i, 0)
 
     def _enter_phase(self, i: int, k: int) -> None:
-        if self.phase[i] >= 0:  # joints leaving control keep their final reference
-            prev = self.phase[i]
-            self.hold[i, self._ctrl[prev]] = self._target[prev, self._ctrl[prev]]
-        self.phase[i] = k
-        self.phase_q0[i] = self.q[i]
-        if np.any(self._lock[k] != self.locked[i]):
+        was = self.locked[i] if self.task.phase[i] >= 0 else np.zeros(self.n, bool)
+        self.task.enter_phase(i, k, self.q[i])
+        lock = self.proto.plan_table.locked[k]
+        if np.any(lock != was):
             ph = self.physics[i]
-            ph.data.qpos[:], ph.data.qvel[:], ph.data.time = self.q[i], self.qd[i], self.time[i]
-            ph.set_brakes(self._lock[k])  # impulse on newly locked joints, eq_data, eq_active
+            ph.data.qpos[:], ph.data.qvel[:], ph.data.time = self.q[i], self.qd[i], self.task.time[i]
+            ph.set_brakes(lock)  # impulse on newly locked joints, eq_data, eq_active
             self.qd[i] = ph.data.qvel
-            self.locked[i] = self._lock[k]
 
     # --- step ------------------------------------------------------------------------------------
     def step(self, actions):
@@ -212,80 +200,33 @@ class BatchedArmEnv(VectorEnv):
         if not np.all(np.isfinite(a)):
             raise ValueError("actions must be finite")
         done_before = self._autoreset.copy()
-        if done_before.any():  # NEXT_STEP autoreset: these instances restart and ignore their action
-            for i in np.flatnonzero(done_before):
-                self._reset_one(i, None, None, None, None)
+        for i in np.flatnonzero(done_before):  # NEXT_STEP autoreset: these instances restart and ignore their action
+            self._reset_one(i, None, {}, None)
         a = np.clip(a, -1.0, 1.0)
-        N = self.num_envs
-        torque = np.zeros((N, self.n))
-        torque[:, self.active] = a * self.torque_limits[self.active]
-        w = self._w[np.arange(N), self.step_count]
-        self._physics_step(torque, w, ~done_before)
-        run = ~done_before
-        self.step_count[run] += 1
-        self.time[run] = self.step_count[run] * self.dt
-        due = run & (self.phase + 1 < len(self.plan)) & (self.time >= self._ends[self.phase] - 1e-9)
-        for i in np.flatnonzero(due):  # phase changes are rare: loop over the few instances that switch
-            while self.phase[i] + 1 < len(self.plan) and self.time[i] >= self._ends[self.phase[i]] - 1e-9:
-                self._enter_phase(i, self.phase[i] + 1)
-        diverged = run & ~(np.all(np.isfinite(self.q), axis=1) & np.all(np.isfinite(self.qd), axis=1)
-                           & (np.max(np.abs(self.qd), axis=1) <= self.proto.max_speed))
-        obs = np.nan_to_num(self._obs(), nan=0.0, posinf=1e6, neginf=-1e6)
-        ctrl = self._ctrl[self.phase]
-        e = np.where(ctrl, obs[:, self.obs_slices["q"]] - obs[:, self.obs_slices["q_ref"]], 0.0)
-        ed = np.where(ctrl, obs[:, self.obs_slices["qd"]] - obs[:, self.obs_slices["qd_ref"]], 0.0)
-        wts = self.proto.weights
-        terms = {"reward_tracking": -wts["tracking"] * np.sum(e**2, axis=1),
-                 "reward_velocity": -wts["velocity"] * np.sum(ed**2, axis=1),
-                 "reward_torque": -wts["torque"] * np.sum(a**2, axis=1),
-                 "reward_divergence": np.where(diverged, -self.proto.divergence_penalty, 0.0)}
-        reward = sum(terms.values())
-        truncated = run & ~diverged & (self.step_count >= self._steps)
-        reward = np.where(done_before, 0.0, reward)
+        task, run = self.task, ~done_before
+        torque = task.torques(a)
+        w = task.disturbance_now()
+        stable = self._physics_step(torque, w, run)
+        for i in task.advance(run):  # phase changes are rare: loop over the few instances that switch
+            while task.phase_due()[i]:
+                self._enter_phase(i, task.phase[i] + 1)
+        obs, terms, diverged, truncated, e = task.outcome(self.q, self.qd, a, stable, run)
+        reward = np.where(done_before, 0.0, sum(terms.values()))
         self._autoreset = diverged | truncated
-        return obs, reward, diverged, truncated, self._infos(torque, w, diverged, terms, e)
+        return obs, reward, diverged, truncated, task.infos(torque, w, diverged, terms, e)
 
-    def _physics_step(self, torque, w, run) -> None:
+    def _physics_step(self, torque, w, run) -> np.ndarray:
+        """Advance the instances ``run`` one control period; returns (N,) False where MuJoCo found the
+        state unstable (and reset it)."""
         nstep = self.proto.frame_skip
-        state = np.concatenate([self.time[:, None], self.q, self.qd], axis=1)
+        clock = np.full((self.num_envs, 1), _CLOCK)
+        state = np.concatenate([clock, self.q, self.qd], axis=1)
         control = np.concatenate([torque, w, self.locked.astype(float)], axis=1)[:, None, :]
         out, _ = rollout.rollout(self._models, self._datas, state, np.repeat(control, nstep, axis=1),
                                  control_spec=_CONTROL, nstep=nstep, persistent_pool=True)
         last = out[:, -1]
         self.q[run], self.qd[run] = last[run, 1:1 + self.n], last[run, 1 + self.n:1 + 2 * self.n]
-
-    # --- observations and infos ------------------------------------------------------------------
-    def reference(self):
-        """(q_ref, q̇_ref, q̈_ref) of every instance, (N, n) each."""
-        k = self.phase
-        ctrl, target, q0 = self._ctrl[k], self._target[k], self.phase_q0
-        tau = np.clip((self.time - self._starts[k]) / self._dur[k], 0.0, 1.0)[:, None]
-        T = self._dur[k][:, None]
-        step = self._step_profile[k][:, None]
-        s = np.where(step, 1.0, tau**3 * (10 - 15 * tau + 6 * tau**2))
-        ds = np.where(step, 0.0, 30 * tau**2 * (1 - tau) ** 2 / T)
-        dds = np.where(step, 0.0, 60 * tau * (1 - tau) * (1 - 2 * tau) / T**2)
-        dq = target - q0
-        return (np.where(ctrl, q0 + dq * s, self.hold), np.where(ctrl, dq * ds, 0.0), np.where(ctrl, dq * dds, 0.0))
-
-    def _obs(self) -> np.ndarray:
-        q_ref, qd_ref, qdd_ref = self.reference()
-        k = self.phase
-        progress = np.clip((self.time - self._starts[k]) / self._dur[k], 0.0, 1.0)
-        return np.concatenate([self.q, self.qd, q_ref, qd_ref, qdd_ref, self._ctrl[k].astype(float),
-                               self.locked.astype(float), k[:, None].astype(float), progress[:, None]], axis=1)
-
-    def _infos(self, torque, w, diverged, terms, e=None) -> dict:
-        if e is None:
-            obs = self._obs()
-            e = np.where(self._ctrl[self.phase], obs[:, self.obs_slices["q"]] - obs[:, self.obs_slices["q_ref"]], 0.0)
-        info = {"time": self.time.copy(), "phase": self.phase.copy(), "load": self.load.copy(),
-                "disturbance": np.asarray(w, float).copy(), "torque": np.asarray(torque, float).copy(),
-                "tracking_error": e, "controlled": self._ctrl[self.phase].copy(), "locked": self.locked.copy(),
-                "diverged": np.asarray(diverged, bool).copy()}
-        if terms:
-            info.update(terms)
-        return info
+        return last[:, 0] >= _CLOCK
 
     def close_extras(self, **kwargs):
         self.physics, self._models, self._datas = [], [], []

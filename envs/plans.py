@@ -14,8 +14,6 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-CONFIGS = ("AAA", "AAP", "APA", "PAA", "APP", "PAP", "PPA")
-SETPOINT = float(np.deg2rad(20.0))  # the paper's set-point of every joint
 PROFILES = ("quintic", "step")
 
 
@@ -108,71 +106,14 @@ def validate_plan(phases: Iterable, active: Sequence[bool]) -> tuple[Phase, ...]
     return plan
 
 
-def active_mask(config: str) -> np.ndarray:
-    if not isinstance(config, str) or config not in CONFIGS:
-        raise ValueError(f"unknown configuration {config!r}; valid: {', '.join(CONFIGS)}")
-    return np.array([c == "A" for c in config])
-
-
-# Paper plans (Siqueira & Terra Section 5; DESIGN.md §3) and plans for the other configurations built
-# by the rule of Section 3. Repositioning target of PAP's joint 2 is our choice: controlling the passive
-# joint 1 through joint 2 swings joint 2 back by about twice joint 1's travel (M11/M12 ≈ 2 near the
-# set-point), so joint 2 is first moved to 60° and ends that phase near its 20° set-point.
-PAP_REPOSITION = np.deg2rad(60.0)
-
-
-def ratchet(passive: int, driver: int, other: int, start: float, goal: float, home: float, steps: int,
-            duration: float, reset: float) -> tuple[Phase, ...]:
-    """Move a passive joint from ``start`` to ``goal`` in ``steps`` strokes of a driver joint, as a ratchet.
-
-    Each stroke controls ``passive`` (``other`` locked) over ``duration``; then ``passive`` is locked
-    and ``driver`` returns to ``home`` over ``reset``. Why strokes: with ``other`` locked the passive joint's
-    generalised momentum p = M_pp q̇_p + M_pd q̇_d changes only by its own friction, ṗ = −f_p q̇_p, so a
-    stroke of Δ ends with q̇_d = −f_p Δ / M_pd and the driver swings by about (M_pp/M_pd + f_p T/(2M_pd)) Δ.
-    For PPA's base joint (M00/M02 ≈ 8.4, f0/M02 ≈ 15 s⁻¹) one 20° stroke needs a swing past 110°,
-    where M02 changes sign and the arm is lost; eight 2.5° strokes swing joint 2 by about 30°.
-    """
-    out = []
-    for i in range(1, steps + 1):
-        out.append(Phase((passive,), duration, locked=(other,), target=(float(start + (goal - start) * i / steps),)))
-        out.append(Phase((driver,), reset, locked=(passive, other), target=(float(home),)))
-    return tuple(out)
-
-
-def paper_plan(config: str, plan: str = "default", setpoint=SETPOINT, q0=0.0) -> tuple[Phase, ...]:
-    """The default phase plan of a UArm II configuration (targets None → the set-point).
-
-    ``setpoint`` and ``q0`` (rad, scalar or per joint) are used only by plans whose intermediate
-    targets depend on them (PPA's strokes).
-    """
-    active = active_mask(config)
-    sp, q0 = np.broadcast_to(np.asarray(setpoint, float), (3,)), np.broadcast_to(np.asarray(q0, float), (3,))
-    if plan not in ("default", "redundant"):
-        raise ValueError(f"plan must be 'default', 'redundant' or a sequence of phases, found {plan!r}")
-    if plan == "redundant" and config != "APA":
-        raise ValueError(f"plan='redundant' (actuation-redundant first phase) exists for APA only, not {config}")
-    plans = {
-        "AAA": (Phase((0, 1, 2), 4.0),),
-        # Possibility 2, then 3: the passive joint is controlled together with one active joint while
-        # the active joint next to it (the proximal one when there are two, as the paper's APA) stays
-        # free to drive it; then the passive joint is locked and the active joints are controlled.
-        "APA": (Phase((1, 2), 1.0), Phase((0, 2), 4.0, locked=(1,))),
-        "AAP": (Phase((0, 2), 1.0), Phase((0, 1), 4.0, locked=(2,))),
-        "PAA": (Phase((0, 2), 1.0), Phase((1, 2), 4.0, locked=(0,))),
-        # Possibility 1 (one passive joint at a time, the other locked, the distal one first as in the
-        # paper's PAP), then the active joint.
-        "PAP": (Phase((2,), 1.0, locked=(0,)), Phase((1,), 4.0, locked=(0, 2), target=(PAP_REPOSITION,)),
-                Phase((0,), 0.7, locked=(2,)), Phase((1,), 3.0, locked=(0, 2))),
-        "APP": (Phase((2,), 1.0, locked=(1,)), Phase((1,), 1.0, locked=(2,)), Phase((0,), 3.0, locked=(1, 2))),
-        # Possibility 1 as a ratchet (see `ratchet`): joint 1 in four strokes, joint 0 in eight, each
-        # followed by joint 2 returning to 0 with both passive joints locked, then joint 2 to its set-point.
-        "PPA": (ratchet(1, 2, 0, q0[1], sp[1], q0[2], 4, 0.4, 0.3) + ratchet(0, 2, 1, q0[0], sp[0], q0[2], 8, 0.3, 0.3)[:-1]
-                + (Phase((2,), 1.0, locked=(0, 1)),)),
-    }
-    out = plans[config]
-    if plan == "redundant":
-        out = (Phase((1,), 1.0),) + out[1:]
-    return validate_plan(out, active)
+def quintic_profile(tau, T):
+    """The normalized fifth-degree polynomial from rest to rest: ``(s, ds/dt, d²s/dt²)`` at ``tau`` =
+    t / T in [0, 1] (arrays broadcast), with s(0) = 0, s(1) = 1 and zero velocity and acceleration at
+    both ends. The one quintic of the package: the environments' references are built from it."""
+    s = tau**3 * (10 - 15 * tau + 6 * tau**2)
+    ds = 30 * tau**2 * (1 - tau) ** 2 / T
+    dds = 60 * tau * (1 - tau) * (1 - 2 * tau) / T**2
+    return s, ds, dds
 
 
 def quintic(q0, qf, T: float, t):
@@ -180,12 +121,6 @@ def quintic(q0, qf, T: float, t):
 
     ``q0``/``qf`` broadcast against ``t``; beyond T the target is held.
     """
-    if np.ndim(t) == 0:  # one time (the env's step): Python floats, same values, no array overhead
-        tau = min(max(float(t) / T, 0.0), 1.0)
-    else:
-        tau = np.clip(np.asarray(t, float) / T, 0.0, 1.0)
-    s = tau**3 * (10 - 15 * tau + 6 * tau**2)
-    ds = 30 * tau**2 * (1 - tau) ** 2 / T
-    dds = 60 * tau * (1 - tau) * (1 - 2 * tau) / T**2
+    s, ds, dds = quintic_profile(np.clip(np.asarray(t, float) / T, 0.0, 1.0), T)
     dq = np.asarray(qf, float) - np.asarray(q0, float)
     return q0 + dq * s, dq * ds, dq * dds

@@ -1,8 +1,11 @@
-"""Two-joint SCARA of Lin & Brandt with an unknown load ε at the tip."""
+"""Two-joint SCARA of Lin & Brandt with an unknown load ε at the tip: the domain module (environment,
+documentation, registration)."""
 
 from __future__ import annotations
 
 import numpy as np
+from gymnasium.envs.registration import register, registry
+from gymnasium.utils import EzPickle
 
 from .arm_env import ArmEnv
 from .params import SCARA
@@ -10,9 +13,10 @@ from .plans import Phase
 
 START = np.deg2rad([60.0, -30.0])
 EPISODE_SECONDS = 80.0
+ID = "robustarms/SCARA-v0"
 
 
-class SCARAEnv(ArmEnv):
+class SCARAEnv(ArmEnv, EzPickle):
     r"""
     ## Description
     The two-joint SCARA of Lin & Brandt ("An optimal control approach to robust control of robot
@@ -49,11 +53,23 @@ class SCARAEnv(ArmEnv):
     divergence (non-finite or unstable state, or a speed above ``max_speed``).
 
     ## Arguments
-    As for ``UArmIIEnv`` (``plan``, ``setpoint`` default 0, ``q0``, ``load``, ``nominal_load``
-    default 0.5, the scales, ``disturbance`` default "random" with a 0.002 N·m bound, "paper" being the
-    Siqueira–Terra signal on joints 0 and 1 at 0.01 N·m peak scale (Lin & Brandt have no exogenous
-    disturbance), ``plane``, ``torque_limits``, ``frame_skip`` default 10, ``hold_time`` default 0,
-    reward weights, ``render_mode``), plus ``duration`` (s) of the regulation phase.
+    The SCARA's own arguments and defaults; every other keyword argument is the UArm II's
+    (``load``, the scales, ``disturbance``, ``plane``, ``torque_limits``, reward weights,
+    ``max_speed``, ``reset_noise_scale``, ``render_mode``; see :class:`~robustarms.envs.uarm2.UArmIIEnv`):
+
+    | argument | default | meaning |
+    |---|---|---|
+    | plan | "default" | "default" (the regulation phase) or a sequence of phases |
+    | duration | 80.0 | s, of the regulation phase |
+    | setpoint | 0 | target of both joints (rad) |
+    | q0 | (60°, −30°) | start position (rad) |
+    | nominal_load | 0.5 | load assumed by ``env.unwrapped.nominal`` |
+    | frame_skip | 10 | 1 ms physics steps per control step (control period 10 ms) |
+    | hold_time | 0.0 | seconds after the plan before truncation |
+
+    ``disturbance="random"`` (the default) is bounded by 0.002 N·m per joint; ``"paper"`` is the
+    Siqueira–Terra signal on joints 0 and 1 at a 0.01 N·m peak scale (Lin & Brandt have no exogenous
+    disturbance).
 
     ## Version History
     * v0: initial release (MuJoCo 4, Gymnasium 1.x).
@@ -61,17 +77,22 @@ class SCARAEnv(ArmEnv):
 
     robot = SCARA
 
-    def __init__(self, plan="default", duration: float = EPISODE_SECONDS, setpoint=0.0, q0=START, load=(0.0, 1.0),
-                 nominal_load: float = 0.5, mass_scale=1.0, inertia_scale=1.0, friction_scale=1.0,
-                 disturbance="random", disturbance_amplitude=None, plane: str = "horizontal",
-                 torque_limits=None, frame_skip: int = 10, hold_time: float = 0.0, tracking_weight: float = 10.0,
-                 velocity_weight: float = 0.1, torque_weight: float = 0.01, divergence_penalty: float = 100.0,
-                 max_speed: float = 50.0, reset_noise_scale: float = 0.0, render_mode=None, width: int = 480,
-                 height: int = 480):
-        kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
+    def __init__(self, plan="default", duration: float = EPISODE_SECONDS, q0=START, nominal_load: float = 0.5,
+                 frame_skip: int = 10, hold_time: float = 0.0, **kwargs):
+        EzPickle.__init__(self, plan=plan, duration=duration, q0=q0, nominal_load=nominal_load, frame_skip=frame_skip,
+                          hold_time=hold_time, **kwargs)
         if isinstance(plan, str):
             if plan != "default":
                 raise ValueError(f"plan must be 'default' or a sequence of phases, found {plan!r}")
             plan = (Phase((0, 1), duration, profile="step"),)
-        super().__init__(active=(True, True), plan=plan, ezpickle_kwargs=kwargs,
-                         **{k: v for k, v in kwargs.items() if k not in ("plan", "duration")})
+        super().__init__(active=(True, True), plan=plan, q0=q0, nominal_load=nominal_load, frame_skip=frame_skip,
+                         hold_time=hold_time, **kwargs)
+
+
+def register_ids() -> None:
+    """Register ``robustarms/SCARA-v0`` with its episode length."""
+    if ID not in registry:
+        register(id=ID, entry_point="robustarms.envs.scara:SCARAEnv", max_episode_steps=SCARAEnv().episode_steps)
+
+
+__all__ = ["SCARAEnv", "ID", "START", "EPISODE_SECONDS", "register_ids"]

@@ -1,13 +1,92 @@
-"""UArm II: the three-link planar arm of Siqueira & Terra in its seven actuation configurations."""
+"""UArm II: the three-link planar arm of Siqueira & Terra in its seven actuation configurations.
+
+The domain module: the configurations and their phase plans, the environment class and its
+documentation, and the registration of its ids.
+"""
 
 from __future__ import annotations
 
-from .arm_env import ArmEnv, _joint_vector
+import numpy as np
+from gymnasium.envs.registration import register, registry
+from gymnasium.utils import EzPickle
+
+from .arm_env import ArmEnv
 from .params import UARM2
-from .plans import CONFIGS, SETPOINT, active_mask, paper_plan
+from .plans import Phase, validate_plan
+
+CONFIGS = ("AAA", "AAP", "APA", "PAA", "APP", "PAP", "PPA")
+SETPOINT = float(np.deg2rad(20.0))  # the paper's set-point of every joint
+IDS = tuple(f"robustarms/UArmII-{c}-v0" for c in CONFIGS)
 
 
-class UArmIIEnv(ArmEnv):
+def active_mask(config: str) -> np.ndarray:
+    if not isinstance(config, str) or config not in CONFIGS:
+        raise ValueError(f"unknown configuration {config!r}; valid: {', '.join(CONFIGS)}")
+    return np.array([c == "A" for c in config])
+
+
+# Paper plans (Siqueira & Terra Section 5; docs/design.md §3) and plans for the other configurations built
+# by the rule of Section 3. Repositioning target of PAP's joint 2 is our choice: controlling the passive
+# joint 1 through joint 2 swings joint 2 back by about twice joint 1's travel (M11/M12 ≈ 2 near the
+# set-point), so joint 2 is first moved to 60° and ends that phase near its 20° set-point.
+PAP_REPOSITION = np.deg2rad(60.0)
+
+
+def ratchet(passive: int, driver: int, other: int, start: float, goal: float, home: float, steps: int,
+            duration: float, reset: float) -> tuple[Phase, ...]:
+    """Move a passive joint from ``start`` to ``goal`` in ``steps`` strokes of a driver joint, as a ratchet.
+
+    Each stroke controls ``passive`` (``other`` locked) over ``duration``; then ``passive`` is locked
+    and ``driver`` returns to ``home`` over ``reset``. Why strokes: with ``other`` locked the passive joint's
+    generalised momentum p = M_pp q̇_p + M_pd q̇_d changes only by its own friction, ṗ = −f_p q̇_p, so a
+    stroke of Δ ends with q̇_d = −f_p Δ / M_pd and the driver swings by about (M_pp/M_pd + f_p T/(2M_pd)) Δ.
+    For PPA's base joint (M00/M02 ≈ 8.4, f0/M02 ≈ 15 s⁻¹) one 20° stroke needs a swing past 110°,
+    where M02 changes sign and the arm is lost; eight 2.5° strokes swing joint 2 by about 30°.
+    """
+    out = []
+    for i in range(1, steps + 1):
+        out.append(Phase((passive,), duration, locked=(other,), target=(float(start + (goal - start) * i / steps),)))
+        out.append(Phase((driver,), reset, locked=(passive, other), target=(float(home),)))
+    return tuple(out)
+
+
+def paper_plan(config: str, plan: str = "default", setpoint=SETPOINT, q0=0.0) -> tuple[Phase, ...]:
+    """The default phase plan of a UArm II configuration (targets None → the set-point).
+
+    ``setpoint`` and ``q0`` (rad, scalar or per joint) are used only by plans whose intermediate
+    targets depend on them (PPA's strokes).
+    """
+    active = active_mask(config)
+    sp, q0 = np.broadcast_to(np.asarray(setpoint, float), (3,)), np.broadcast_to(np.asarray(q0, float), (3,))
+    if plan not in ("default", "redundant"):
+        raise ValueError(f"plan must be 'default', 'redundant' or a sequence of phases, found {plan!r}")
+    if plan == "redundant" and config != "APA":
+        raise ValueError(f"plan='redundant' (actuation-redundant first phase) exists for APA only, not {config}")
+    plans = {
+        "AAA": (Phase((0, 1, 2), 4.0),),
+        # Possibility 2, then 3: the passive joint is controlled together with one active joint while
+        # the active joint next to it (the proximal one when there are two, as the paper's APA) stays
+        # free to drive it; then the passive joint is locked and the active joints are controlled.
+        "APA": (Phase((1, 2), 1.0), Phase((0, 2), 4.0, locked=(1,))),
+        "AAP": (Phase((0, 2), 1.0), Phase((0, 1), 4.0, locked=(2,))),
+        "PAA": (Phase((0, 2), 1.0), Phase((1, 2), 4.0, locked=(0,))),
+        # Possibility 1 (one passive joint at a time, the other locked, the distal one first as in the
+        # paper's PAP), then the active joint.
+        "PAP": (Phase((2,), 1.0, locked=(0,)), Phase((1,), 4.0, locked=(0, 2), target=(PAP_REPOSITION,)),
+                Phase((0,), 0.7, locked=(2,)), Phase((1,), 3.0, locked=(0, 2))),
+        "APP": (Phase((2,), 1.0, locked=(1,)), Phase((1,), 1.0, locked=(2,)), Phase((0,), 3.0, locked=(1, 2))),
+        # Possibility 1 as a ratchet (see `ratchet`): joint 1 in four strokes, joint 0 in eight, each
+        # followed by joint 2 returning to 0 with both passive joints locked, then joint 2 to its set-point.
+        "PPA": (ratchet(1, 2, 0, q0[1], sp[1], q0[2], 4, 0.4, 0.3) + ratchet(0, 2, 1, q0[0], sp[0], q0[2], 8, 0.3, 0.3)[:-1]
+                + (Phase((2,), 1.0, locked=(0, 1)),)),
+    }
+    out = plans[config]
+    if plan == "redundant":
+        out = (Phase((1,), 1.0),) + out[1:]
+    return validate_plan(out, active)
+
+
+class UArmIIEnv(ArmEnv, EzPickle):
     r"""
     ## Description
     The UArm II (Siqueira & Terra, "Nonlinear H∞ control for underactuated manipulators with
@@ -39,7 +118,7 @@ class UArmIIEnv(ArmEnv):
     first as in the paper's PAP); the active joints come last. In PPA the only active joint is the
     distal one, and a passive joint's friction makes one stroke swing it far past where its coupling
     changes sign, so each passive joint moves in small strokes with joint 2 returning home between
-    them (:func:`~robustarms.envs.plans.ratchet`). A custom plan is a sequence of :class:`~robustarms.envs.plans.Phase` or dicts.
+    them (:func:`~robustarms.envs.uarm2.ratchet`). A custom plan is a sequence of :class:`~robustarms.envs.plans.Phase` or dicts.
 
     ## Action Space
     ``Box(-1, 1, (n_active,), float32)``: normalized torques of the active joints in joint order,
@@ -117,20 +196,20 @@ class UArmIIEnv(ArmEnv):
 
     robot = UARM2
 
-    def __init__(self, config: str = "AAA", plan="default", setpoint=SETPOINT, q0=0.0, load=(0.0, 1.0),
-                 nominal_load: float = 0.0, mass_scale=1.0, inertia_scale=1.0, friction_scale=1.0,
-                 disturbance="random", disturbance_amplitude=None, plane: str = "horizontal",
-                 torque_limits=None, frame_skip: int = 5, hold_time: float = 1.0, tracking_weight: float = 10.0,
-                 velocity_weight: float = 0.1, torque_weight: float = 0.01, divergence_penalty: float = 100.0,
-                 max_speed: float = 50.0, reset_noise_scale: float = 0.0, render_mode=None, width: int = 480,
-                 height: int = 480):
-        kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
-        active = active_mask(config)
+    def __init__(self, config: str = "AAA", plan="default", setpoint=SETPOINT, **kwargs):
+        EzPickle.__init__(self, config=config, plan=plan, setpoint=setpoint, **kwargs)
         self.config = config
-        phases = (paper_plan(config, plan, _joint_vector("setpoint", setpoint, 3), _joint_vector("q0", q0, 3))
-                  if isinstance(plan, str) else plan)
-        super().__init__(active=active, plan=phases, ezpickle_kwargs=kwargs,
-                         **{k: v for k, v in kwargs.items() if k not in ("config", "plan")})
+        active = active_mask(config)
+        named = (lambda sp, q0: paper_plan(config, plan, sp, q0)) if isinstance(plan, str) else plan
+        super().__init__(active=active, plan=named, setpoint=setpoint, **kwargs)
 
 
-__all__ = ["UArmIIEnv", "CONFIGS"]
+def register_ids() -> None:
+    """Register ``robustarms/UArmII-<config>-v0`` for every configuration, with its episode length."""
+    for config, env_id in zip(CONFIGS, IDS, strict=True):
+        if env_id not in registry:
+            register(id=env_id, entry_point="robustarms.envs.uarm2:UArmIIEnv", kwargs={"config": config},
+                     max_episode_steps=UArmIIEnv(config=config).episode_steps)
+
+
+__all__ = ["UArmIIEnv", "CONFIGS", "IDS", "SETPOINT", "active_mask", "paper_plan", "ratchet", "register_ids"]

@@ -1,0 +1,257 @@
+"""The task of a phase-planned arm, written once for N instances: what ArmEnv and BatchedArmEnv share.
+
+A single environment is the N = 1 case. Everything here is arrays with a leading instance axis:
+
+* :class:`PlanTable`: a validated plan as arrays indexed by phase (controlled and locked masks,
+  targets, start and end times, profile);
+* :func:`draw_episode`: one instance's draws at a reset, in a fixed order (load, start noise,
+  disturbance) from the generator it is given;
+* :class:`Task`: the episode state of N instances (step count, phase, hold values, phase start
+  positions, disturbance tables) and what a step computes from the measured state: the reference,
+  the observation, the reward terms, divergence and the info arrays.
+
+The MuJoCo side (stepping, brakes) stays with the environments: :mod:`.physics` for one instance,
+``mujoco.rollout`` in :mod:`.batched`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .plans import Phase, quintic_profile
+
+_PHASE_EPS = 1e-9  # s: a phase ends when the step time reaches its end within this (exact multiples of dt)
+
+
+def joint_vector(name: str, value, n: int) -> np.ndarray:
+    """``value`` as ``n`` finite floats (a scalar is broadcast); errors name ``name``."""
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}: expected a finite scalar or {n} values but found {value!r}")
+    return arr
+
+
+def load_range(load) -> tuple[float, float]:
+    """``(low, high)`` of a load given as a number or a pair, with ``0 <= low <= high``."""
+    lo, hi = (load, load) if np.ndim(load) == 0 else tuple(load) if len(load) == 2 else (None, None)
+    if lo is None or not all(isinstance(v, (int, float, np.floating, np.integer)) for v in (lo, hi)):
+        raise ValueError(f"load must be a number or a (low, high) pair, found {load!r}")
+    if not (np.isfinite(lo) and np.isfinite(hi)) or lo < 0 or hi < lo:
+        raise ValueError(f"load must satisfy 0 <= low <= high (finite), found {load!r}")
+    return float(lo), float(hi)
+
+
+class PlanTable:
+    """A validated plan as arrays indexed by phase ``k``.
+
+    ``controlled``, ``locked`` (P, n) bool; ``target`` (P, n) rad (zero off the controlled joints);
+    ``duration``, ``start``, ``end`` (P,) s; ``step`` (P,) True where the profile is a step.
+    """
+
+    def __init__(self, plan: tuple[Phase, ...], setpoint: np.ndarray, n: int):
+        P = len(plan)
+        self.plan, self.n = plan, n
+        self.controlled, self.locked = np.zeros((P, n), bool), np.zeros((P, n), bool)
+        self.target = np.zeros((P, n))
+        for k, ph in enumerate(plan):
+            c = list(ph.controlled)
+            self.controlled[k, c] = True
+            self.locked[k, list(ph.locked)] = True
+            self.target[k, c] = self.phase_target(ph, setpoint)
+        self.step = np.array([ph.profile == "step" for ph in plan])
+        self.duration = np.array([ph.duration for ph in plan], float)
+        self.end = np.cumsum(self.duration)
+        self.start = np.r_[0.0, self.end[:-1]]
+
+    @staticmethod
+    def phase_target(ph: Phase, setpoint: np.ndarray) -> np.ndarray:
+        """Targets of a phase's controlled joints: its own, else the set-point's."""
+        return setpoint[list(ph.controlled)] if ph.target is None else np.asarray(ph.target, float)
+
+    def __len__(self) -> int:
+        return len(self.plan)
+
+    def final_targets(self, q0: np.ndarray) -> np.ndarray:
+        """Where each joint should be at the end of the plan: its last phase target, else ``q0``."""
+        out = np.array(q0, float)
+        for k in range(len(self)):
+            out[self.controlled[k]] = self.target[k, self.controlled[k]]
+        return out
+
+
+def draw_episode(rng: np.random.Generator, loads: tuple[float, float], q0: np.ndarray, noise_scale: float,
+                 disturbance, load: float | None, horizon: float, times: np.ndarray):
+    """One instance's draws at a reset, always in this order: the load (unless given), the start-position
+    noise, the disturbance's realisation. Returns ``(load, q0, w)`` with ``w`` the disturbance's values
+    at ``times`` (the whole episode's zero-order-held table)."""
+    if load is None:
+        lo, hi = loads
+        load = float(rng.uniform(lo, hi)) if hi > lo else lo
+    if noise_scale > 0:
+        q0 = q0 + rng.uniform(-noise_scale, noise_scale, len(q0))
+    disturbance.reset(rng, horizon)
+    return load, q0, np.asarray(disturbance(times), float)
+
+
+class Task:
+    """Episode state and per-step task logic of ``num`` instances of one plan.
+
+    Parameters
+    ----------
+    table : PlanTable
+        The plan.
+    num : int
+        Number of instances.
+    dt : float
+        Control period (s).
+    episode_steps : int
+        Steps until truncation.
+    active : ndarray of bool, shape (n,)
+        Joints with a motor.
+    torque_limits : ndarray, shape (n,)
+        N·m at action ±1.
+    weights : dict
+        ``tracking``, ``velocity``, ``torque`` reward weights.
+    divergence_penalty, max_speed : float
+        Reward on divergence; the joint speed (rad/s) above which an episode has diverged.
+
+    Notes
+    -----
+    What a step reads of the current phase (its masks, the reference's start, span and timing) is
+    gathered per instance when the instance enters the phase, so that a step is a few array
+    operations whatever the number of instances (a single env is ``num = 1``).
+    """
+
+    def __init__(self, table: PlanTable, num: int, dt: float, episode_steps: int, active, torque_limits, weights: dict,
+                 divergence_penalty: float, max_speed: float):
+        self.table, self.num, self.n, self.dt = table, int(num), table.n, float(dt)
+        self.episode_steps = int(episode_steps)
+        self.active, self.torque_limits = np.asarray(active, bool), np.asarray(torque_limits, float)
+        self._active_idx = np.flatnonzero(self.active)
+        self._active_limits = self.torque_limits[self._active_idx]
+        self.weights, self.divergence_penalty, self.max_speed = dict(weights), float(divergence_penalty), float(max_speed)
+        N, n = self.num, self.n
+        self._rows = np.arange(N)
+        self.step_count, self.phase = np.zeros(N, int), np.zeros(N, int)
+        self.time = np.zeros(N)
+        self.hold, self.phase_q0 = np.zeros((N, n)), np.zeros((N, n))
+        self.load = np.zeros(N)
+        self.w = np.zeros((N, self.episode_steps + 1, n))
+        self.times = np.arange(self.episode_steps + 1) * self.dt  # when each row of a disturbance table applies
+        # the current phase of each instance, gathered at phase entry (see Notes)
+        self._ctrl, self._masks = np.zeros((N, n), bool), np.zeros((N, 2 * n))
+        self._base, self._span = np.zeros((N, n)), np.zeros((N, n))  # reference = base + span · s(τ)
+        self._start, self._duration = np.zeros((N, 1)), np.ones((N, 1))
+        self._ends = np.full(N, np.inf)  # when the phase hands over to the next (inf in the last phase)
+        self._has_step = bool(table.step.any())
+        self._step = np.zeros((N, 1), bool)
+
+    # --- episodes and phases ---------------------------------------------------------------------
+    def start(self, i: int, q0: np.ndarray, load: float, w: np.ndarray) -> None:
+        """Instance ``i`` begins an episode at rest at ``q0`` (phase 0 is entered by :meth:`enter_phase`)."""
+        self.step_count[i], self.time[i], self.load[i] = 0, 0.0, load
+        self.hold[i] = q0  # the reference of each joint outside its controlled phases
+        self.w[i] = w
+        self.phase[i] = -1
+
+    def enter_phase(self, i: int, k: int, q: np.ndarray) -> None:
+        """Instance ``i`` enters phase ``k`` at position ``q``: joints leaving control keep their final
+        reference as hold value; the new phase's reference starts at ``q``."""
+        t = self.table
+        prev = self.phase[i]
+        if prev >= 0:
+            c = t.controlled[prev]
+            self.hold[i, c] = t.target[prev, c]
+        self.phase[i] = k
+        self.phase_q0[i] = q
+        ctrl = t.controlled[k]
+        self._ctrl[i] = ctrl
+        self._masks[i] = np.concatenate([ctrl, t.locked[k]])
+        self._base[i] = np.where(ctrl, q, self.hold[i])
+        self._span[i] = np.where(ctrl, t.target[k] - q, 0.0)
+        self._start[i, 0], self._duration[i, 0], self._step[i, 0] = t.start[k], t.duration[k], t.step[k]
+        self._ends[i] = t.end[k] - _PHASE_EPS if k + 1 < len(t) else np.inf
+
+    def advance(self, run: np.ndarray) -> np.ndarray:
+        """Count a step for the instances ``run``; returns the instances whose phase ends now."""
+        self.step_count += run
+        np.multiply(self.step_count, self.dt, out=self.time)  # exact multiples, free of floating accumulation
+        return np.flatnonzero(run & self.phase_due())
+
+    def phase_due(self) -> np.ndarray:
+        """(N,) True where the current phase has ended and another follows."""
+        return self.time >= self._ends
+
+    # --- what a step computes --------------------------------------------------------------------
+    def torques(self, a: np.ndarray) -> np.ndarray:
+        """Joint torques (N, n) of normalized actions (N, n_active) already clipped to [-1, 1]."""
+        torque = np.zeros((len(a), self.n))
+        torque[:, self._active_idx] = a * self._active_limits
+        return torque
+
+    def disturbance_now(self) -> np.ndarray:
+        """(N, n): each instance's disturbance over the coming control period (zero-order hold)."""
+        return self.w[self._rows, self.step_count]
+
+    def progress(self) -> np.ndarray:
+        """(N, 1): the fraction of the current phase elapsed, in [0, 1]."""
+        return np.minimum(np.maximum((self.time[:, None] - self._start) / self._duration, 0.0), 1.0)
+
+    def reference(self, tau: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q_ref, q̇_ref, q̈_ref), each (N, n): the quintic from the phase start to the target on the
+        controlled joints (a step where the profile says so), the hold values elsewhere."""
+        tau = self.progress() if tau is None else tau
+        if self.num == 1:  # one instance (the single env): the same formula on Python floats, no per-op array overhead
+            s, ds, dds = quintic_profile(float(tau[0, 0]), float(self._duration[0, 0]))
+        else:
+            s, ds, dds = quintic_profile(tau, self._duration)
+        if self._has_step:
+            s, ds, dds = np.where(self._step, 1.0, s), np.where(self._step, 0.0, ds), np.where(self._step, 0.0, dds)
+        return self._base + self._span * s, self._span * ds, self._span * dds
+
+    def observation(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """(N, 7n + 2): q, q̇, the reference, the controlled and locked masks, phase index, progress."""
+        tau = self.progress()
+        return np.concatenate([q, qd, *self.reference(tau), self._masks, self.phase[:, None], tau], axis=1)
+
+    def errors(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(q − q_ref, q̇ − q̇_ref) on the controlled joints, zero elsewhere, from observations (N, obs)."""
+        n, ctrl = self.n, self._ctrl
+        return (np.where(ctrl, obs[:, :n] - obs[:, 2 * n:3 * n], 0.0),
+                np.where(ctrl, obs[:, n:2 * n] - obs[:, 3 * n:4 * n], 0.0))
+
+    def diverged(self, q: np.ndarray, qd: np.ndarray, stable: np.ndarray) -> np.ndarray:
+        """(N,) an unstable MuJoCo state, a non-finite state or a joint speed above ``max_speed``."""
+        finite = np.logical_and.reduce(np.isfinite(q), axis=1) & np.logical_and.reduce(np.isfinite(qd), axis=1)
+        return ~(np.asarray(stable, bool) & finite & (np.maximum.reduce(np.abs(qd), axis=1) <= self.max_speed))
+
+    def outcome(self, q: np.ndarray, qd: np.ndarray, a: np.ndarray, stable: np.ndarray, run: np.ndarray):
+        """After a physics step of the instances ``run``: ``(obs, reward terms, diverged, truncated, e)``.
+
+        A diverged instance's observation has its non-finite entries replaced (0, ±1e6), as the reward
+        terms are computed from it; ``diverged`` and ``truncated`` are False outside ``run``.
+        """
+        diverged = run & self.diverged(q, qd, stable)
+        obs = self.observation(q, qd)
+        if diverged.any():
+            obs = np.nan_to_num(obs, nan=0.0, posinf=1e6, neginf=-1e6)
+        e, ed = self.errors(obs)
+        w, add = self.weights, np.add.reduce
+        terms = {"reward_tracking": -w["tracking"] * add(e**2, axis=1),
+                 "reward_velocity": -w["velocity"] * add(ed**2, axis=1),
+                 "reward_torque": -w["torque"] * add(a**2, axis=1),
+                 "reward_divergence": np.where(diverged, -self.divergence_penalty, 0.0)}
+        truncated = run & ~diverged & (self.step_count >= self.episode_steps)
+        return obs, terms, diverged, truncated, e
+
+    def infos(self, torque, w, diverged, terms: dict | None, e: np.ndarray) -> dict:
+        """The info arrays (each with a leading instance axis) of Gymnasium's ``step``/``reset``."""
+        n = self.n
+        info = {"time": self.time.copy(), "phase": self.phase.copy(), "load": self.load.copy(),
+                "disturbance": np.array(w, float), "torque": np.array(torque, float), "tracking_error": e,
+                "controlled": self._ctrl.copy(), "locked": self._masks[:, n:] > 0.5, "diverged": np.array(diverged, bool)}
+        if terms:
+            info.update(terms)
+        return info
