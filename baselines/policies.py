@@ -12,6 +12,7 @@ import numpy as np
 
 from .hinf_design import hinf_design
 from .single_obs_kernel import HINF, LINEAR, SingleObsKernel
+from .tuning import hinf_weights, lin_brandt_tuning
 from .underactuated import PhaseStructure, active_torques
 
 
@@ -97,23 +98,6 @@ class PDPolicy(PhasePolicy):
         return [(self.kp * np.eye(m), self.kd * np.eye(m)) for m in (len(ph.controlled) for ph in self.plan)], LINEAR
 
 
-# (γ, Q1, Q2, R) per phase, each a multiple of the identity (Siqueira & Terra Section 5; DESIGN.md §5).
-# PAP's repositioning phase has no weights in the paper; it uses those of the same joint's last phase.
-PAPER_WEIGHTS = {
-    "AAA": [(3.0, 1.0, 2.0, 5.0)],
-    "APA": [(4.0, 1.0, 4.0, 5.0), (4.5, 1.0, 4.0, 5.0)],
-    "PAP": [(5.0, 0.8, 1.5, 5.0), (3.0, 1.0, 2.2, 5.0), (5.0, 0.5, 3.0, 5.0), (3.0, 1.0, 2.2, 5.0)],
-}
-# The SCARA is about ten times lighter than the UArm II (smallest eigenvalue of M ≈ 1.5e-3 kg·m²):
-# with AAA's R = 5 the loop ż1 = −M⁻¹R⁻¹z1 is too fast for the 10 ms control period and chatters at
-# the torque limit, 20° short. R = 50 (and γ = 10, keeping γ²/R ≈ 2 as in AAA) regulates from (60°, −30°)
-# to 0.01° within 20 s for ε = 0 and 1 with torques below 0.05 N·m.
-SCARA_WEIGHTS = [(10.0, 1.0, 2.0, 50.0)]
-# For configurations the paper does not cover (AAP, PAA, APP, PPA). APA's weights (4, 1, 4, 5) left
-# PAA 1.2° and APP 4.3° short of the set-point; with R = 1 and Q2 = 8 they end within 0.07° and 0.26°.
-DEFAULT_WEIGHTS = (4.0, 1.0, 8.0, 1.0)
-
-
 class HInfPolicy(PhasePolicy):
     """Chen's nonlinear H∞ law on the controlled block (Siqueira & Terra, Sections 3–4).
 
@@ -126,17 +110,14 @@ class HInfPolicy(PhasePolicy):
     env : gymnasium.Env
         A robustarms environment.
     weights : list of (gamma, Q1, Q2, R), optional
-        One tuple per phase (scalars multiply the identity, or matrices). Default: the paper's
-        weights where the paper gives them (AAA, APA, PAP), ``SCARA_WEIGHTS`` on the SCARA, else
-        ``DEFAULT_WEIGHTS``.
+        One tuple per phase (scalars multiply the identity, or matrices). Default: the robot's and
+        configuration's entry of :mod:`.tuning` (the paper's weights on AAA, APA and PAP).
     """
 
     def __init__(self, env, weights=None):
         super().__init__(env)
-        u = env.unwrapped
         if weights is None:
-            paper = SCARA_WEIGHTS if u.robot.name == "SCARA" else PAPER_WEIGHTS.get(getattr(u, "config", None))
-            weights = paper if paper is not None and len(paper) == len(self.plan) else [DEFAULT_WEIGHTS] * len(self.plan)
+            weights = hinf_weights(env.unwrapped)
         if len(weights) != len(self.plan):
             raise ValueError(f"weights: expected one (gamma, Q1, Q2, R) per phase ({len(self.plan)}) but found {len(weights)}")
         self.weights = list(weights)
@@ -205,14 +186,14 @@ class LinBrandtPolicy(PhasePolicy):
     env : gymnasium.Env
         A robustarms environment.
     P : array_like or list of array_like, optional
-        Quadratic bound of the uncertainty, one (2n_c, 2n_c) matrix per phase or one for all. Default:
-        the paper's P on the SCARA; elsewhere :func:`uncertainty_bound` for each phase over the
-        environment's load range and a ``speed`` box.
+        Quadratic bound of the uncertainty, one (2n_c, 2n_c) matrix per phase or one for all. Default
+        from :mod:`.tuning`: the paper's P on the SCARA; elsewhere :func:`uncertainty_bound` for each
+        phase over the environment's load range and a ``speed`` box.
     omega : float, optional
-        Bandwidth of the state weight W = diag(ω⁴I, 2ω²I); None (default) means the paper's W = I on
-        the SCARA and ω = 10 rad/s elsewhere.
-    design_load : float
-        Load ε of M_o and N_o (1.0).
+        Bandwidth of the state weight W = diag(ω⁴I, 2ω²I); default from :mod:`.tuning` (the paper's
+        W = I on the SCARA, ω = 10 rad/s on the UArm II).
+    design_load : float, optional
+        Load ε of M_o and N_o; default from :mod:`.tuning` (1.0 on the SCARA, the nominal load on the UArm II).
     speed : float
         Speed box (rad/s) of the computed P (2.0).
     """
@@ -221,15 +202,16 @@ class LinBrandtPolicy(PhasePolicy):
         super().__init__(env)
         from robustarms.envs import NominalModel
 
-        from .lin_brandt import PAPER_P, lin_brandt_design, state_weight, uncertainty_bound
+        from .lin_brandt import lin_brandt_design, state_weight, uncertainty_bound
 
         u = env.unwrapped
-        scara = u.robot.name == "SCARA"
-        self.omega = None if scara and omega is None else 10.0 if omega is None else float(omega)
-        self.design_load = float(design_load if design_load is not None else 1.0 if scara else u.nominal_load)
+        tuned = lin_brandt_tuning(u)
+        self.omega = tuned.omega if omega is None else float(omega)
+        design = design_load if design_load is not None else tuned.design_load
+        self.design_load = float(design if design is not None else u.nominal_load)
         self.nominal = NominalModel(u.robot.plant(self.design_load, plane=u.plane))
-        if P is None and scara:
-            P = PAPER_P
+        if P is None:
+            P = tuned.P
         if P is None:
             angles = self.workspace(u)
             cache = {}  # phases with the same joint sets share a bound (PPA repeats its strokes)

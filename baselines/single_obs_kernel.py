@@ -21,12 +21,6 @@ except ImportError:  # pragma: no cover - numba is a dependency; without it pred
 LINEAR, HINF = 0, 1
 
 
-def _model_arrays(nominal):
-    """The nominal model as the kernel's arrays: lever, later, masses, inertias, ω rows, friction, g."""
-    return (nominal._lever, nominal._later.astype(np.int64), nominal._mass, nominal._inertia, nominal._omega,
-            np.asarray(nominal.params.friction, float), float(nominal.params.gravity))
-
-
 def _structure_arrays(st):
     """Index arrays of one phase: free joints, and positions in free order of c, r, u (passive), a (active)."""
     free = st.free
@@ -160,7 +154,7 @@ class SingleObsKernel:
     available = njit is not None
 
     def __init__(self, policy, laws, mode: int):
-        self.model = _model_arrays(policy.nominal)
+        self.model = policy.nominal.body_arrays()
         self.structures = [_structure_arrays(st) for st in policy.structures]
         self.laws = [tuple(np.ascontiguousarray(x, float) for x in law) for law in laws]
         self.mode, self.sl, self.n_phases = int(mode), policy.layout.slices, len(policy.plan)

@@ -58,6 +58,14 @@ class NominalModel:
         # angular-velocity Jacobian rows (nb, n): a body on link k turns with joints 0..k
         self._omega = (np.arange(self.n)[None, :] <= np.array([b[0] for b in self._bodies])[:, None]).astype(float)
 
+    def body_arrays(self) -> tuple:
+        """The model as plain arrays, for compiled code: ``(lever, later, masses, inertias, omega,
+        friction, gravity)`` — the lever matrix Λ (nb, n) of each point body, ``later[c, j] = max(c, j)``
+        (int64), the bodies' masses and rotational inertias (nb,), their angular-velocity Jacobian rows
+        (nb, n), the joints' viscous friction (n,) and the in-plane gravity (a float)."""
+        return (self._lever, self._later.astype(np.int64), self._mass, self._inertia, self._omega,
+                np.asarray(self.params.friction, float), float(self.params.gravity))
+
     def __repr__(self) -> str:
         return f"NominalModel(n={self.n}, load_mass={self.params.load_mass:.4g}, gravity={self.params.gravity})"
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import json
 import os
-import platform
 import time
 
 import gymnasium as gym
@@ -21,6 +20,8 @@ import mujoco
 import numpy as np
 
 import robustarms.envs as E
+
+from .provenance import machine
 
 UARM = "robustarms/UArmII-AAA-v0"
 
@@ -92,12 +93,6 @@ def _make_uarm():
     return gym.make(UARM)
 
 
-def machine() -> dict:
-    return {"platform": platform.platform(), "processor": platform.processor() or platform.machine(),
-            "cpus": os.cpu_count(), "python": platform.python_version(), "mujoco": mujoco.__version__,
-            "numpy": np.__version__, "gymnasium": gym.__version__}
-
-
 def bench(tiny: bool = False, leaderboard_meta: str = "leaderboard.csv.meta.json", run_leaderboard: bool = False,
           progress: bool = True) -> dict:
     """Every figure of bench.json; ``tiny`` runs each measurement on a token budget (for tests)."""
@@ -145,12 +140,10 @@ def _leaderboard_wall(meta: str, run: bool):
     if run:
         import tempfile
 
-        from .cli import main
+        from .leaderboard import run_leaderboard
 
         with tempfile.TemporaryDirectory() as d:
-            path = os.path.join(d, "leaderboard.csv")
-            main(["leaderboard", "--out", path, "--quiet"])
-            return json.load(open(path + ".meta.json"))["wall_s"]
+            return run_leaderboard(os.path.join(d, "leaderboard.csv"), progress=False)["wall_s"]
     if os.path.exists(meta):
         return json.load(open(meta)).get("wall_s")
     return None

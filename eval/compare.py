@@ -8,30 +8,33 @@ import os
 import gymnasium as gym
 from tqdm.auto import tqdm
 
+from robustarms.baselines import policy_names
 from robustarms.envs.batched import BatchedArmEnv
 
-from . import leaderboard as lb
-from .evaluate import check_env_id, check_episodes, l2_gain_nominal, version
+from . import results
+from .evaluate import check_env_id, check_episodes, l2_gain_nominal
 from .load_policy import load_policy
 from .metrics import aggregate, episode_metrics
 from .plots import episode_figure, error_figure
-from .robustness import CATEGORIES, robustness_suite
+from .provenance import utc_now, version
+from .robustness import CATEGORY_COLUMNS, robustness_suite
 from .rollout import rollout_batched
 from .worst_case import worst_case_gain
 
 DEFAULT_ENV = "robustarms/UArmII-APA-v0"
-DEFAULT_POLICIES = ("hinf", "lin-brandt", "pd")
 TABLE = ("rms_error_deg", "max_error_deg", "final_error_deg", "settle_time_s", "success_rate", "torque_rms",
          "control_energy", "l2_gain", "l2_gain_worst", "robustness_score")
 
 
-def compare(env_id: str = DEFAULT_ENV, policies=DEFAULT_POLICIES, episodes: int = 5, seed: int = 0,
+def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: int = 0,
             out: str = "compare", env_kwargs: dict | None = None, full: bool = False, progress: bool = True) -> dict:
     """Run every policy on episodes with seeds ``seed, …, seed + episodes − 1``; write ``out/compare.csv``,
     ``out/<policy>.png`` (episode ``seed``: positions and references, velocities, torques, disturbances,
     phases marked) and ``out/errors.png`` (the tracking errors overlaid). ``full`` adds the worst-case
-    L2 gain and the robustness suite. Returns ``{"rows": [...], "files": [...]}``."""
+    L2 gain and the robustness suite. ``policies`` default: the registry's default policies.
+    Returns ``{"rows": [...], "files": [...]}``."""
     check_env_id(env_id)
+    policies = policy_names(default=True) if policies is None else policies
     episodes = check_episodes(episodes)
     env_kwargs = dict(env_kwargs or {})
     probe = gym.make(env_id, **env_kwargs)
@@ -52,9 +55,9 @@ def compare(env_id: str = DEFAULT_ENV, policies=DEFAULT_POLICIES, episodes: int 
         worst = worst_case_gain(env_id, pol, env_kwargs, seed=seed)["gain"] if full else math.nan
         row["l2_gain_worst"] = max(worst, row["l2_gain"]) if full else math.nan
         rob = robustness_suite(env_id, pol, env_kwargs, seed=seed) if full else {}
-        for c in ("score",) + CATEGORIES:
-            row[f"robustness_{c}"] = rob.get(f"robustness_{c}", math.nan)
-        row.update(version=version(), created_at="")
+        for c in ("robustness_score",) + CATEGORY_COLUMNS:
+            row[c] = rob.get(c, math.nan)
+        row.update(version=version(), created_at=utc_now())
         rows.append(row)
         records[pol.name] = rec
         short = env_id.split("/")[-1]
@@ -63,7 +66,7 @@ def compare(env_id: str = DEFAULT_ENV, policies=DEFAULT_POLICIES, episodes: int 
     files.append(error_figure(records, 0, f"{env_id.split('/')[-1]}: tracking error, seed {seed}",
                               os.path.join(out, "errors.png")))
     csv_path = os.path.join(out, "compare.csv")
-    lb.atomic_write(csv_path, lb.to_csv(rows))
+    results.atomic_write(csv_path, results.to_csv(rows))
     files.insert(0, csv_path)
     return {"rows": rows, "files": files}
 

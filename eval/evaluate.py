@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import datetime as _dt
 import math
-from importlib import metadata
 
 import gymnasium as gym
 import numpy as np
@@ -15,16 +13,10 @@ from robustarms.envs.batched import BatchedArmEnv
 
 from .load_policy import load_policy
 from .metrics import aggregate, disturbance_gain, episode_metrics
-from .robustness import CATEGORIES, robustness_suite, suite_size
+from .provenance import utc_now, version
+from .robustness import CATEGORY_COLUMNS, robustness_suite, suite_size
 from .rollout import rollout_batched
 from .worst_case import on_reference_start, worst_case_gain
-
-
-def version() -> str:
-    try:
-        return metadata.version("robustarms")
-    except metadata.PackageNotFoundError:
-        return "unknown"
 
 
 def check_env_id(env_id: str) -> None:
@@ -54,7 +46,7 @@ def l2_gain_nominal(venv, policy, seeds) -> float:
 def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kwargs: dict | None = None,
              worst_case: bool = True, robustness: bool = True, population: int = 8, iterations: int = 3,
              repetitions: int = 2, progress: bool = True) -> dict:
-    """Every DESIGN.md §6 metric of ``policy`` (a name or a model path) on ``env_id``.
+    """Every metric of docs/design.md §6 of ``policy`` (a name or a model path) on ``env_id``.
 
     ``episodes`` episodes with seeds ``seed, seed + 1, …`` under the environment's own randomization
     (``env_kwargs`` on top) give the tracking metrics; ``l2_gain`` comes from the same seeds on the
@@ -81,10 +73,10 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
                                                     seed=seed, progress=bar)["gain"], row["l2_gain"])
                                 if worst_case else math.nan)
         rob = robustness_suite(env_id, pol, env_kwargs, repetitions, seed, progress=bar) if robustness else {}
-    for c in ("score",) + CATEGORIES:
-        row[f"robustness_{c}"] = rob.get(f"robustness_{c}", math.nan)
+    for c in ("robustness_score",) + CATEGORY_COLUMNS:
+        row[c] = rob.get(c, math.nan)
     designs = getattr(pol.policy, "designs", None)
     return {"env_id": env_id, "policy": pol.name, "kind": pol.kind, "seed": int(seed), **row,
-            "version": version(), "created_at": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+            "version": version(), "created_at": utc_now(),
             "gamma": max(d["gamma"] for d in designs) if designs else None,
             "robustness_detail": rob.get("robustness_detail")}

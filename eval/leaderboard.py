@@ -1,128 +1,121 @@
-"""The leaderboard CSV (DESIGN.md §6): exact columns, rows keyed by (env_id, policy), atomic writes.
+"""``robustarms leaderboard``: every environment × every policy, one row per pair in a results CSV.
 
-Re-running replaces a pair's row instead of adding one; every write goes to a temporary file in the
-same folder and is renamed over the old one, so an interrupted run leaves the previous file whole;
-an existing file that is not a leaderboard (wrong header, ragged rows, duplicate keys) is refused and
-left untouched.
+:func:`jobs` lists the pairs (registered policies and shipped agents); :func:`run_leaderboard`
+evaluates them on a process pool (``workers`` processes, longest first) and merges each row into the
+CSV as it finishes, writes the Markdown table and, for a whole run, ``<out>.meta.json`` (wall time,
+machine, command); :func:`write_readme_table` puts the Markdown table between a README's markers.
 """
 
 from __future__ import annotations
 
-import csv
-import io
-import math
+import json
 import os
-import tempfile
+import time
 
-import robustarms.envs as E
+from robustarms.baselines import policy_names
 
-COLUMNS = ("env_id", "policy", "kind", "episodes", "seed", "rms_error_deg", "max_error_deg", "final_error_deg",
-           "settle_time_s", "success_rate", "torque_rms", "control_energy", "l2_gain", "l2_gain_worst",
-           "robustness_score", "robustness_model", "robustness_velocity_noise", "robustness_torque_noise",
-           "robustness_actuator_lag", "robustness_delay", "robustness_perturbation", "version", "created_at")
-KINDS = ("analytic", "rl", "residual", "baseline")
+from . import results
+from .evaluate import check_env_id, evaluate
+from .load_policy import shipped_agents
+from .provenance import machine
 
-
-class LeaderboardError(ValueError):
-    """An existing leaderboard file cannot be read as one."""
+README_BEGIN, README_END = "<!-- leaderboard:begin -->", "<!-- leaderboard:end -->"
+AGENTS = "agents"  # in a policy list: every shipped agent of each environment
 
 
-def read(path: str) -> list[dict]:
-    """Rows of an existing leaderboard ([] if the file does not exist)."""
-    if not os.path.exists(path):
-        return []
-    with open(path, newline="", encoding="utf-8") as f:
-        rows = list(csv.reader(f))
-    if not rows:
-        raise LeaderboardError(f"{path}: empty file, not a leaderboard (expected the header {','.join(COLUMNS)})")
-    header = tuple(rows[0])
-    if header[: len(COLUMNS)] != COLUMNS:
-        raise LeaderboardError(f"{path}: malformed leaderboard header; expected the columns {', '.join(COLUMNS)} first, "
-                               f"found {', '.join(header)}; not overwriting it")
-    out, seen = [], set()
-    for i, r in enumerate(rows[1:], start=2):
-        if len(r) != len(header):
-            raise LeaderboardError(f"{path}: line {i} has {len(r)} fields but the header has {len(header)}; not overwriting it")
-        row = dict(zip(header, r, strict=True))
-        key = (row["env_id"], row["policy"])
-        if key in seen:
-            raise LeaderboardError(f"{path}: line {i} repeats the row for {key}; not overwriting it")
-        seen.add(key)
-        out.append(row)
+def jobs(envs: list[str], policies: list[str] | None, settings: dict) -> list[tuple[str, str, dict]]:
+    """``(env_id, policy, settings)`` of every pair, the SCARA's first (its 80 s episodes are the
+    longest, so the pool ends together). ``policies`` None: the registry's default policies and every
+    shipped agent. An unknown name raises ``ValueError`` before any work."""
+    for e in envs:
+        check_env_id(e)
+    names = list(policy_names(default=True)) + [AGENTS] if policies is None else list(policies)
+    if not names:
+        raise ValueError(f"--policies: expected at least one name ({', '.join(policy_names())}, {AGENTS}, "
+                         f"or a shipped agent's name)")
+    registered = policy_names()
+    out = []
+    for p in names:
+        if p != AGENTS and p not in registered and not any(p in shipped_agents(e) for e in envs):
+            raise ValueError(f"unknown policy {p!r}; valid: {', '.join(registered)}, {AGENTS}, or a shipped agent's name")
+    for e in envs:
+        for p in names:
+            if p == AGENTS:
+                out += [(e, a, settings) for a in shipped_agents(e)]
+            elif p in registered or p in shipped_agents(e):
+                out.append((e, p, settings))
+    out.sort(key=lambda j: "SCARA" not in j[0])
     return out
 
 
-def merge(old: list[dict], new: list[dict]) -> list[dict]:
-    """Rows of ``old`` with those of ``new`` replacing the same (env_id, policy), sorted by env then policy."""
-    rows = {(r["env_id"], r["policy"]): r for r in old}
-    for r in new:
-        missing = [c for c in COLUMNS if c not in r]
-        if missing:
-            raise ValueError(f"leaderboard row for {(r.get('env_id'), r.get('policy'))} lacks the columns {missing}")
-        if r["kind"] not in KINDS:
-            raise ValueError(f"kind must be one of {KINDS}, found {r['kind']!r}")
-        rows[(r["env_id"], r["policy"])] = r
-    order = {e: i for i, e in enumerate(E.ENV_IDS)}
-    return sorted(rows.values(), key=lambda r: (order.get(r["env_id"], len(order)), r["env_id"], r["policy"]))
+def _evaluate_job(job) -> dict:
+    env_id, policy, settings = job
+    return evaluate(env_id, policy, progress=False, **settings)
 
 
-def _fmt(v) -> str:
-    if isinstance(v, float):
-        return "nan" if math.isnan(v) else ("inf" if math.isinf(v) else f"{v:.6g}")
-    return "" if v is None else str(v)
+def _rows_as_they_finish(todo: list, workers: int):
+    """Evaluated rows in the order they finish: in this process with one worker (what it registered
+    is there), else on a spawned process pool."""
+    if workers == 1:
+        for job in todo:
+            yield _evaluate_job(job)
+        return
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    # spawn, not fork: a forked child inherits mujoco.rollout's thread pool without its threads and hangs
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        for f in as_completed([pool.submit(_evaluate_job, j) for j in todo]):
+            yield f.result()
 
 
-def atomic_write(path: str, text: str) -> None:
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=os.path.basename(path), dir=folder)
-    try:
-        with os.fdopen(fd, "w", newline="", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a result file should be readable like any other
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None, policies: list[str] | None = None,
+                    episodes: int = 10, seed: int = 0, repetitions: int = 2, population: int = 8, iterations: int = 3,
+                    workers: int | None = None, markdown: str | None = None, readme: str | None = None,
+                    command: str | None = None, progress: bool = True) -> dict:
+    """Evaluate every pair into ``out``; returns ``{"rows", "wall_s", "workers", "pairs"}``.
+
+    ``envs`` None: every id. The meta file is written only for a whole run (``envs`` and ``policies``
+    None): only that says how long the whole leaderboard takes.
+    """
+    from tqdm.auto import tqdm
+
+    import robustarms.envs as E
+
+    results.read(out)  # a malformed file is refused before any work
+    if readme is not None:
+        _readme_parts(readme)
+    settings = dict(episodes=episodes, seed=seed, repetitions=repetitions, population=population, iterations=iterations)
+    todo = jobs(list(E.ENV_IDS) if envs is None else list(envs), policies, settings)
+    workers = max(1, min(workers or os.cpu_count() or 1, len(todo)))
+    start = time.perf_counter()
+    with tqdm(total=len(todo), desc="leaderboard", unit="pair", disable=not progress) as bar:
+        for row in _rows_as_they_finish(todo, workers):
+            row["episodes"] = episodes
+            results.update(out, [{k: v for k, v in row.items() if k in results.COLUMNS}], markdown)
+            bar.update(1)
+            bar.set_postfix_str(f"{row['env_id'].split('/')[-1]} {row['policy']}")
+    rows = results.read(out)
+    wall = time.perf_counter() - start
+    if envs is None and policies is None:
+        meta = {"wall_s": wall, "workers": workers, "pairs": len(todo), "rows": len(rows), "machine": machine(),
+                "command": command or f"robustarms leaderboard --out {out}",
+                "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+        results.atomic_write(out + ".meta.json", json.dumps(meta, indent=2) + "\n")
+    if readme:
+        write_readme_table(readme, results.to_markdown(rows))
+    return {"rows": rows, "wall_s": wall, "workers": workers, "pairs": len(todo)}
 
 
-def to_csv(rows: list[dict]) -> str:
-    extra = [c for r in rows for c in r if c not in COLUMNS]
-    header = list(COLUMNS) + list(dict.fromkeys(extra))
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(header)
-    for r in rows:
-        w.writerow([_fmt(r.get(c)) for c in header])
-    return buf.getvalue()
+def _readme_parts(path: str) -> tuple[str, str]:
+    """The text before the begin marker and after the end marker of ``path``."""
+    text = open(path, encoding="utf-8").read()
+    if README_BEGIN not in text or README_END not in text:
+        raise ValueError(f"{path}: no {README_BEGIN} … {README_END} markers to put the table between")
+    head, rest = text.split(README_BEGIN, 1)
+    return head, rest.split(README_END, 1)[1]
 
 
-MD_COLUMNS = ("env_id", "policy", "kind", "rms_error_deg", "max_error_deg", "final_error_deg", "success_rate",
-              "l2_gain", "l2_gain_worst", "robustness_score")
-
-
-def to_markdown(rows: list[dict]) -> str:
-    def cell(v):
-        try:
-            x = float(v)
-        except (TypeError, ValueError):
-            return str(v).replace("robustarms/", "")
-        return "–" if math.isnan(x) else f"{x:.3g}"
-
-    lines = ["| " + " | ".join(MD_COLUMNS) + " |", "|" + "---|" * len(MD_COLUMNS)]
-    lines += ["| " + " | ".join(cell(r.get(c, "")) for c in MD_COLUMNS) + " |" for r in rows]
-    return "\n".join(lines) + "\n"
-
-
-def update(path: str, new_rows: list[dict], markdown: str | None = None) -> list[dict]:
-    """Merge ``new_rows`` into the leaderboard at ``path`` (atomic); also write the Markdown table."""
-    rows = merge(read(path), new_rows)
-    atomic_write(path, to_csv(rows))
-    if markdown:
-        atomic_write(markdown, to_markdown(rows))
-    return rows
+def write_readme_table(path: str, table: str) -> None:
+    head, tail = _readme_parts(path)
+    results.atomic_write(path, f"{head}{README_BEGIN}\n{table}{README_END}{tail}")

@@ -1,4 +1,5 @@
-"""One resolver for every command: a policy by name (analytic) or by path (a saved SB3 model)."""
+"""One resolver for every command: a registered policy by name, a shipped agent by name, or a saved
+SB3 model by path."""
 
 from __future__ import annotations
 
@@ -8,9 +9,9 @@ import zipfile
 
 import numpy as np
 
-from robustarms.baselines import POLICIES, make_policy
+from robustarms.baselines import make_policy, policy_entry, policy_names
+from robustarms.baselines.residual import ResidualPolicy
 
-KINDS = {"hinf": "analytic", "lin-brandt": "analytic", "pd": "baseline"}
 SB3_ALGOS = ("PPO", "SAC", "TD3")
 
 
@@ -42,23 +43,24 @@ def shipped_agents(env_id: str) -> list[str]:
 
 
 def load_policy(name_or_path: str, env) -> LoadedPolicy:
-    """Resolve ``hinf``, ``lin-brandt``, ``pd``, a shipped agent's name (``sac``, ``ppo``, ``residual-sac``, …,
-    from ``models/<env>/<name>/``) or the path of a saved SB3 model (``.zip``) for ``env``.
+    """Resolve a registered policy (``hinf``, ``lin-brandt``, ``pd``, …), a shipped agent's name (``sac``,
+    ``ppo``, ``residual-sac``, …, from ``models/<env>/<name>/``) or the path of a saved SB3 model (``.zip``)
+    for ``env``.
 
     A model's algorithm is read from ``algo.txt`` beside it (written by ``robustarms train``) or found by
     trying PPO, SAC and TD3; ``residual.json`` beside it makes it the residual over that analytic policy.
     Raises ``ValueError`` — before any work starts — for an unknown name, an unreadable file, or a model
     whose observation or action space does not match the environment.
     """
-    if name_or_path in POLICIES:
-        return LoadedPolicy(make_policy(name_or_path, env), name_or_path, KINDS[name_or_path])
+    if name_or_path in policy_names():
+        return LoadedPolicy(make_policy(name_or_path, env), name_or_path, policy_entry(name_or_path).kind)
     path = str(name_or_path)
     env_id = env.spec.id if env.spec is not None else ""
     if path in shipped_agents(env_id):
         path = os.path.join(models_folder(), env_id.split("/")[-1], path, "model.zip")
     if not (path.endswith(".zip") or os.path.sep in path or os.path.exists(path)):
         agents = shipped_agents(env_id)
-        raise ValueError(f"unknown policy {name_or_path!r}; valid: {', '.join(POLICIES)}"
+        raise ValueError(f"unknown policy {name_or_path!r}; valid: {', '.join(policy_names())}"
                          + (f", the shipped agents {', '.join(agents)}" if agents else "")
                          + ", or the path of a saved stable-baselines3 model (.zip)")
     if not os.path.isfile(path):
@@ -73,8 +75,6 @@ def load_policy(name_or_path: str, env) -> LoadedPolicy:
     name = read("name.txt") or os.path.basename(folder) or algo.lower()
     residual = read("residual.json")
     if residual:
-        from robustarms.train.residual import ResidualPolicy
-
         spec = json.loads(residual)  # base None: a plain agent acting on a fraction of the torque range
         model = ResidualPolicy(model, make_policy(spec["base"], env) if spec["base"] else None, spec["scale"])
         kind = "residual" if spec["base"] else kind

@@ -22,7 +22,6 @@ import numpy as np
 
 from robustarms.envs.disturbances import TorquePulses
 
-PERTURBATIONS = ("velocity_std", "torque_std", "lag_tau", "delay", "pulses")
 _TAGS = {"velocity_std": 1, "torque_std": 2, "pulses": 3}
 
 
@@ -170,6 +169,14 @@ class RandomTorquePulses(_Seeded):
         return self.env.reset(seed=seed, options=options)
 
 
+# The perturbations by name → wrapper, in the order perturb() nests them: torque noise acts before
+# the lag (on the action), velocity noise before the delay (on the observation). Each wrapper takes
+# (env, level); the robustness suite's categories (robustness.CATEGORIES) name these keys.
+WRAPPERS = {"pulses": RandomTorquePulses, "lag_tau": ActuatorLag, "velocity_std": VelocityNoise,
+            "torque_std": TorqueNoise, "delay": ObservationDelay}
+PERTURBATIONS = tuple(WRAPPERS)
+
+
 def check_perturbation(spec: dict) -> dict:
     """``spec`` with every key among ``PERTURBATIONS`` and every level a finite number >= 0."""
     bad = set(spec) - set(PERTURBATIONS)
@@ -179,19 +186,12 @@ def check_perturbation(spec: dict) -> dict:
 
 
 def perturb(env: gym.Env, spec: dict) -> gym.Env:
-    """``env`` wrapped with the perturbations of ``spec`` (e.g. ``{"velocity_std": 0.03}``), nested so
-    that torque noise acts before the lag and velocity noise before the delay."""
+    """``env`` wrapped with the perturbations of ``spec`` (e.g. ``{"velocity_std": 0.03}``), nested as
+    ``WRAPPERS`` lists them; a level of 0 adds no wrapper."""
     spec = check_perturbation(spec)
-    if spec.get("pulses"):
-        env = RandomTorquePulses(env, spec["pulses"])
-    if spec.get("lag_tau"):
-        env = ActuatorLag(env, spec["lag_tau"])
-    if spec.get("velocity_std"):
-        env = VelocityNoise(env, spec["velocity_std"])
-    if spec.get("torque_std"):
-        env = TorqueNoise(env, spec["torque_std"])
-    if spec.get("delay"):
-        env = ObservationDelay(env, spec["delay"])
+    for key, wrapper in WRAPPERS.items():
+        if spec.get(key):
+            env = wrapper(env, spec[key])
     return env
 
 

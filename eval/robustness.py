@@ -1,41 +1,73 @@
-"""Robustness suite (DESIGN.md §6): the category sweep over model errors and perturbations.
+"""Robustness suite (docs/design.md §6): the category sweep over model errors and perturbations.
 
-Levels of each category (:func:`suite`) are swept with ``repetitions`` seeds on the nominal load with
-no other disturbance; a run succeeds when it ends within 1° of the targets without diverging. A
-category's score is its fraction of successes, ``robustness_score`` their mean. Each category runs
-as one :class:`~robustarms.envs.batched.BatchedArmEnv` (settings × repetitions instances, each with
-its own plant and perturbation level, :mod:`.perturbations`), so the policy sees one batch per step.
+One table, :data:`CATEGORIES`, says what the suite runs: each category's name (its CSV column is
+``robustness_<name>``), the perturbation wrapper it drives (a key of
+:data:`~robustarms.eval.perturbations.WRAPPERS`, or none for the plant's own parameters) and its
+levels. The suite, the batched perturbations and the leaderboard's columns are all read from it.
+
+Levels of each category are swept with ``repetitions`` seeds on the nominal load with no other
+disturbance; a run succeeds when it ends within 1° of the targets without diverging. A category's
+score is its fraction of successes, ``robustness_score`` their mean. Each category runs as one
+:class:`~robustarms.envs.batched.BatchedArmEnv` (settings × repetitions instances, each with its own
+plant and perturbation level, :mod:`.perturbations`), so the policy sees one batch per step.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
 from robustarms.envs.batched import BatchedArmEnv
 
 from .metrics import episode_metrics
-from .perturbations import BatchedPerturbations
+from .perturbations import WRAPPERS, BatchedPerturbations
 from .rollout import rollout_batched
 
 
-# Category → list of settings: (env kwargs, perturbation spec of perturb(), label). Levels in physical
-# units; torque noise as a fraction of the torque limit; pulse amplitudes in multiples of the robot's
-# ``random`` disturbance bound.
+@dataclass(frozen=True)
+class Category:
+    """A robustness category: ``settings(robot)`` lists its levels as ``(env kwargs, perturbation
+    spec, label)``; ``wrapper`` is the perturbation key it drives (None: environment keywords only)."""
+
+    name: str
+    wrapper: str | None
+    settings: Callable
+
+    @property
+    def column(self) -> str:
+        return f"robustness_{self.name}"
+
+
+def _model(robot):
+    out = [({f"{k}_scale": s}, {}, f"{k}_scale={s}") for k in ("mass", "inertia", "friction") for s in (0.75, 1.25)]
+    return out + [({"load": e}, {}, f"load={e}") for e in (0.0, 0.5, 1.0)]
+
+
+def _levels(key: str, levels, label: str):
+    return lambda robot: [({}, {key: v}, label.format(v)) for v in levels]
+
+
+# Levels in physical units; torque noise as a fraction of the torque limit; pulse amplitudes in
+# multiples of the robot's ``random`` disturbance bound.
+CATEGORIES = (
+    Category("model", None, _model),
+    Category("velocity_noise", "velocity_std", _levels("velocity_std", (0.01, 0.03, 0.1), "std={} rad/s")),
+    Category("torque_noise", "torque_std", _levels("torque_std", (0.01, 0.03, 0.1), "std={} of limit")),
+    Category("actuator_lag", "lag_tau", _levels("lag_tau", (0.005, 0.01, 0.02), "tau={} s")),
+    Category("delay", "delay", _levels("delay", (0.005, 0.01, 0.02), "delay={} s")),
+    Category("torque_pulses", "pulses",
+             lambda robot: [({}, {"pulses": a}, f"pulses {a:g} N·m") for a in np.array([1, 2, 4]) * robot.random_amplitude]),
+)
+CATEGORY_NAMES = tuple(c.name for c in CATEGORIES)
+CATEGORY_COLUMNS = tuple(c.column for c in CATEGORIES)
+assert all(c.wrapper is None or c.wrapper in WRAPPERS for c in CATEGORIES)
+
+
 def suite(robot) -> dict[str, list[tuple[dict, dict, str]]]:
-    A = robot.random_amplitude
-    model = [({f"{k}_scale": s}, {}, f"{k}_scale={s}") for k in ("mass", "inertia", "friction") for s in (0.75, 1.25)]
-    model += [({"load": e}, {}, f"load={e}") for e in (0.0, 0.5, 1.0)]
-    return {
-        "model": model,
-        "velocity_noise": [({}, {"velocity_std": s}, f"std={s} rad/s") for s in (0.01, 0.03, 0.1)],
-        "torque_noise": [({}, {"torque_std": s}, f"std={s} of limit") for s in (0.01, 0.03, 0.1)],
-        "actuator_lag": [({}, {"lag_tau": t}, f"tau={t} s") for t in (0.005, 0.01, 0.02)],
-        "delay": [({}, {"delay": d}, f"delay={d} s") for d in (0.005, 0.01, 0.02)],
-        "perturbation": [({}, {"pulses": a}, f"pulses {a:g} N·m") for a in (A, 2 * A, 4 * A)],
-    }
-
-
-CATEGORIES = ("model", "velocity_noise", "torque_noise", "actuator_lag", "delay", "perturbation")
+    """Category name → its settings for ``robot``."""
+    return {c.name: c.settings(robot) for c in CATEGORIES}
 
 
 def category_batch(env_id: str, settings, repetitions: int, env_kwargs: dict, threads: int | None = None):
@@ -62,15 +94,15 @@ def robustness_suite(env_id: str, policy, env_kwargs: dict | None = None, repeti
     base["disturbance"] = "none"
     out, detail = {}, {}
     for cat in CATEGORIES:
-        settings = suite(probe.robot)[cat]
+        settings = cat.settings(probe.robot)
         venv = category_batch(env_id, settings, repetitions, base)
         seeds = [seed + i % repetitions for i in range(venv.num_envs)]
         ok = episode_metrics(rollout_batched(venv, policy, seeds, progress=progress))["success"]
         venv.close()
-        out[f"robustness_{cat}"] = float(np.mean(ok))
-        detail[cat] = {label: float(np.mean(ok[j * repetitions:(j + 1) * repetitions]))
-                       for j, (_, _, label) in enumerate(settings)}
-    out["robustness_score"] = float(np.mean([out[f"robustness_{c}"] for c in CATEGORIES]))
+        out[cat.column] = float(np.mean(ok))
+        detail[cat.name] = {label: float(np.mean(ok[j * repetitions:(j + 1) * repetitions]))
+                            for j, (_, _, label) in enumerate(settings)}
+    out["robustness_score"] = float(np.mean([out[c] for c in CATEGORY_COLUMNS]))
     out["robustness_detail"] = detail
     return out
 
@@ -79,4 +111,4 @@ def suite_size(repetitions: int = 2) -> int:
     """Episodes one suite runs (for progress bars)."""
     from robustarms.envs import UARM2
 
-    return sum(len(v) for v in suite(UARM2).values()) * int(repetitions)
+    return sum(len(c.settings(UARM2)) for c in CATEGORIES) * int(repetitions)

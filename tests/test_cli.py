@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 import robustarms.envs  # noqa: F401
-from robustarms.eval import leaderboard as lb
+from robustarms.cli import main
 from robustarms.eval import load_policy
-from robustarms.eval.cli import main
+from robustarms.eval import results as lb
 
 AAA = "robustarms/UArmII-AAA-v0"
 TINY = ["--episodes", "1", "--repetitions", "1", "--quiet"]

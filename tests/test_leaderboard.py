@@ -5,12 +5,12 @@ import os
 
 import pytest
 
-from robustarms.eval import leaderboard as lb
+from robustarms.eval import results as lb
 
 DESIGN_COLUMNS = ("env_id, policy, kind, episodes, seed, rms_error_deg, max_error_deg, final_error_deg, "
                   "settle_time_s, success_rate, torque_rms, control_energy, l2_gain, l2_gain_worst, robustness_score, "
                   "robustness_model, robustness_velocity_noise, robustness_torque_noise, robustness_actuator_lag, "
-                  "robustness_delay, robustness_perturbation, version, created_at").split(", ")
+                  "robustness_delay, robustness_torque_pulses, version, created_at").split(", ")
 
 
 def _row(env="robustarms/UArmII-AAA-v0", policy="pd", rms=1.0):

@@ -3,13 +3,13 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from helpers import run_episode, tracking_summary
 
 import robustarms.envs  # noqa: F401
 from robustarms.baselines import PAPER_P, lin_brandt_design, make_policy
 from robustarms.baselines.lin_brandt import state_weight, uncertainty, uncertainty_bound
 from robustarms.baselines.underactuated import PhaseStructure
 from robustarms.envs import SCARA
-from robustarms.eval.rollout import run_episode, tracking_summary
 
 
 def test_paper_gain_from_paper_P():

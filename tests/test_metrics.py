@@ -3,13 +3,13 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from helpers import make_envs, rollout
 
 import robustarms.envs  # noqa: F401
 from robustarms.baselines import HInfPolicy
 from robustarms.eval import metrics as M
 from robustarms.eval.certificate import hinf_certificate
 from robustarms.eval.metrics import aggregate, episode_metrics
-from robustarms.eval.rollout import make_envs, rollout
 from robustarms.eval.worst_case import worst_case_gain
 
 DT = 0.001

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 
 import robustarms.envs as E
-from robustarms.baselines import POLICIES, make_policy
+from robustarms.baselines import make_policy, policy_names
 
 
-@pytest.mark.parametrize("policy_name", sorted(POLICIES))
+@pytest.mark.parametrize("policy_name", policy_names())
 @pytest.mark.parametrize("env_id", E.ENV_IDS)
 def test_policy_runs_on_every_environment(env_id, policy_name):
     env = gym.make(env_id)
@@ -22,7 +22,7 @@ def test_policy_runs_on_every_environment(env_id, policy_name):
     assert policy.predict(batch)[0].shape == (2,) + env.action_space.shape
 
 
-@pytest.mark.parametrize("policy_name", sorted(POLICIES))
+@pytest.mark.parametrize("policy_name", policy_names())
 def test_policy_never_sees_the_true_plant(policy_name):
     # Same observation and declared load range; plants with a different drawn load, masses and
     # disturbance: same action.
@@ -37,7 +37,7 @@ def test_policy_never_sees_the_true_plant(policy_name):
     np.testing.assert_array_equal(a, b)
 
 
-@pytest.mark.parametrize("policy_name", sorted(POLICIES))
+@pytest.mark.parametrize("policy_name", policy_names())
 @pytest.mark.parametrize("env_id", E.ENV_IDS)
 def test_compiled_single_observation_path_equals_the_batched_numpy_path(env_id, policy_name):
     # states along a closed-loop episode (every phase, brakes engaged and released) and off it

@@ -16,7 +16,7 @@ from robustarms.eval.perturbations import (
     VelocityNoise,
     perturb,
 )
-from robustarms.eval.robustness import CATEGORIES, robustness_suite
+from robustarms.eval.robustness import CATEGORY_COLUMNS, robustness_suite
 
 AAA = "robustarms/UArmII-AAA-v0"
 
@@ -102,9 +102,9 @@ def test_bad_wrapper_levels_are_refused():
 def test_suite_scores_are_fractions_and_pd_fails_under_large_torque_noise():
     env = gym.make(AAA)
     r = robustness_suite(AAA, make_policy("pd", env), repetitions=1, seed=0)
-    assert set(r) >= {f"robustness_{c}" for c in CATEGORIES} | {"robustness_score"}
-    assert all(0.0 <= r[f"robustness_{c}"] <= 1.0 for c in CATEGORIES)
-    assert r["robustness_score"] == pytest.approx(np.mean([r[f"robustness_{c}"] for c in CATEGORIES]))
+    assert set(r) >= set(CATEGORY_COLUMNS) | {"robustness_score"}
+    assert all(0.0 <= r[c] <= 1.0 for c in CATEGORY_COLUMNS)
+    assert r["robustness_score"] == pytest.approx(np.mean([r[c] for c in CATEGORY_COLUMNS]))
     assert r["robustness_detail"]["model"]["load=1.0"] == 1.0  # measured: PD holds 1° at full load
     assert r["robustness_detail"]["torque_noise"]["std=0.1 of limit"] == 0.0  # 0.6 N·m of noise on joint 1
 
@@ -155,5 +155,5 @@ def test_batched_instances_take_their_own_plant():
 
 
 def test_unknown_perturbation_is_refused():
-    with pytest.raises(ValueError, match="unknown perturbations \\['noise'\\]; allowed: velocity_std"):
+    with pytest.raises(ValueError, match=r"unknown perturbations \['noise'\]; allowed: pulses, lag_tau, velocity_std, torque_std, delay"):
         perturb(_quiet(), {"noise": 0.1})

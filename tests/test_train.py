@@ -31,7 +31,7 @@ def test_hyperparameter_lookup_rules(tmp_path):
         load_hyperparams("dqn", AAA)
     with pytest.raises(ValueError, match="unknown environment 'robustarms/Nope-v0'; valid: robustarms/UArmII-AAA-v0"):
         train("sac", "robustarms/Nope-v0", timesteps=10, out=str(tmp_path), progress=False)
-    with pytest.raises(ValueError, match="--residual must name an analytic policy"):
+    with pytest.raises(ValueError, match=r"--residual must name a registered policy \(hinf, lin-brandt, pd\), found .sac."):
         train("sac", AAA, timesteps=10, residual="sac", out=str(tmp_path), progress=False)
 
 
@@ -113,7 +113,7 @@ def _tiny_sweep(tmp_path, backend):
     spec = tmp_path / f"{backend}.yml"
     spec.write_text(f"algos: [sac]\nenvs: [{AAA}]\nseeds: [0, 1]\ntimesteps: 150\nhyperparams: {hp}\nout: {out}\n"
                     f"eval: {{episodes: 1, worst_case: false, robustness: false}}\n")
-    from robustarms.eval import leaderboard as lb
+    from robustarms.eval import results as lb
     from robustarms.train.sweep import sweep
 
     sweep(str(spec), backend, workers=2, progress=False)

@@ -1,1 +1,2 @@
-"""robustarms.train (see DESIGN.md §1)."""
+"""robustarms.train: stable-baselines3 training (``train.py``), hyperparameters keyed by env id
+(``hyperparams/``), sweeps (``sweep.py``), the residual training wrapper and the train/sweep commands."""

@@ -84,7 +84,7 @@ def sweep(path: str, backend: str = "local", workers: int | None = None, address
     """Run every job of the sweep file on ``backend``; returns the rows written to its leaderboard."""
     from tqdm.auto import tqdm
 
-    from robustarms.eval import leaderboard as lb
+    from robustarms.eval import results as lb
 
     if backend not in ("local", "ray"):
         raise ValueError(f"unknown backend {backend!r}; valid: local, ray")

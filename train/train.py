@@ -23,6 +23,7 @@ import numpy as np
 import yaml
 
 import robustarms.envs as E
+from robustarms.baselines import policy_names
 
 from .residual import DEFAULT_SCALE
 
@@ -127,8 +128,9 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
 
     if env_id not in E.ENV_IDS:
         raise ValueError(f"unknown environment {env_id!r}; valid: {', '.join(E.ENV_IDS)}")
-    if residual is not None and residual not in ("hinf", "lin-brandt", "pd"):
-        raise ValueError(f"--residual must name an analytic policy (hinf, lin-brandt, pd), found {residual!r}")
+    bases = policy_names(residual_base=True)
+    if residual is not None and residual not in bases:
+        raise ValueError(f"--residual must name a registered policy ({', '.join(bases)}), found {residual!r}")
     hp = load_hyperparams(algo, env_id, hyperparams)
     total = int(timesteps if timesteps is not None else hp.pop("n_timesteps", 100000))
     hp.pop("n_timesteps", None)

@@ -1,0 +1,83 @@
+"""One registry of policies by name: every list of names in the package derives from it.
+
+The command line's choices, :func:`make_policy`, ``load_policy``, the default policies of
+``compare`` and of the leaderboard, and the bases ``train --residual`` accepts are all read from
+here. Adding a controller is one class with ``from_env(env, **kwargs)`` and ``predict`` (SB3's
+signature) and one :func:`register_policy` line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+KINDS = ("analytic", "baseline")
+
+
+@dataclass(frozen=True)
+class PolicyEntry:
+    """A registered policy.
+
+    Attributes
+    ----------
+    name : str
+        Its name on the command line and in result tables.
+    factory : callable
+        A class (or function) with ``from_env(env, **kwargs)`` building the policy for an environment.
+    kind : {"analytic", "baseline"}
+        The ``kind`` column of its result rows.
+    default : bool
+        Whether ``compare`` and ``leaderboard`` run it when no policies are named.
+    residual_base : bool
+        Whether an agent may be trained as a residual over it (``train --residual NAME``).
+    """
+
+    name: str
+    factory: Callable
+    kind: str
+    default: bool = True
+    residual_base: bool = True
+
+
+_REGISTRY: dict[str, PolicyEntry] = {}
+
+
+def register_policy(name: str, factory, kind: str, *, default: bool = True, residual_base: bool = True,
+                    replace: bool = False) -> PolicyEntry:
+    """Add a policy under ``name``; ``replace=True`` to redefine an existing one."""
+    if not isinstance(name, str) or not name or any(c in name for c in ",/\\") or not name.isprintable():
+        raise ValueError(f"policy name must be a non-empty printable string without ',', '/' or '\\', found {name!r}")
+    if kind not in KINDS:
+        raise ValueError(f"policy kind must be one of {', '.join(KINDS)}, found {kind!r}")
+    if not callable(getattr(factory, "from_env", None)):
+        raise ValueError(f"policy {name!r}: the factory must have from_env(env, **kwargs), found {factory!r}")
+    if name in _REGISTRY and not replace:
+        raise ValueError(f"a policy named {name!r} is registered already; pass replace=True to redefine it")
+    entry = PolicyEntry(name, factory, kind, bool(default), bool(residual_base))
+    _REGISTRY[name] = entry
+    return entry
+
+
+def unregister_policy(name: str) -> None:
+    _REGISTRY.pop(name, None)
+
+
+def policy_names(*, default: bool | None = None, residual_base: bool | None = None) -> tuple[str, ...]:
+    """Registered names in registration order, optionally only the default ones or residual bases."""
+    return tuple(e.name for e in _REGISTRY.values()
+                 if (default is None or e.default == default) and (residual_base is None or e.residual_base == residual_base))
+
+
+def policy_entry(name: str) -> PolicyEntry:
+    if name not in _REGISTRY:
+        raise ValueError(f"unknown policy {name!r}; valid: {', '.join(_REGISTRY)}")
+    return _REGISTRY[name]
+
+
+def make_policy(name: str, env, **kwargs):
+    """The registered policy ``name`` built for ``env`` (a robustarms environment, wrapped or not)."""
+    entry = policy_entry(name)
+    unwrapped = getattr(env, "unwrapped", env)
+    if not hasattr(unwrapped, "plan_table"):
+        raise ValueError(f"policy {name!r} needs a robustarms environment (robustarms/…), found {type(unwrapped).__name__}")
+    return entry.factory.from_env(env, **kwargs)

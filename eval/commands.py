@@ -1,0 +1,175 @@
+"""The evaluation subcommands of ``robustarms``: compare, eval, leaderboard, bench.
+
+:func:`add_commands` adds them to the front door's subparsers (``robustarms.cli``); each ``cmd_*``
+runs one from its parsed arguments and returns the exit code. The argument types here
+(:func:`env_kwarg`, :func:`positive_int`) are shared with the training commands.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import json
+import math
+import sys
+
+from robustarms.baselines import policy_names
+
+from . import results
+
+HELP = argparse.ArgumentDefaultsHelpFormatter
+
+
+def env_kwarg(text: str) -> tuple[str, object]:
+    """``key=value`` with the value read as a Python literal where it is one (else the plain string)."""
+    if "=" not in text:
+        raise argparse.ArgumentTypeError(f"--env-kwarg expects key=value, found {text!r}")
+    key, value = text.split("=", 1)
+    try:
+        return key, ast.literal_eval(value)
+    except (ValueError, SyntaxError):
+        return key, value  # a plain string such as disturbance=paper
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, found {text!r}")
+    return value
+
+
+def jsonable(v):
+    if isinstance(v, float) and not math.isfinite(v):
+        return None if math.isnan(v) else ("inf" if v > 0 else "-inf")
+    if isinstance(v, dict):
+        return {k: jsonable(x) for k, x in v.items()}
+    return v.item() if hasattr(v, "item") else v
+
+
+def command_line() -> str:
+    """The command as typed, for provenance files."""
+    return " ".join(["robustarms"] + sys.argv[1:])
+
+
+def cmd_compare(args) -> int:
+    from .compare import compare, format_table
+
+    res = compare(args.env, [p.strip() for p in args.policies.split(",") if p.strip()], args.episodes, args.seed,
+                  args.out, dict(args.env_kwarg), full=args.full, progress=not args.quiet)
+    print(f"{args.env}: {args.episodes} episodes per policy, seeds {args.seed}..{args.seed + args.episodes - 1}")
+    print(format_table(res["rows"]))
+    print("wrote " + ", ".join(res["files"]))
+    return 0
+
+
+def cmd_eval(args) -> int:
+    from .evaluate import evaluate
+
+    row = evaluate(args.env, args.policy, args.episodes, args.seed, dict(args.env_kwarg), worst_case=not args.no_worst_case,
+                   robustness=not args.no_robustness, repetitions=args.repetitions, progress=not args.quiet)
+    width = max(len(k) for k in row)
+    for k, v in row.items():
+        if k != "robustness_detail":
+            print(f"{k:<{width}}  {v:.6g}" if isinstance(v, float) else f"{k:<{width}}  {v}")
+    if args.json:
+        results.atomic_write(args.json, json.dumps(jsonable(row), indent=2) + "\n")
+        print(f"wrote {args.json}")
+    return 0
+
+
+def cmd_leaderboard(args) -> int:
+    from .leaderboard import run_leaderboard
+
+    res = run_leaderboard(args.out, args.envs.split(",") if args.envs else None,
+                          args.policies.split(",") if args.policies is not None else None, args.episodes, args.seed,
+                          args.repetitions, args.population, args.iterations, args.workers, args.markdown, args.readme,
+                          command=command_line(), progress=not args.quiet)
+    print(f"wrote {args.out} ({len(res['rows'])} rows) in {res['wall_s']:.0f} s with {res['workers']} workers"
+          + (f"; {args.markdown}" if args.markdown else ""))
+    return 0
+
+
+def cmd_bench(args) -> int:
+    from .bench import bench
+
+    out = bench(tiny=args.tiny, leaderboard_meta=args.leaderboard_meta, run_leaderboard=args.run_leaderboard,
+                progress=not args.quiet)
+    results.atomic_write(args.out, json.dumps(jsonable(out), indent=2) + "\n")
+    print(f"{'environment':<28}{'steps/s':>12}")
+    for k, v in out["env_steps_per_s"].items():
+        print(f"{k:<28}{v:>12.0f}")
+    print(f"{'Reacher-v5':<28}{out['reacher_v5_steps_per_s']:>12.0f}")
+    print(f"{'raw mj_step (1 ms)':<28}{out['raw_mj_step_per_s']:>12.0f}")
+    print("batched steps/s " + ", ".join(f"N={n}: {v:.0f}" for n, v in out["batched_steps_per_s"].items()))
+    print("SyncVectorEnv " + ", ".join(f"N={n}: {v:.0f}" for n, v in out["sync_vector_steps_per_s"].items())
+          + "; AsyncVectorEnv " + ", ".join(f"N={n}: {v:.0f}" for n, v in out["async_vector_steps_per_s"].items()))
+    print(f"predict: H∞ {out['hinf_predict_us']:.0f} µs, Lin–Brandt {out['lin_brandt_predict_us']:.0f} µs (one observation)")
+    print(f"leaderboard wall: {out['leaderboard_wall_s']} s; wrote {args.out}")
+    return 0
+
+
+def common(p, episodes: int) -> None:
+    p.add_argument("--episodes", type=positive_int, default=episodes)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+
+
+def kwarg_option(p) -> None:
+    p.add_argument("--env-kwarg", type=env_kwarg, action="append", default=[], metavar="KEY=VALUE",
+                   help="environment keyword argument, repeatable (e.g. load=0.0, disturbance=paper)")
+
+
+def add_commands(sub) -> None:
+    """Add compare, eval, leaderboard and bench to the subparsers ``sub``."""
+    from .compare import DEFAULT_ENV
+
+    names = ", ".join(policy_names())
+    p = sub.add_parser("compare", help="several policies on one environment: table, compare.csv, figures",
+                       formatter_class=HELP)
+    p.add_argument("--env", default=DEFAULT_ENV)
+    p.add_argument("--policies", default=",".join(policy_names(default=True)),
+                   help=f"comma-separated names ({names}, a shipped agent's) or model paths")
+    p.add_argument("--out", default="compare", help="output folder")
+    p.add_argument("--full", action="store_true", help="add the worst-case L2 gain and the robustness suite")
+    kwarg_option(p)
+    common(p, 5)
+    p.set_defaults(func=cmd_compare)
+
+    p = sub.add_parser("eval", help="every metric of one (environment, policy) pair", formatter_class=HELP)
+    p.add_argument("--env", required=True)
+    p.add_argument("--policy", required=True, help=f"{names}, a shipped agent's name or the path of a saved SB3 model")
+    p.add_argument("--json", help="write the metrics to this JSON file")
+    p.add_argument("--repetitions", type=positive_int, default=2, help="robustness runs per level")
+    p.add_argument("--no-worst-case", action="store_true")
+    p.add_argument("--no-robustness", action="store_true")
+    kwarg_option(p)
+    common(p, 10)
+    p.set_defaults(func=cmd_eval)
+
+    p = sub.add_parser("leaderboard", help="every environment × every policy into a CSV", formatter_class=HELP)
+    p.add_argument("--out", default="leaderboard.csv")
+    p.add_argument("--markdown", default=None, help="also write the Markdown table here")
+    p.add_argument("--readme", default=None, help="put the Markdown table between the README's leaderboard markers")
+    p.add_argument("--envs", default=None, help="comma-separated ids (default: all)")
+    p.add_argument("--policies", default=None,
+                   help=f"comma-separated names: registered ones ({names}), shipped agents (sac, residual-sac, …) or "
+                        f"'agents' for every shipped agent (default: the registry's defaults and all agents)")
+    p.add_argument("--workers", type=positive_int, default=None, help="processes (default: CPU count)")
+    p.add_argument("--repetitions", type=positive_int, default=2)
+    p.add_argument("--population", type=positive_int, default=8)
+    p.add_argument("--iterations", type=positive_int, default=3)
+    common(p, 10)
+    p.set_defaults(func=cmd_leaderboard)
+
+    p = sub.add_parser("bench", help="speed against Gymnasium and raw MuJoCo, written to bench.json",
+                       formatter_class=HELP)
+    p.add_argument("--out", default="bench.json")
+    p.add_argument("--tiny", action="store_true", help="token budget (for tests and smoke runs)")
+    p.add_argument("--leaderboard-meta", default="leaderboard.csv.meta.json",
+                   help="where the leaderboard command recorded its wall time")
+    p.add_argument("--run-leaderboard", action="store_true", help="time a full leaderboard run (minutes)")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_bench)

@@ -1,0 +1,153 @@
+"""The results CSV of the leaderboard, sweeps and ``compare`` (docs/design.md §6): exact columns, rows
+keyed by (env_id, policy), atomic writes.
+
+Re-running replaces a pair's row instead of adding one; every write goes to a temporary file in the
+same folder and is renamed over the old one, so an interrupted run leaves the previous file whole;
+an existing file that is not a leaderboard (wrong header, ragged rows, duplicate keys) is refused and
+left untouched. Files written before the pulse category was named ``torque_pulses`` are read with
+their ``robustness_perturbation`` column under the new name.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import fcntl
+import io
+import math
+import os
+import tempfile
+
+import robustarms.envs as E
+from robustarms.baselines import KINDS as POLICY_KINDS
+
+from .robustness import CATEGORY_COLUMNS
+
+COLUMNS = ("env_id", "policy", "kind", "episodes", "seed", "rms_error_deg", "max_error_deg", "final_error_deg",
+           "settle_time_s", "success_rate", "torque_rms", "control_energy", "l2_gain", "l2_gain_worst",
+           "robustness_score", *CATEGORY_COLUMNS, "version", "created_at")
+AGENT_KINDS = ("rl", "residual", "robust")
+KINDS = POLICY_KINDS + AGENT_KINDS
+RENAMED = {"robustness_perturbation": "robustness_torque_pulses"}  # old column name → new
+
+
+class LeaderboardError(ValueError):
+    """An existing leaderboard file cannot be read as one."""
+
+
+def read(path: str) -> list[dict]:
+    """Rows of an existing leaderboard ([] if the file does not exist)."""
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        raise LeaderboardError(f"{path}: empty file, not a leaderboard (expected the header {','.join(COLUMNS)})")
+    header = tuple(RENAMED.get(c, c) for c in rows[0])
+    if header[: len(COLUMNS)] != COLUMNS:
+        raise LeaderboardError(f"{path}: malformed leaderboard header; expected the columns {', '.join(COLUMNS)} first, "
+                               f"found {', '.join(header)}; not overwriting it")
+    out, seen = [], set()
+    for i, r in enumerate(rows[1:], start=2):
+        if len(r) != len(header):
+            raise LeaderboardError(f"{path}: line {i} has {len(r)} fields but the header has {len(header)}; not overwriting it")
+        row = dict(zip(header, r, strict=True))
+        key = (row["env_id"], row["policy"])
+        if key in seen:
+            raise LeaderboardError(f"{path}: line {i} repeats the row for {key}; not overwriting it")
+        seen.add(key)
+        out.append(row)
+    return out
+
+
+def merge(old: list[dict], new: list[dict]) -> list[dict]:
+    """Rows of ``old`` with those of ``new`` replacing the same (env_id, policy), sorted by env then policy."""
+    rows = {(r["env_id"], r["policy"]): r for r in old}
+    for r in new:
+        missing = [c for c in COLUMNS if c not in r]
+        if missing:
+            raise ValueError(f"leaderboard row for {(r.get('env_id'), r.get('policy'))} lacks the columns {missing}")
+        if r["kind"] not in KINDS:
+            raise ValueError(f"kind must be one of {KINDS}, found {r['kind']!r}")
+        rows[(r["env_id"], r["policy"])] = r
+    order = {e: i for i, e in enumerate(E.ENV_IDS)}
+    return sorted(rows.values(), key=lambda r: (order.get(r["env_id"], len(order)), r["env_id"], r["policy"]))
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        return "nan" if math.isnan(v) else ("inf" if math.isinf(v) else f"{v:.6g}")
+    return "" if v is None else str(v)
+
+
+def atomic_write(path: str, text: str) -> None:
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=os.path.basename(path), dir=folder)
+    try:
+        with os.fdopen(fd, "w", newline="", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a result file should be readable like any other
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def to_csv(rows: list[dict]) -> str:
+    extra = [c for r in rows for c in r if c not in COLUMNS]
+    header = list(COLUMNS) + list(dict.fromkeys(extra))
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    for r in rows:
+        w.writerow([_fmt(r.get(c)) for c in header])
+    return buf.getvalue()
+
+
+MD_COLUMNS = ("env_id", "policy", "kind", "rms_error_deg", "max_error_deg", "final_error_deg", "success_rate",
+              "l2_gain", "l2_gain_worst", "robustness_score")
+
+
+def to_markdown(rows: list[dict]) -> str:
+    def cell(v):
+        try:
+            x = float(v)
+        except (TypeError, ValueError):
+            return str(v).replace("robustarms/", "")
+        return "–" if math.isnan(x) else f"{x:.3g}"
+
+    lines = ["| " + " | ".join(MD_COLUMNS) + " |", "|" + "---|" * len(MD_COLUMNS)]
+    lines += ["| " + " | ".join(cell(r.get(c, "")) for c in MD_COLUMNS) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+@contextlib.contextmanager
+def locked(path: str):
+    """Hold an exclusive lock on the folder of ``path`` (``flock``), so that concurrent writers of a
+    results file (two leaderboard processes, a sweep beside a leaderboard) merge in turn instead of
+    overwriting each other's rows."""
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)  # closing releases the lock
+
+
+def update(path: str, new_rows: list[dict], markdown: str | None = None) -> list[dict]:
+    """Merge ``new_rows`` into the leaderboard at ``path`` (read, merge and atomic replace under
+    :func:`locked`); also write the Markdown table."""
+    with locked(path):
+        rows = merge(read(path), new_rows)
+        atomic_write(path, to_csv(rows))
+        if markdown:
+            atomic_write(markdown, to_markdown(rows))
+    return rows

@@ -1,0 +1,21 @@
+"""robustarms: Gymnasium environments of underactuated robot arms, their robust controllers, RL
+agents and an evaluation harness. Importing it registers the environment ids.
+
+The subpackages live in the repository's top-level folders: ``robustarms.envs`` (envs/),
+``robustarms.baselines`` (baselines/), ``robustarms.eval`` (eval/), ``robustarms.train`` (train/).
+"""
+
+from pkgutil import extend_path
+
+# Run from a source checkout with a non-editable install, this folder shadows the installed package:
+# find the subpackages wherever else a `robustarms` folder is on the path.
+__path__ = extend_path(__path__, __name__)
+
+from importlib import metadata as _metadata  # noqa: E402
+
+import robustarms.envs  # noqa: E402,F401  (registers the ids)
+
+try:
+    __version__ = _metadata.version("robustarms")
+except _metadata.PackageNotFoundError:  # pragma: no cover - not installed
+    __version__ = "unknown"

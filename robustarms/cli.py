@@ -1,0 +1,44 @@
+"""The ``robustarms`` command: a small front door dispatching to each package's own subcommands.
+
+  robustarms compare      several policies on one environment: table, compare.csv, figures
+  robustarms eval         one (environment, policy) pair: every metric, optionally as JSON
+  robustarms leaderboard  every environment × every policy into leaderboard.csv (+ Markdown)
+  robustarms bench        speed against Gymnasium and raw MuJoCo, into bench.json
+  robustarms train        train a stable-baselines3 agent (PPO, SAC, TD3, residual over H∞)
+  robustarms sweep        a grid of train-and-evaluate jobs, locally or on Ray
+
+compare, eval, leaderboard and bench are robustarms.eval.commands; train and sweep are
+robustarms.train.commands.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from robustarms import __version__
+from robustarms.eval import commands as eval_commands
+from robustarms.train import commands as train_commands
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="robustarms", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"robustarms {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    eval_commands.add_commands(sub)
+    train_commands.add_commands(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except ValueError as e:  # bad input: one clear line, no traceback
+        print(f"robustarms {args.command}: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

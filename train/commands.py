@@ -1,0 +1,59 @@
+"""The training subcommands of ``robustarms``: train and sweep (added to the front door by
+:func:`add_commands`)."""
+
+from __future__ import annotations
+
+from robustarms.baselines import policy_names
+from robustarms.eval.commands import HELP, positive_int
+
+
+def cmd_train(args) -> int:
+    from .train import train
+
+    run = train(args.algo, args.env, args.timesteps, args.seed, args.residual, args.scale, args.device, args.out,
+                args.resume, args.checkpoint_freq, args.hyperparams, progress=not args.quiet)
+    print(f"trained {args.algo}{' residual over ' + args.residual if args.residual else ''} on {args.env}: {run}")
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from .sweep import sweep
+
+    rows = sweep(args.file, args.backend, args.workers, args.address, progress=not args.quiet)
+    for r in rows:
+        print(f"{r['env_id']:<28} {r['policy']:<22} rms {r['rms_error_deg']:.3g}° final {r['final_error_deg']:.3g}° "
+              f"success {r['success_rate']:.2f}")
+    return 0
+
+
+def add_commands(sub) -> None:
+    """Add train and sweep to the subparsers ``sub``."""
+    from .train import ALGOS
+
+    p = sub.add_parser("train", help="train a stable-baselines3 agent (PPO, SAC, TD3; residual over an analytic law)",
+                       formatter_class=HELP)
+    p.add_argument("--algo", required=True, help=", ".join(ALGOS))
+    p.add_argument("--env", required=True)
+    p.add_argument("--timesteps", type=positive_int, default=None, help="default: the hyperparameter file's n_timesteps")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--residual", default=None,
+                   help=f"learn a bounded residual over this registered policy ({', '.join(policy_names(residual_base=True))})")
+    p.add_argument("--scale", type=float, default=None,
+                   help="bound of the learned action, a fraction of the torque limits (default: the hyperparameter "
+                        "file's residual_scale, else 0.2, with --residual; its action_scale, else 1, without)")
+    p.add_argument("--device", default="auto")
+    p.add_argument("--out", default="runs")
+    p.add_argument("--resume", action="store_true", help="continue from the last checkpoint to the same total steps")
+    p.add_argument("--checkpoint-freq", type=positive_int, default=10000)
+    p.add_argument("--hyperparams", default=None, help="a YAML file instead of train/hyperparams/<algo>.yml")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("sweep", help="a grid of train-and-evaluate jobs from a YAML file, locally or on Ray",
+                       formatter_class=HELP)
+    p.add_argument("file")
+    p.add_argument("--backend", default="local", help="local (process pool) or ray")
+    p.add_argument("--address", default=None, help="Ray cluster address (default: start a local instance)")
+    p.add_argument("--workers", type=positive_int, default=None)
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_sweep)
