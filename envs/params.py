@@ -97,7 +97,7 @@ class Robot:
         return self.load.apply(p, load)
 
 
-# Table 1 of Siqueira & Terra. The payload is our choice (DESIGN.md §2 leaves it open): a 0.25 kg
+# Table 1 of Siqueira & Terra. The payload is our choice (the paper leaves it open; docs/design.md §2): a 0.25 kg
 # sphere of 2 cm radius at the tip of link 3 at ε = 1, i.e. 40 % of link 3's mass.
 UARM2_LOAD_MASS_MAX = 0.25
 UARM2_LOAD_RADIUS = 0.02

@@ -1,9 +1,9 @@
-"""The H∞ certificate of Chen's law, measured in simulation (Siqueira & Terra, Section 4; DESIGN.md §5).
+"""The H∞ certificate of Chen's law, measured in simulation (Siqueira & Terra, Section 4; docs/design.md §5).
 
 On the nominal plant the closed loop is M_cc ż1 + (C_cc + R⁻¹) z1 = d, and the design guarantees
 ∫(x̃ᵀQx̃ + uᵀRu) dt ≤ γ² ∫dᵀd dt from x̃(0) = 0. Here d is observed: d = M_cc T11 Δ with Δ the
 controlled joints' acceleration minus the commanded one (for a fully actuated arm M_cc Δ = δ =
-M0 q̈ + C0 q̇ + F0 + G0 − τ, the DESIGN.md definition; in an underactuated phase the same Δ is what
+M0 q̈ + C0 q̇ + F0 + G0 − τ, the definition of docs/design.md §5; in an underactuated phase the same Δ is what
 the disturbance does to the controlled block). The acceleration is the change of q̇ over one control
 step, so run the environment with ``frame_skip=1`` (1 ms) for an accurate integral.
 """

@@ -12,6 +12,8 @@ import json
 import os
 import time
 
+import gymnasium as gym
+
 from robustarms.baselines import policy_names
 
 from . import results
@@ -24,8 +26,8 @@ AGENTS = "agents"  # in a policy list: every shipped agent of each environment
 
 
 def jobs(envs: list[str], policies: list[str] | None, settings: dict) -> list[tuple[str, str, dict]]:
-    """``(env_id, policy, settings)`` of every pair, the SCARA's first (its 80 s episodes are the
-    longest, so the pool ends together). ``policies`` None: the registry's default policies and every
+    """``(env_id, policy, settings)`` of every pair, longest episodes first (the SCARA's 80 s), so
+    that the pool ends together. ``policies`` None: the registry's default policies and every
     shipped agent. An unknown name raises ``ValueError`` before any work."""
     for e in envs:
         check_env_id(e)
@@ -44,7 +46,7 @@ def jobs(envs: list[str], policies: list[str] | None, settings: dict) -> list[tu
                 out += [(e, a, settings) for a in shipped_agents(e)]
             elif p in registered or p in shipped_agents(e):
                 out.append((e, p, settings))
-    out.sort(key=lambda j: "SCARA" not in j[0])
+    out.sort(key=lambda j: -gym.spec(j[0]).max_episode_steps)
     return out
 
 

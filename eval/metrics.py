@@ -1,4 +1,4 @@
-"""Episode metrics of DESIGN.md §6, computed from recorded trajectories, batch first.
+"""Episode metrics of docs/design.md §6, computed from recorded trajectories, batch first.
 
 Every function takes arrays with a leading episode axis ``(B, T, ...)`` and a boolean ``valid`` mask
 ``(B, T)`` for the steps each episode actually ran (an episode that diverged stops early). Errors are
@@ -95,7 +95,7 @@ def disturbance_gain(rec: dict, undisturbed: dict) -> np.ndarray:
 
     ``undisturbed`` holds the same episodes (same seeds, load and start) with w = 0, or one episode
     that stands for all; x̃_0 is its error. A controller that tracks exactly without disturbance has
-    x̃_0 = 0 and this is DESIGN.md's sqrt(∫x̃ᵀx̃ / ∫wᵀw); one that does not (an underactuated phase,
+    x̃_0 = 0 and this is the plain sqrt(∫x̃ᵀx̃ / ∫wᵀw) (docs/design.md §6); one that does not (an underactuated phase,
     a saturating torque) would otherwise score its own tracking error as gain, largest for the
     smallest w. NaN without disturbance energy, inf for a diverged episode.
     """

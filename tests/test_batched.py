@@ -4,7 +4,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-import robustarms.envs  # noqa: F401
+import robustarms.envs as E
 from robustarms.baselines import make_policy
 from robustarms.envs.batched import BatchedArmEnv
 from robustarms.envs.disturbances import PiecewiseConstant
@@ -31,17 +31,55 @@ def _lockstep(env_id, steps, n=3, seed=11, **kwargs):
     return worst, ends, phases
 
 
-def test_matches_single_envs_through_brakes_and_autoreset():
-    env_id = "robustarms/UArmII-PAP-v0"  # four phases, brakes engage and release; random load and disturbance
-    steps = gym.spec(env_id).max_episode_steps + 40
-    worst, ends, phases = _lockstep(env_id, steps)
-    assert ends == 3 and phases == {0, 1, 2, 3}  # every instance truncated once, then autoreset
-    assert worst < 1e-9  # measured 9e-16
+# a SCARA episode is 80 s (8000 steps); 3 s reach its autoreset as well
+SHORT = {"robustarms/SCARA-v0": {"duration": 3.0}}
+
+
+@pytest.mark.parametrize("env_id", E.ENV_IDS)
+def test_matches_single_envs_through_brakes_and_autoreset(env_id):
+    kwargs = SHORT.get(env_id, {})
+    steps = gym.make(env_id, **kwargs).unwrapped.episode_steps + 40
+    worst, ends, phases = _lockstep(env_id, steps, n=2, **kwargs)
+    assert ends == 2 and phases == set(range(len(gym.make(env_id, **kwargs).unwrapped.plan)))  # every phase, then autoreset
+    assert worst < 1e-9  # measured ≤ 2.5e-14 (PPA): the single env's reference is computed on Python floats
 
 
 def test_matches_single_envs_on_the_scara_with_a_paper_disturbance():
     worst, _, _ = _lockstep("robustarms/SCARA-v0", 300, n=2, disturbance="paper")
     assert worst < 1e-9
+
+
+@pytest.mark.parametrize("env_id", ["robustarms/UArmII-PAP-v0", "robustarms/SCARA-v0"])
+def test_an_unstable_state_diverges_alike_on_single_and_batched_envs(env_id):
+    """MuJoCo resets a state it finds unstable (|q̇| > 1e10) to q = 0 — on the SCARA that is the target.
+    Both envs must end the episode as diverged, with the penalty, not carry on from the reset."""
+    kwargs = dict(max_speed=1e300, disturbance="none")  # the speed bound cannot catch it: only MuJoCo's flag
+    single = gym.make(env_id, **kwargs)
+    single.reset(seed=0)
+    single.unwrapped.data.qvel[:] = 1e160
+    batched = BatchedArmEnv(env_id, 2, **kwargs)
+    batched.reset(seed=0)
+    batched.qd[0] = 1e160  # instance 1 runs on undisturbed
+    a = np.zeros(single.action_space.shape, np.float32)
+    obs_s, r_s, term_s, trunc_s, info_s = single.step(a)
+    obs_b, r_b, term_b, trunc_b, info_b = batched.step(np.stack([a, a]))
+    assert term_s and info_s["diverged"] and info_s["reward_divergence"] == -100.0 and not trunc_s
+    np.testing.assert_array_equal(term_b, [True, False])
+    np.testing.assert_array_equal(info_b["diverged"], [True, False])
+    np.testing.assert_array_equal(info_b["reward_divergence"], [-100.0, 0.0])
+    assert r_b[0] == pytest.approx(r_s, rel=1e-12) and r_b[0] <= -100.0
+    np.testing.assert_allclose(obs_b[0], obs_s, rtol=1e-12, atol=0)  # both report the state MuJoCo reset to
+    # and the speed bound alike: 60 rad/s against max_speed 50
+    single = gym.make(env_id, disturbance="none")
+    single.reset(seed=0)
+    single.unwrapped.data.qvel[:] = 60.0
+    batched = BatchedArmEnv(env_id, 1, disturbance="none")
+    batched.reset(seed=0)
+    batched.qd[0] = 60.0
+    _, r_s, term_s, _, info_s = single.step(a)
+    _, r_b, term_b, _, info_b = batched.step(a[None])
+    assert term_s and term_b[0] and info_s["diverged"] and info_b["diverged"][0]
+    assert r_b[0] == pytest.approx(r_s, rel=1e-12)
 
 
 def test_per_instance_disturbances_loads_and_partial_reset():

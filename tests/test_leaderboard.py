@@ -89,3 +89,36 @@ def test_markdown_and_csv_round_trip(tmp_path):
     assert rows[0]["rms_error_deg"] == "1.25"
     table = open(md).read().splitlines()
     assert table[0].startswith("| env_id | policy |") and "UArmII-AAA-v0 | pd | baseline | 1.25" in table[2]
+
+
+def test_files_with_the_old_pulse_column_name_are_read_and_rewritten_under_the_new(tmp_path):
+    path = tmp_path / "lb.csv"
+    old_header = [c if c != "robustness_torque_pulses" else "robustness_perturbation" for c in lb.COLUMNS]
+    row = _row()
+    row["robustness_torque_pulses"] = 0.25
+    path.write_text(",".join(old_header) + "\n" + ",".join(lb._fmt(row[c]) for c in lb.COLUMNS) + "\n")
+    rows = lb.read(str(path))
+    assert rows[0]["robustness_torque_pulses"] == "0.25" and "robustness_perturbation" not in rows[0]
+    lb.update(str(path), [_row(policy="hinf")])
+    header = path.read_text().splitlines()[0].split(",")
+    assert header == list(lb.COLUMNS) and "0.25" in path.read_text().splitlines()[2]
+
+
+def test_concurrent_writers_lose_no_row(tmp_path):
+    """Two processes merging 30 rows each into one file: all 60 survive (read–merge–replace is locked)."""
+    import multiprocessing
+
+    path = str(tmp_path / "lb.csv")
+    ctx = multiprocessing.get_context("spawn")
+    procs = [ctx.Process(target=_write_many, args=(path, tag)) for tag in ("a", "b")]
+    for p in procs:
+        p.start()
+    for p in procs:
+        p.join(120)
+    assert all(p.exitcode == 0 for p in procs)
+    assert len(lb.read(path)) == 60
+
+
+def _write_many(path, tag):
+    for i in range(30):
+        lb.update(path, [_row(policy=f"{tag}{i}")])

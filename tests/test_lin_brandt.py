@@ -39,7 +39,7 @@ def test_scara_regulation_is_robust_to_the_load():
     assert spread < 1.2
     assert max(np.abs(trajectories[a][-1] - trajectories[b][-1]).max() for a in trajectories for b in trajectories) < 0.01
     q1_60s = trajectories[1.0][np.searchsorted(t, 60.0), 0]
-    assert 0.5 < q1_60s < 1.5  # slow, as the paper's Fig. 2–4 and DESIGN.md §3 say (≈1° left after 60 s)
+    assert 0.5 < q1_60s < 1.5  # slow, as the paper's Fig. 2–4 and docs/design.md §3 say (≈1° left after 60 s)
 
 
 def _paper_scara_f(q, qd, eps):

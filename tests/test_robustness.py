@@ -155,5 +155,6 @@ def test_batched_instances_take_their_own_plant():
 
 
 def test_unknown_perturbation_is_refused():
-    with pytest.raises(ValueError, match=r"unknown perturbations \['noise'\]; allowed: pulses, lag_tau, velocity_std, torque_std, delay"):
+    allowed = "pulses, lag_tau, velocity_std, torque_std, delay"
+    with pytest.raises(ValueError, match=rf"unknown perturbations \['noise'\]; allowed: {allowed}"):
         perturb(_quiet(), {"noise": 0.1})

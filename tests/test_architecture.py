@@ -1,0 +1,143 @@
+"""The house rules a newcomer relies on: one policy registry, one-way layers, one front door."""
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import robustarms
+from robustarms.baselines import policy_names, register_policy, unregister_policy
+from robustarms.cli import build_parser, main
+from robustarms.eval.leaderboard import jobs
+
+ROOT = Path(__file__).resolve().parents[1]
+AAA = "robustarms/UArmII-AAA-v0"
+LAYERS = ("envs", "baselines", "eval", "train")  # each may import only those before it
+
+
+class ZeroTorque:
+    """A toy controller: no torque at all, so the arm stays where it starts."""
+
+    def __init__(self, env):
+        self.n_active = env.action_space.shape[0]
+
+    @classmethod
+    def from_env(cls, env):
+        return cls(env)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        obs = np.asarray(observation)
+        return np.zeros(obs.shape[:-1] + (self.n_active,), np.float32), state
+
+
+@pytest.fixture
+def toy():
+    register_policy("toy", ZeroTorque, "baseline")
+    yield "toy"
+    unregister_policy("toy")
+
+
+def test_a_controller_added_through_the_registry_alone_reaches_every_command(toy, tmp_path, capsys):
+    assert "toy" in policy_names(default=True) and "toy" in policy_names(residual_base=True)
+    # eval --policy: at rest at 0 with no torque and no disturbance, the arm ends exactly 20° short
+    out = tmp_path / "toy.json"
+    assert main(["eval", "--env", AAA, "--policy", "toy", "--episodes", "1", "--no-worst-case", "--no-robustness",
+                 "--env-kwarg", "disturbance=none", "--env-kwarg", "load=0.0", "--json", str(out), "--quiet"]) == 0
+    import json
+
+    row = json.loads(out.read_text())
+    assert row["policy"] == "toy" and row["kind"] == "baseline"
+    assert row["final_error_deg"] == pytest.approx(20.0, abs=1e-9) and row["torque_rms"] == 0.0
+    # compare --policies, and compare's defaults
+    assert main(["compare", "--env", AAA, "--policies", "toy,pd", "--episodes", "1", "--out", str(tmp_path / "c"),
+                 "--quiet"]) == 0
+    assert (tmp_path / "c" / "toy.png").exists() and "toy" in capsys.readouterr().out
+    compare = build_parser().parse_args(["compare"])
+    assert "toy" in compare.policies.split(",")
+    # the leaderboard's policy list
+    assert (AAA, "toy", {}) in jobs([AAA], None, {})
+
+
+def test_registry_refuses_bad_entries():
+    with pytest.raises(ValueError, match="a policy named 'hinf' is registered already"):
+        register_policy("hinf", ZeroTorque, "analytic")
+    with pytest.raises(ValueError, match="policy kind must be one of analytic, baseline, found 'magic'"):
+        register_policy("x", ZeroTorque, "magic")
+    with pytest.raises(ValueError, match=r"without ',', '/'"):
+        register_policy("a,b", ZeroTorque, "baseline")
+    with pytest.raises(ValueError, match="must have from_env"):
+        register_policy("x", object, "baseline")
+    assert "x" not in policy_names()
+
+
+def _imports(path: Path) -> set[str]:
+    """Every module a source file imports, relative imports resolved within its package."""
+    package = "robustarms." + path.parent.name
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                parent = package.rsplit(".", node.level - 1)[0] if node.level > 1 else package
+                base = f"{parent}.{base}" if base else parent
+            out.add(base)
+    return out
+
+
+@pytest.mark.parametrize("layer", LAYERS)
+def test_layers_read_in_one_direction(layer):
+    allowed = {f"robustarms.{x}" for x in LAYERS[: LAYERS.index(layer) + 1]}
+    files = sorted((ROOT / layer).glob("*.py"))
+    assert files
+    for f in files:
+        ours = {m for m in _imports(f) if m.split(".")[0] == "robustarms"}
+        bad = {m for m in ours if ".".join(m.split(".")[:2]) not in allowed}
+        assert not bad, f"{f.relative_to(ROOT)} imports {sorted(bad)}; {layer}/ may import only {sorted(allowed)}"
+
+
+def test_the_import_check_sees_a_forbidden_import(tmp_path):
+    (tmp_path / "eval").mkdir()
+    bad = tmp_path / "eval" / "x.py"
+    bad.write_text("from robustarms.train.train import train\nfrom ..train import sweep\n")
+    assert {"robustarms.train.train", "robustarms.train"} <= _imports(bad)
+
+
+def test_front_door_lists_every_subcommand_and_the_version(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["--help"])
+    assert e.value.code == 0
+    text = capsys.readouterr().out
+    for cmd in ("compare", "eval", "leaderboard", "bench", "train", "sweep"):
+        assert cmd in text
+    with pytest.raises(SystemExit):
+        main(["--version"])
+    assert capsys.readouterr().out.strip() == f"robustarms {robustarms.__version__}" != "robustarms unknown"
+
+
+def test_import_robustarms_registers_the_ids():
+    code = "import robustarms, gymnasium as gym; e = gym.make('robustarms/UArmII-AAA-v0'); print(e.spec.id)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert out.returncode == 0 and out.stdout.strip() == AAA, out.stderr
+
+
+def test_design_references_resolve():
+    """Every 'docs/<file> §n' a source file or the README cites names a file and section that exist."""
+    import re
+
+    cited = {}
+    for f in [ROOT / "README.md", *ROOT.glob("*/*.py")]:
+        for doc, sec in re.findall(r"(docs/[\w.-]+\.md) §(\d+)", f.read_text(encoding="utf-8")):
+            cited.setdefault((doc, sec), f.relative_to(ROOT))
+    assert cited
+    for (doc, sec), where in cited.items():
+        path = ROOT / doc
+        assert path.exists(), f"{where} cites {doc}, which does not exist"
+        assert re.search(rf"^## {sec}\. ", path.read_text(encoding="utf-8"), re.M), f"{where} cites {doc} §{sec}: no such section"
+    steering = "DESIGN" + ".md"  # spelled apart so that this file does not cite it either
+    stray = [f.relative_to(ROOT) for f in [ROOT / "README.md", *ROOT.glob("*/*.py")] if steering in f.read_text(encoding="utf-8")]
+    assert not stray, f"{stray} cite the steering design file, which is not in the repository (cite docs/design.md)"
