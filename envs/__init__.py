@@ -1,13 +1,15 @@
 """Gymnasium environments of robust-control benchmark arms; importing this module registers them.
 
-Ids: ``robustarms/UArmII-{AAA,AAP,APA,PAA,APP,PAP,PPA}-v0`` and ``robustarms/SCARA-v0``. Each domain
-module (:mod:`.uarm2`, :mod:`.scara`) declares and registers its own.
+Ids: ``robustarms/UArmII-{AAA,AAP,APA,PAA,APP,PAP,PPA}-v1`` and ``robustarms/SCARA-v1`` (``ENV_IDS``,
+the newest), and their ``-v0`` forms (``V0_IDS``; what each version changed is in the classes'
+Version History and ``VERSIONS``). Each domain module (:mod:`.uarm2`, :mod:`.scara`) declares and
+registers its own.
 """
 
 from __future__ import annotations
 
 from . import scara, uarm2
-from .arm_env import ArmEnv, ObsLayout
+from .arm_env import LATEST, VERSIONS, ArmEnv, ObsLayout
 from .disturbances import Disturbance, PaperDisturbance, RandomDisturbance, make_disturbance
 from .nominal import NominalModel
 from .params import SCARA, UARM2, ArmParams, Robot
@@ -16,14 +18,17 @@ from .scara import EPISODE_SECONDS, SCARAEnv
 from .task import PlanTable, Task, joint_vector, load_range
 from .uarm2 import CONFIGS, UArmIIEnv, paper_plan
 
-UARM_IDS = uarm2.IDS
+UARM_IDS = uarm2.LATEST_IDS
 SCARA_ID = scara.ID
-ENV_IDS = UARM_IDS + (SCARA_ID,)
+ENV_IDS = UARM_IDS + (SCARA_ID,)  # the newest version of every environment: what the leaderboard runs
+IDS_BY_VERSION = {v: uarm2.IDS[v] + (scara.IDS[v],) for v in VERSIONS}
+V0_IDS = IDS_BY_VERSION[0]
+ALL_IDS = tuple(i for v in sorted(VERSIONS, reverse=True) for i in IDS_BY_VERSION[v])
 
 uarm2.register_ids()
 scara.register_ids()
 
-__all__ = ["ENV_IDS", "UARM_IDS", "SCARA_ID", "ArmEnv", "ObsLayout", "UArmIIEnv", "SCARAEnv", "NominalModel",
+__all__ = ["ENV_IDS", "ALL_IDS", "V0_IDS", "IDS_BY_VERSION", "VERSIONS", "LATEST", "UARM_IDS", "SCARA_ID", "ArmEnv", "ObsLayout", "UArmIIEnv", "SCARAEnv", "NominalModel",
            "ArmParams", "Robot", "UARM2", "SCARA", "Phase", "paper_plan", "validate_plan", "quintic", "quintic_profile",
            "CONFIGS", "EPISODE_SECONDS", "PlanTable", "Task", "joint_vector", "load_range", "Disturbance",
            "PaperDisturbance", "RandomDisturbance", "make_disturbance"]

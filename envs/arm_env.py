@@ -16,11 +16,20 @@ import numpy as np
 from gymnasium import spaces
 
 from .disturbances import make_disturbance
+from .disturbances import paper_joints as joints_of_paper_signals
 from .nominal import NominalModel
 from .params import ArmParams, Robot
 from .physics import ArmPhysics
 from .plans import Phase, validate_plan
-from .task import PlanTable, Task, draw_episode, joint_vector, load_range
+from .task import REFERENCES, PlanTable, Task, draw_episode, joint_vector, load_range
+
+# What each version of the ids changed, as the keyword arguments that bring the older behaviour back:
+# every id `robustarms/<robot>-v<k>` is its class with VERSIONS[k] (the class defaults are the newest).
+VERSIONS = {
+    0: dict(reference="rest", paper_joints="ends", physics_timestep=0.001),
+    1: {},
+}
+LATEST = max(VERSIONS)
 
 OBS_FIELDS = ("q", "qd", "q_ref", "qd_ref", "qdd_ref", "controlled", "locked", "phase", "progress")
 RESET_OPTIONS = ("load", "q0", "disturbance")
@@ -60,8 +69,10 @@ class ObsLayout:
 class ArmEnv(gym.Env):
     """Phase-planned tracking on a planar arm in MuJoCo. See the domain classes for documentation.
 
-    The keyword defaults below are every arm's; a domain class names only the arguments it adds or
-    whose default differs and passes the rest through ``**kwargs``.
+    The keyword defaults below are every arm's, and the newest version's; a domain class names only
+    the arguments it adds or whose default differs and passes the rest through ``**kwargs``, and older
+    versions of an id are these classes with the keywords of their time (see ``VERSIONS`` in the
+    domain modules).
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
@@ -69,7 +80,9 @@ class ArmEnv(gym.Env):
 
     def __init__(self, *, active, plan, setpoint=0.0, q0=0.0, load=(0.0, 1.0), nominal_load: float = 0.0,
                  mass_scale=1.0, inertia_scale=1.0, friction_scale=1.0, disturbance="random", disturbance_amplitude=None,
-                 plane: str = "horizontal", torque_limits=None, frame_skip: int = 5, hold_time: float = 1.0,
+                 paper_joints: str = "active", plane: str = "horizontal", torque_limits=None,
+                 physics_timestep: float | None = None, frame_skip: int | None = None, hold_time: float = 1.0,
+                 reference: str = "measured",
                  tracking_weight: float = 10.0, velocity_weight: float = 0.1, torque_weight: float = 0.01,
                  divergence_penalty: float = 100.0, max_speed: float = 50.0, reset_noise_scale: float = 0.0,
                  render_mode=None, width: int = 480, height: int = 480):
@@ -90,18 +103,20 @@ class ArmEnv(gym.Env):
                                           else torque_limits, n)
         if np.any(self.torque_limits <= 0):
             raise ValueError(f"torque_limits must be > 0, found {self.torque_limits.tolist()}")
-        if not (isinstance(frame_skip, (int, np.integer)) and frame_skip >= 1):
-            raise ValueError(f"frame_skip must be an integer >= 1, found {frame_skip!r}")
+        timestep, self.frame_skip = self._timing(physics_timestep, frame_skip)
         if not (np.isfinite(hold_time) and hold_time >= 0):
             raise ValueError(f"hold_time must be >= 0, found {hold_time!r}")
+        if reference not in REFERENCES:
+            raise ValueError(f"reference must be one of {', '.join(REFERENCES)}, found {reference!r}")
+        self.reference_mode = reference
+        self.paper_joints = joints_of_paper_signals(self.active, paper_joints)
         self.disturbance = self.make_disturbance(disturbance, disturbance_amplitude)
         self.weights = dict(tracking=float(tracking_weight), velocity=float(velocity_weight),
                             torque=float(torque_weight))
         self.divergence_penalty, self.max_speed = float(divergence_penalty), float(max_speed)
         self.reset_noise_scale = float(reset_noise_scale)
 
-        self.physics = ArmPhysics(robot.asset, self.plant_params)
-        self.frame_skip = int(frame_skip)
+        self.physics = self.make_physics(self.plant_params, timestep)
         self.dt = self.physics.timestep * self.frame_skip
         self.plan_table = PlanTable(self.plan, self.setpoint, n)
         self.duration = float(self.plan_table.end[-1] + hold_time)
@@ -120,11 +135,37 @@ class ArmEnv(gym.Env):
         self._renderer = None
         self._start_episode(self.q0, self.load_range[0], np.zeros((self.episode_steps + 1, n)))
 
+    def _timing(self, physics_timestep, frame_skip) -> tuple[float, int]:
+        """(physics step, physics steps per control step). The control period is
+        ``frame_skip × physics_timestep``; what is not given follows from the robot's control period
+        (one physics step per control period when neither is given)."""
+        if frame_skip is not None and not (isinstance(frame_skip, (int, np.integer)) and not isinstance(frame_skip, bool)
+                                           and frame_skip >= 1):
+            raise ValueError(f"frame_skip must be an integer >= 1 or None, found {frame_skip!r}")
+        period = self.robot.control_period
+        if physics_timestep is None:
+            return period / (frame_skip or 1), int(frame_skip or 1)
+        ts = physics_timestep
+        if isinstance(ts, bool) or not isinstance(ts, (int, float, np.floating)) or not (np.isfinite(ts) and ts > 0):
+            raise ValueError(f"physics_timestep must be a number > 0 (s) or None, found {physics_timestep!r}")
+        if frame_skip is not None:
+            return float(ts), int(frame_skip)
+        steps = int(round(period / ts))
+        if steps < 1 or abs(steps * ts - period) > 1e-9 * period:
+            raise ValueError(f"physics_timestep={ts!r} does not divide the control period of {period} s; "
+                             f"pass frame_skip too, or a divisor such as {period / 5:g}")
+        return float(ts), steps
+
     # --- what the batched env shares ------------------------------------------------------------
     def make_task(self, num: int) -> Task:
         """The task state of ``num`` instances of this environment's plan, timing and reward."""
         return Task(self.plan_table, num, self.dt, self.episode_steps, self.active, self.torque_limits, self.weights,
-                    self.divergence_penalty, self.max_speed)
+                    self.divergence_penalty, self.max_speed, self.reference_mode)
+
+    def make_physics(self, params: ArmParams, timestep: float | None = None) -> ArmPhysics:
+        """A MuJoCo model of this robot with ``params``, this environment's physics step and torque limits."""
+        return ArmPhysics(self.robot.asset, params, self.physics.timestep if timestep is None else timestep,
+                          self.torque_limits)
 
     def plant_at(self, load: float) -> ArmParams:
         """The true plant's parameters at load ``load`` (this environment's scales and plane)."""
@@ -132,7 +173,8 @@ class ArmEnv(gym.Env):
 
     def make_disturbance(self, spec, amplitude=None):
         """A disturbance of this robot from any ``disturbance`` value (``amplitude`` overrides its scale)."""
-        return make_disturbance(spec, self.n, amplitude, self.robot.paper_amplitude, self.robot.random_amplitude)
+        return make_disturbance(spec, self.n, amplitude, self.robot.paper_amplitude, self.robot.random_amplitude,
+                                self.paper_joints)
 
     def draw_episode(self, rng, options: dict, disturbance=None):
         """``(load, q0, w)`` of a new episode drawn from ``rng`` (:func:`~robustarms.envs.task.draw_episode`)
@@ -161,8 +203,8 @@ class ArmEnv(gym.Env):
         self._enter_phase(0)
 
     def _enter_phase(self, k: int) -> None:
-        self.task.enter_phase(0, k, self.physics.q)
-        self.physics.set_brakes(self.plan_table.locked[k])
+        self.physics.set_brakes(self.plan_table.locked[k])  # the impulse first: the reference starts after it
+        self.task.enter_phase(0, k, self.physics.q, self.physics.qd)
 
     @property
     def phase(self) -> int:
@@ -199,7 +241,7 @@ class ArmEnv(gym.Env):
     def step(self, action):
         a = np.asarray(action, dtype=float)
         if a.shape != self.action_space.shape:
-            raise ValueError(f"action: expected shape {self.action_space.shape} but found {a.shape}")
+            raise ValueError(f"Action dimension mismatch: expected shape {self.action_space.shape} but found {a.shape}")
         if not np.all(np.isfinite(a)):
             raise ValueError(f"action must be finite, found {a.tolist()}")
         a = np.clip(a, -1.0, 1.0)[None]  # out-of-range actions are clipped, as documented

@@ -30,7 +30,6 @@ from gymnasium.vector.utils import batch_space
 from mujoco import rollout
 
 from .arm_env import RESET_OPTIONS
-from .physics import ArmPhysics
 
 _CONTROL = int(mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_QFRC_APPLIED | mujoco.mjtState.mjSTATE_EQ_ACTIVE)
 INSTANCE_KWARGS = ("load", "mass_scale", "inertia_scale", "friction_scale", "disturbance")
@@ -86,7 +85,7 @@ class BatchedArmEnv(VectorEnv):
         self.active, self.torque_limits = np.asarray(proto.active), np.asarray(proto.torque_limits)
         self.task = proto.make_task(self.num_envs)
         N = self.num_envs
-        self.physics = [ArmPhysics(proto.robot.asset, u.plant_params) for u in self._protos]
+        self.physics = [proto.make_physics(u.plant_params) for u in self._protos]
         self._models = [p.model for p in self.physics]
         self._threads = int(threads or os.cpu_count() or 1)
         self._datas = [mujoco.MjData(self._models[0]) for _ in range(self._threads)]
@@ -184,13 +183,13 @@ class BatchedArmEnv(VectorEnv):
 
     def _enter_phase(self, i: int, k: int) -> None:
         was = self.locked[i] if self.task.phase[i] >= 0 else np.zeros(self.n, bool)
-        self.task.enter_phase(i, k, self.q[i])
         lock = self.proto.plan_table.locked[k]
-        if np.any(lock != was):
+        if np.any(lock != was):  # the impulse first: the reference starts after it
             ph = self.physics[i]
             ph.data.qpos[:], ph.data.qvel[:], ph.data.time = self.q[i], self.qd[i], self.task.time[i]
             ph.set_brakes(lock)  # impulse on newly locked joints, eq_data, eq_active
             self.qd[i] = ph.data.qvel
+        self.task.enter_phase(i, k, self.q[i], self.qd[i])
 
     # --- step ------------------------------------------------------------------------------------
     def step(self, actions):

@@ -32,16 +32,40 @@ class NoDisturbance(Disturbance):
         return np.zeros(np.shape(t) + (self.n,))
 
 
+PAPER_JOINTS = ("active", "ends")
+
+
+def paper_joints(active, rule: str) -> tuple[int, int | None]:
+    """The joints the paper's w1 and w3 act on: ``(j1, j3)``, ``j3`` None when w3 has no joint.
+
+    ``"active"`` (the paper's reading: it injects them "in the active joints 1 and 3", through the
+    motors): w1 on the first active joint, w3 on the last active joint; with a single active joint
+    only w1 acts, on it (PAP: joint 2, PPA: joint 3). ``"ends"``: w1 on the first joint and w3 on
+    the last, whether active or not (the v0 ids).
+    """
+    active = np.asarray(active, bool)
+    if rule not in PAPER_JOINTS:
+        raise ValueError(f"paper_joints must be one of {', '.join(PAPER_JOINTS)}, found {rule!r}")
+    if rule == "ends":
+        return 0, len(active) - 1
+    idx = np.flatnonzero(active)
+    if len(idx) == 0:
+        raise ValueError("paper_joints='active' needs at least one active joint")
+    return int(idx[0]), (int(idx[-1]) if len(idx) > 1 else None)
+
+
 class PaperDisturbance(Disturbance):
     """Siqueira & Terra, Section 5: with s = t − 0.3 s and s ≥ 0,
-    w1 = −0.5 e^{−4s} sin(4πs) on the first joint and w3 = 0.5 e^{−6s} sin(4πs) on the last.
+    w1 = −0.5 e^{−4s} sin(4πs) and w3 = 0.5 e^{−6s} sin(4πs), on the joints ``joints = (j1, j3)``
+    (default the first and the last; ``j3`` None drops w3; see :func:`paper_joints`).
 
     ``amplitude`` (N·m) replaces the paper's 0.5, so the same shape can drive a smaller arm.
     """
 
-    def __init__(self, n: int, amplitude: float = 0.5, start: float = 0.3):
+    def __init__(self, n: int, amplitude: float = 0.5, start: float = 0.3, joints: tuple | None = None):
         super().__init__(n)
         self.amplitude, self.start = amplitude, start
+        self.joints = (0, n - 1) if joints is None else tuple(joints)
 
     def __call__(self, t):
         t = np.asarray(t, float)
@@ -49,8 +73,10 @@ class PaperDisturbance(Disturbance):
         on = s >= 0
         s = np.where(on, s, 0.0)
         w = np.zeros(t.shape + (self.n,))
-        w[..., 0] = np.where(on, -self.amplitude * np.exp(-4 * s) * np.sin(4 * np.pi * s), 0.0)
-        w[..., -1] += np.where(on, self.amplitude * np.exp(-6 * s) * np.sin(4 * np.pi * s), 0.0)
+        j1, j3 = self.joints
+        w[..., j1] = np.where(on, -self.amplitude * np.exp(-4 * s) * np.sin(4 * np.pi * s), 0.0)
+        if j3 is not None:
+            w[..., j3] += np.where(on, self.amplitude * np.exp(-6 * s) * np.sin(4 * np.pi * s), 0.0)
         return w
 
 
@@ -169,10 +195,11 @@ class TorquePulses(Disturbance):
 
 
 def make_disturbance(spec, n: int, amplitude: float | None, paper_amplitude: float = 0.5,
-                     random_amplitude: float = 0.1) -> Disturbance:
+                     random_amplitude: float = 0.1, joints: tuple | None = None) -> Disturbance:
     """``spec`` is "none", "paper", "random", a callable w(t), or a Disturbance.
 
-    ``amplitude`` (N·m) overrides the robot's default scale of "paper" or bound of "random".
+    ``amplitude`` (N·m) overrides the robot's default scale of "paper" or bound of "random";
+    ``joints`` are the paper signals' joints (:func:`paper_joints`; default the first and last).
     """
     if isinstance(spec, Disturbance):
         return spec
@@ -183,7 +210,7 @@ def make_disturbance(spec, n: int, amplitude: float | None, paper_amplitude: flo
     if spec == "none" or spec is None:
         return NoDisturbance(n)
     if spec == "paper":
-        return PaperDisturbance(n, paper_amplitude if amplitude is None else float(amplitude))
+        return PaperDisturbance(n, paper_amplitude if amplitude is None else float(amplitude), joints=joints)
     if spec == "random":
         return RandomDisturbance(n, random_amplitude if amplitude is None else float(amplitude))
     raise ValueError(f"unknown disturbance {spec!r}; valid: {', '.join(KINDS)}, or a callable w(t) -> torques")

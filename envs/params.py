@@ -86,6 +86,7 @@ class Robot:
     paper_amplitude: float  # N·m, peak scale of the "paper" disturbance (0.5 on the UArm II)
     random_amplitude: float  # N·m, bound of the "random" disturbance on each joint
     asset: str
+    control_period: float  # s, zero-order hold of torques and disturbance (the papers' sampling)
     joint_names: tuple = field(default=())
 
     def plant(self, load=0.0, mass_scale=1.0, inertia_scale=1.0, friction_scale=1.0, plane="horizontal") -> ArmParams:
@@ -110,6 +111,7 @@ UARM2 = Robot(
     paper_amplitude=0.5,
     random_amplitude=0.1,
     asset="uarm2.xml",
+    control_period=0.005,
     joint_names=("joint1", "joint2", "joint3"),
 )
 
@@ -123,5 +125,6 @@ SCARA = Robot(
     paper_amplitude=0.01,
     random_amplitude=0.002,
     asset="scara.xml",
+    control_period=0.010,
     joint_names=("joint1", "joint2"),
 )

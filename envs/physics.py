@@ -30,15 +30,35 @@ class ArmPhysics:
         links ``link1..n``, the tip body ``payload``, and joint equalities ``brake1..n``.
     params : ArmParams
         The true plant's parameters, written into the model.
+    timestep : float, optional
+        Physics step (s); default the MJCF's (1 ms).
+    torque_limits : array_like, optional
+        Motor torque bounds (N·m) written into the actuators' ``ctrlrange``, so that the torque the
+        environment reports is the torque MuJoCo applies; default the MJCF's.
+
+    Notes
+    -----
+    The brakes are soft joint equalities whose time constant MuJoCo clamps to at least two steps;
+    it is set here to max(2 ms, 2 · timestep) on purpose (2 ms at 1 ms, 10 ms at 5 ms), since the
+    inelastic impulse at engagement, not the constraint, stops a moving joint. Held at full torque
+    on the other joints, a brake stays within 1e-5 rad at both timesteps (tests/test_envs.py).
     """
 
-    def __init__(self, asset: str, params: ArmParams):
+    BRAKE_TIMECONST = 0.002  # s, at the 1 ms step
+
+    def __init__(self, asset: str, params: ArmParams, timestep: float | None = None, torque_limits=None):
         self.model = mujoco.MjModel.from_xml_path(str(ASSETS / asset))
-        self.data = mujoco.MjData(self.model)
         n = self.model.nq
         if n != params.n:
             raise ValueError(f"{asset}: model has {n} joints but the parameters describe {params.n}")
         self.n = n
+        if timestep is not None:
+            self.model.opt.timestep = float(timestep)
+        self.model.eq_solref[:, 0] = max(self.BRAKE_TIMECONST, 2 * self.model.opt.timestep)
+        if torque_limits is not None:
+            lim = np.asarray(torque_limits, float)
+            self.model.actuator_ctrlrange[:] = np.column_stack([-lim, lim])
+        self.data = mujoco.MjData(self.model)
         name = lambda kind, s: mujoco.mj_name2id(self.model, kind, s)  # noqa: E731
         self._links = np.array([name(mujoco.mjtObj.mjOBJ_BODY, f"link{i + 1}") for i in range(n)])
         self._payload = name(mujoco.mjtObj.mjOBJ_BODY, "payload")

@@ -2,9 +2,9 @@
 
 An underactuated arm is controlled in phases (Siqueira & Terra, Section 3). A phase names the
 controlled joints q_c, the locked joints (brakes on), its duration and the targets of q_c. Each
-controlled joint follows a fifth-degree polynomial from where it is at the phase start to its target
-(or a step, for regulation tasks), then holds the target. Joint indices are 0-based here; the papers
-count from 1.
+controlled joint follows a fifth-degree polynomial from where it is at the phase start — at its
+measured velocity, or from rest in the paper's literal reading — to rest on its target (or a step,
+for regulation tasks), then holds the target. Joint indices are 0-based here; the papers count from 1.
 """
 
 from __future__ import annotations
@@ -114,6 +114,18 @@ def quintic_profile(tau, T):
     ds = 30 * tau**2 * (1 - tau) ** 2 / T
     dds = 60 * tau * (1 - tau) * (1 - 2 * tau) / T**2
     return s, ds, dds
+
+
+def departure_profile(tau, T):
+    """The quintic g that leaves with unit velocity and arrives at rest, as ``(T·g, dg/dt·T/T, …)``:
+    ``(T g(τ), g'(τ), g''(τ)/T)`` with g(τ) = τ − 6τ³ + 8τ⁴ − 3τ⁵, so g(0) = 0, g'(0) = 1, g''(0) = 0 and
+    g, g', g'' vanish at τ = 1. A joint entering a phase at velocity v follows
+    q0 + Δ s(τ) + v T g(τ): position and velocity continuous at the phase change, at rest on the
+    target at its end."""
+    g = tau - 6 * tau**3 + 8 * tau**4 - 3 * tau**5
+    dg = 1 - 18 * tau**2 + 32 * tau**3 - 15 * tau**4
+    ddg = -36 * tau + 96 * tau**2 - 60 * tau**3
+    return T * g, dg, ddg / T
 
 
 def quintic(q0, qf, T: float, t):

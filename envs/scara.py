@@ -7,13 +7,14 @@ import numpy as np
 from gymnasium.envs.registration import register, registry
 from gymnasium.utils import EzPickle
 
-from .arm_env import ArmEnv
+from .arm_env import LATEST, VERSIONS, ArmEnv
 from .params import SCARA
 from .plans import Phase
 
 START = np.deg2rad([60.0, -30.0])
 EPISODE_SECONDS = 80.0
-ID = "robustarms/SCARA-v0"
+IDS = {v: f"robustarms/SCARA-v{v}" for v in VERSIONS}
+ID = IDS[LATEST]
 
 
 class SCARAEnv(ArmEnv, EzPickle):
@@ -78,21 +79,21 @@ class SCARAEnv(ArmEnv, EzPickle):
     robot = SCARA
 
     def __init__(self, plan="default", duration: float = EPISODE_SECONDS, q0=START, nominal_load: float = 0.5,
-                 frame_skip: int = 10, hold_time: float = 0.0, **kwargs):
-        EzPickle.__init__(self, plan=plan, duration=duration, q0=q0, nominal_load=nominal_load, frame_skip=frame_skip,
-                          hold_time=hold_time, **kwargs)
+                 hold_time: float = 0.0, **kwargs):
+        EzPickle.__init__(self, plan=plan, duration=duration, q0=q0, nominal_load=nominal_load, hold_time=hold_time,
+                          **kwargs)
         if isinstance(plan, str):
             if plan != "default":
                 raise ValueError(f"plan must be 'default' or a sequence of phases, found {plan!r}")
             plan = (Phase((0, 1), duration, profile="step"),)
-        super().__init__(active=(True, True), plan=plan, q0=q0, nominal_load=nominal_load, frame_skip=frame_skip,
-                         hold_time=hold_time, **kwargs)
+        super().__init__(active=(True, True), plan=plan, q0=q0, nominal_load=nominal_load, hold_time=hold_time, **kwargs)
 
 
 def register_ids() -> None:
-    """Register ``robustarms/SCARA-v0`` with its episode length."""
-    if ID not in registry:
-        register(id=ID, entry_point="robustarms.envs.scara:SCARAEnv", max_episode_steps=SCARAEnv().episode_steps)
+    """Register ``robustarms/SCARA-v<k>`` for every version (no TimeLimit: the environment truncates itself)."""
+    for version, env_id in IDS.items():
+        if env_id not in registry:
+            register(id=env_id, entry_point="robustarms.envs.scara:SCARAEnv", kwargs=dict(VERSIONS[version]))
 
 
-__all__ = ["SCARAEnv", "ID", "START", "EPISODE_SECONDS", "register_ids"]
+__all__ = ["SCARAEnv", "ID", "IDS", "START", "EPISODE_SECONDS", "register_ids"]

@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .plans import Phase, quintic_profile
+from .plans import Phase, departure_profile, quintic_profile
 
+REFERENCES = ("measured", "rest")  # where a phase's quintic starts: the measured state, or at rest
 _PHASE_EPS = 1e-9  # s: a phase ends when the step time reaches its end within this (exact multiples of dt)
 
 
@@ -116,6 +117,9 @@ class Task:
         ``tracking``, ``velocity``, ``torque`` reward weights.
     divergence_penalty, max_speed : float
         Reward on divergence; the joint speed (rad/s) above which an episode has diverged.
+    reference : {"measured", "rest"}
+        Each phase's quintic starts from the controlled joints' measured position and velocity at
+        phase entry (C¹-continuous), or from their position at rest (the paper's literal reading).
 
     Notes
     -----
@@ -125,13 +129,16 @@ class Task:
     """
 
     def __init__(self, table: PlanTable, num: int, dt: float, episode_steps: int, active, torque_limits, weights: dict,
-                 divergence_penalty: float, max_speed: float):
+                 divergence_penalty: float, max_speed: float, reference: str = "measured"):
         self.table, self.num, self.n, self.dt = table, int(num), table.n, float(dt)
         self.episode_steps = int(episode_steps)
         self.active, self.torque_limits = np.asarray(active, bool), np.asarray(torque_limits, float)
         self._active_idx = np.flatnonzero(self.active)
         self._active_limits = self.torque_limits[self._active_idx]
         self.weights, self.divergence_penalty, self.max_speed = dict(weights), float(divergence_penalty), float(max_speed)
+        if reference not in REFERENCES:
+            raise ValueError(f"reference must be one of {', '.join(REFERENCES)}, found {reference!r}")
+        self.measured = reference == "measured"
         N, n = self.num, self.n
         self._rows = np.arange(N)
         self.step_count, self.phase = np.zeros(N, int), np.zeros(N, int)
@@ -142,7 +149,8 @@ class Task:
         self.times = np.arange(self.episode_steps + 1) * self.dt  # when each row of a disturbance table applies
         # the current phase of each instance, gathered at phase entry (see Notes)
         self._ctrl, self._masks = np.zeros((N, n), bool), np.zeros((N, 2 * n))
-        self._base, self._span = np.zeros((N, n)), np.zeros((N, n))  # reference = base + span · s(τ)
+        # reference = base + span · s(τ) + velocity · T g(τ) (velocity only with measured starts)
+        self._base, self._span, self._velocity = np.zeros((N, n)), np.zeros((N, n)), np.zeros((N, n))
         self._start, self._duration = np.zeros((N, 1)), np.ones((N, 1))
         self._ends = np.full(N, np.inf)  # when the phase hands over to the next (inf in the last phase)
         self._has_step = bool(table.step.any())
@@ -156,9 +164,10 @@ class Task:
         self.w[i] = w
         self.phase[i] = -1
 
-    def enter_phase(self, i: int, k: int, q: np.ndarray) -> None:
-        """Instance ``i`` enters phase ``k`` at position ``q``: joints leaving control keep their final
-        reference as hold value; the new phase's reference starts at ``q``."""
+    def enter_phase(self, i: int, k: int, q: np.ndarray, qd: np.ndarray) -> None:
+        """Instance ``i`` enters phase ``k`` at position ``q`` and velocity ``qd`` (after the brakes'
+        impulse): joints leaving control keep their final reference as hold value; the new phase's
+        reference starts at ``q`` (and ``qd`` with measured starts)."""
         t = self.table
         prev = self.phase[i]
         if prev >= 0:
@@ -171,6 +180,7 @@ class Task:
         self._masks[i] = np.concatenate([ctrl, t.locked[k]])
         self._base[i] = np.where(ctrl, q, self.hold[i])
         self._span[i] = np.where(ctrl, t.target[k] - q, 0.0)
+        self._velocity[i] = np.where(ctrl, qd, 0.0) if self.measured and not t.step[k] else 0.0
         self._start[i, 0], self._duration[i, 0], self._step[i, 0] = t.start[k], t.duration[k], t.step[k]
         self._ends[i] = t.end[k] - _PHASE_EPS if k + 1 < len(t) else np.inf
 
@@ -203,13 +213,17 @@ class Task:
         """(q_ref, q̇_ref, q̈_ref), each (N, n): the quintic from the phase start to the target on the
         controlled joints (a step where the profile says so), the hold values elsewhere."""
         tau = self.progress() if tau is None else tau
-        if self.num == 1:  # one instance (the single env): the same formula on Python floats, no per-op array overhead
-            s, ds, dds = quintic_profile(float(tau[0, 0]), float(self._duration[0, 0]))
-        else:
-            s, ds, dds = quintic_profile(tau, self._duration)
+        # one instance (the single env): the same formulas on Python floats, no per-op array overhead
+        x, T = (float(tau[0, 0]), float(self._duration[0, 0])) if self.num == 1 else (tau, self._duration)
+        s, ds, dds = quintic_profile(x, T)
         if self._has_step:
             s, ds, dds = np.where(self._step, 1.0, s), np.where(self._step, 0.0, ds), np.where(self._step, 0.0, dds)
-        return self._base + self._span * s, self._span * ds, self._span * dds
+        q_ref, qd_ref, qdd_ref = self._base + self._span * s, self._span * ds, self._span * dds
+        if self.measured:
+            g, dg, ddg = departure_profile(x, T)
+            v = self._velocity
+            q_ref, qd_ref, qdd_ref = q_ref + v * g, qd_ref + v * dg, qdd_ref + v * ddg
+        return q_ref, qd_ref, qdd_ref
 
     def observation(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """(N, 7n + 2): q, q̇, the reference, the controlled and locked masks, phase index, progress."""

@@ -10,13 +10,13 @@ import numpy as np
 from gymnasium.envs.registration import register, registry
 from gymnasium.utils import EzPickle
 
-from .arm_env import ArmEnv
+from .arm_env import LATEST, VERSIONS, ArmEnv
 from .params import UARM2
 from .plans import Phase, validate_plan
 
 CONFIGS = ("AAA", "AAP", "APA", "PAA", "APP", "PAP", "PPA")
 SETPOINT = float(np.deg2rad(20.0))  # the paper's set-point of every joint
-IDS = tuple(f"robustarms/UArmII-{c}-v0" for c in CONFIGS)
+IDS = {v: tuple(f"robustarms/UArmII-{c}-v{v}" for c in CONFIGS) for v in VERSIONS}
 
 
 def active_mask(config: str) -> np.ndarray:
@@ -205,11 +205,16 @@ class UArmIIEnv(ArmEnv, EzPickle):
 
 
 def register_ids() -> None:
-    """Register ``robustarms/UArmII-<config>-v0`` for every configuration, with its episode length."""
-    for config, env_id in zip(CONFIGS, IDS, strict=True):
-        if env_id not in registry:
-            register(id=env_id, entry_point="robustarms.envs.uarm2:UArmIIEnv", kwargs={"config": config},
-                     max_episode_steps=UArmIIEnv(config=config).episode_steps)
+    """Register ``robustarms/UArmII-<config>-v<k>`` for every configuration and version. No TimeLimit:
+    the environment truncates itself at the end of its plan, however keyword arguments lengthen it."""
+    for version, ids in IDS.items():
+        for config, env_id in zip(CONFIGS, ids, strict=True):
+            if env_id not in registry:
+                register(id=env_id, entry_point="robustarms.envs.uarm2:UArmIIEnv",
+                         kwargs={"config": config, **VERSIONS[version]})
 
 
-__all__ = ["UArmIIEnv", "CONFIGS", "IDS", "SETPOINT", "active_mask", "paper_plan", "ratchet", "register_ids"]
+LATEST_IDS = IDS[LATEST]
+
+
+__all__ = ["UArmIIEnv", "CONFIGS", "IDS", "LATEST_IDS", "SETPOINT", "active_mask", "paper_plan", "ratchet", "register_ids"]

@@ -82,7 +82,7 @@ def test_bad_actions():
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action must be finite"):
         env.step(np.array([0.0, np.nan, 0.0]))
-    with pytest.raises(ValueError, match=r"action: expected shape \(3,\) but found \(2,\)"):
+    with pytest.raises(ValueError, match=r"Action dimension mismatch: expected shape \(3,\) but found \(2,\)"):
         env.step(np.zeros(2))
 
 

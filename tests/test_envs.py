@@ -63,7 +63,7 @@ def test_observation_layout_and_info(env_id):
     terms = sum(v for k, v in info.items() if k.startswith("reward_"))
     assert r == pytest.approx(terms)
     assert info["load"] == 0.3 and info["disturbance"].shape == (u.n,)
-    assert env.spec.max_episode_steps == u.episode_steps
+    assert env.spec.max_episode_steps is None  # no TimeLimit: the env truncates itself at the end of its plan
 
 
 @pytest.mark.parametrize("env_id", E.ENV_IDS)
