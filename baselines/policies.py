@@ -16,10 +16,23 @@ from .tuning import hinf_weights, lin_brandt_tuning
 from .underactuated import PhaseStructure, active_torques
 
 
-class PhasePolicy:
-    """Base: split the observation, group a batch by phase, acceleration → torque → action."""
+# s⁻¹: z = −k q̇_r in actuation-redundant phases (APA's plan="redundant"). With the paper's z = 0 and its
+# disturbance, APA's joint 3 swings to 235° and the plan ends 6.97° off; k = 10 s⁻¹ (the PD's bandwidth)
+# keeps every joint within 90° of its start and ends within 0.5° (tests/test_hinf.py).
+NULL_SPACE_DAMPING = 10.0
 
-    def __init__(self, env):
+
+class PhasePolicy:
+    """Base: split the observation, group a batch by phase, acceleration → torque → action.
+
+    ``null_space_damping`` (s⁻¹, ≥ 0): the damping of the redundant joints' null-space motion in an
+    actuation-redundant phase (0: the paper's z = 0); see :func:`active_torques`.
+    """
+
+    def __init__(self, env, null_space_damping: float = NULL_SPACE_DAMPING):
+        if not (np.isfinite(null_space_damping) and null_space_damping >= 0):
+            raise ValueError(f"null_space_damping must be a finite number >= 0 (1/s), found {null_space_damping!r}")
+        self.null_space_damping = float(null_space_damping)
         u = env.unwrapped
         self.nominal, self.layout, self.plan = u.nominal, u.layout, u.plan
         self.active, self.torque_limits, self.n = np.asarray(u.active), np.asarray(u.torque_limits), u.n
@@ -53,7 +66,8 @@ class PhasePolicy:
             e, ed = q[:, c] - s["q_ref"][rows][:, c], qd[:, c] - s["qd_ref"][rows][:, c]
             dyn = self.nominal.dynamics(q, qd, self.structures[k].free)  # locked joints' q̇ ignored there
             qdd_c = self.acceleration(k, e, ed, s["qdd_ref"][rows][:, c], q, qd, dyn)
-            tau[rows] = active_torques(self.nominal, self.structures[k], q, qd, qdd_c, dynamics=dyn)
+            tau[rows] = active_torques(self.nominal, self.structures[k], q, qd, qdd_c, dynamics=dyn,
+                                       null_space_damping=self.null_space_damping)
         return tau[0] if single else tau
 
     def kernel_law(self):
@@ -87,8 +101,8 @@ class PhasePolicy:
 class PDPolicy(PhasePolicy):
     """Computed-torque PD: q̈_c = q̈_ref − Kd ė − Kp e with the nominal model (ω_n = 10 rad/s, ζ = 1)."""
 
-    def __init__(self, env, kp: float = 100.0, kd: float = 20.0):
-        super().__init__(env)
+    def __init__(self, env, kp: float = 100.0, kd: float = 20.0, null_space_damping: float = NULL_SPACE_DAMPING):
+        super().__init__(env, null_space_damping)
         self.kp, self.kd = float(kp), float(kd)
 
     def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics):
@@ -114,8 +128,8 @@ class HInfPolicy(PhasePolicy):
         configuration's entry of :mod:`.tuning` (the paper's weights on AAA, APA and PAP).
     """
 
-    def __init__(self, env, weights=None):
-        super().__init__(env)
+    def __init__(self, env, weights=None, null_space_damping: float = NULL_SPACE_DAMPING):
+        super().__init__(env, null_space_damping)
         if weights is None:
             weights = hinf_weights(env.unwrapped)
         if len(weights) != len(self.plan):
@@ -198,8 +212,9 @@ class LinBrandtPolicy(PhasePolicy):
         Speed box (rad/s) of the computed P (2.0).
     """
 
-    def __init__(self, env, P=None, omega=None, design_load=None, speed: float = 2.0):
-        super().__init__(env)
+    def __init__(self, env, P=None, omega=None, design_load=None, speed: float = 2.0,
+                 null_space_damping: float = NULL_SPACE_DAMPING):
+        super().__init__(env, null_space_damping)
         from robustarms.envs import NominalModel
 
         from .lin_brandt import lin_brandt_design, state_weight, uncertainty_bound

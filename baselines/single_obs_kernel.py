@@ -93,7 +93,7 @@ def _errors(q, qd, q_ref, qd_ref, qdd_ref, ctrl):
     return e, ed, ref
 
 
-def _torques_from(n, Mf, bf, structure, qdd_c):
+def _torques_from(n, Mf, bf, structure, qdd_c, qd, damping):
     """:func:`active_torques` for one state: passive rows fix q̈_r, active rows give τ."""
     free, ctrl, c, r, u, a = structure
     nf, m = len(free), len(ctrl)
@@ -110,7 +110,16 @@ def _torques_from(n, Mf, bf, structure, qdd_c):
             rhs[i] = -acc
             for j in range(len(r)):
                 Mur[i, j] = Mf[u[i], r[j]]
-        sol = np.linalg.solve(Mur, rhs) if len(u) == len(r) else np.linalg.pinv(Mur) @ rhs
+        if len(u) == len(r):
+            sol = np.linalg.solve(Mur, rhs)
+        else:  # actuation-redundant: minimum norm plus the damped null-space motion z = −k q̇_r
+            pinv = np.linalg.pinv(Mur)
+            sol = pinv @ rhs
+            if damping != 0.0:
+                z = np.empty(len(r))
+                for j in range(len(r)):
+                    z[j] = -damping * qd[free[r[j]]]
+                sol = sol + z - pinv @ (Mur @ z)
         for j in range(len(r)):
             qdd[r[j]] = sol[j]
     tau = np.zeros(n)
@@ -122,7 +131,7 @@ def _torques_from(n, Mf, bf, structure, qdd_c):
     return tau
 
 
-def _hinf_torques(q, qd, q_ref, qd_ref, qdd_ref, model, structure, T11, T12, T11_inv, R_inv, T11_inv_T12):
+def _hinf_torques(q, qd, q_ref, qd_ref, qdd_ref, model, structure, damping, T11, T12, T11_inv, R_inv, T11_inv_T12):
     free, ctrl, c = structure[0], structure[1], structure[2]
     Mf, Cf, bf = _free_dynamics(q, qd, model, free)
     e, ed, ref = _errors(q, qd, q_ref, qd_ref, qdd_ref, ctrl)
@@ -133,14 +142,14 @@ def _hinf_torques(q, qd, q_ref, qd_ref, qdd_ref, model, structure, T11, T12, T11
         for j in range(m):
             Mcc[i, j], Ccc[i, j] = Mf[c[i], c[j]], Cf[c[i], c[j]]
     inner = np.linalg.solve(Mcc, Ccc @ z1 + R_inv @ z1)
-    return _torques_from(len(q), Mf, bf, structure, ref - T11_inv_T12 @ ed - T11_inv @ inner)
+    return _torques_from(len(q), Mf, bf, structure, ref - T11_inv_T12 @ ed - T11_inv @ inner, qd, damping)
 
 
-def _linear_torques(q, qd, q_ref, qd_ref, qdd_ref, model, structure, Gp, Gd):
+def _linear_torques(q, qd, q_ref, qd_ref, qdd_ref, model, structure, damping, Gp, Gd):
     free, ctrl = structure[0], structure[1]
     Mf, _, bf = _free_dynamics(q, qd, model, free)
     e, ed, ref = _errors(q, qd, q_ref, qd_ref, qdd_ref, ctrl)
-    return _torques_from(len(q), Mf, bf, structure, ref - Gp @ e - Gd @ ed)
+    return _torques_from(len(q), Mf, bf, structure, ref - Gp @ e - Gd @ ed, qd, damping)
 
 
 if njit is not None:
@@ -158,6 +167,7 @@ class SingleObsKernel:
         self.structures = [_structure_arrays(st) for st in policy.structures]
         self.laws = [tuple(np.ascontiguousarray(x, float) for x in law) for law in laws]
         self.mode, self.sl, self.n_phases = int(mode), policy.layout.slices, len(policy.plan)
+        self.damping = float(policy.null_space_damping)
 
     def torques(self, obs: np.ndarray) -> np.ndarray:
         s = self.sl
@@ -166,4 +176,4 @@ class SingleObsKernel:
             raise ValueError(f"observation phase index must be in 0..{self.n_phases - 1}, found {k}")
         kernel = _hinf_torques if self.mode == HINF else _linear_torques
         return kernel(obs[s["q"]], obs[s["qd"]], obs[s["q_ref"]], obs[s["qd_ref"]], obs[s["qdd_ref"]],
-                      self.model, self.structures[k], *self.laws[k])
+                      self.model, self.structures[k], self.damping, *self.laws[k])

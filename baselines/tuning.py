@@ -30,7 +30,17 @@ SCARA_WEIGHTS = [(10.0, 1.0, 2.0, 50.0)]
 # PAA 1.2° and APP 4.3° short of the set-point; with R = 1 and Q2 = 8 they end within 0.07° and 0.26°.
 DEFAULT_WEIGHTS = (4.0, 1.0, 8.0, 1.0)
 
-HINF_WEIGHTS = {("UArmII", c): w for c, w in PAPER_WEIGHTS.items()} | {("SCARA", None): SCARA_WEIGHTS}
+# APA's actuation-redundant plan (plan="redundant", the paper's case 2) with the paper's case-2 weights
+# (4, 1, 4, 5) ends 6.96° off under the paper's disturbance with z = 0 (joint 3 swinging 514°) and 9.70° off
+# with the null space damped (joint 2 braked short: the soft loop lets the disturbance push it 12.7°);
+# with DEFAULT_WEIGHTS on the redundant phase it ends 0.037° off, no joint travelling more than 59°.
+PAPER_WEIGHTS_APA_REDUNDANT = [(4.0, 1.0, 4.0, 5.0), (4.5, 1.0, 4.0, 5.0)]
+
+# keyed by (robot, configuration) or (robot, configuration, named plan); the longer key wins
+HINF_WEIGHTS = {("UArmII", c): w for c, w in PAPER_WEIGHTS.items()} | {
+    ("SCARA", None): SCARA_WEIGHTS,
+    ("UArmII", "APA", "redundant"): [DEFAULT_WEIGHTS, (4.5, 1.0, 4.0, 5.0)],
+}
 
 
 @dataclass(frozen=True)
@@ -58,10 +68,12 @@ def tuning_key(unwrapped) -> tuple[str, str | None]:
 
 
 def hinf_weights(unwrapped) -> list:
-    """Default (γ, Q1, Q2, R) of every phase: the table's entry when it has one per phase of the
-    environment's plan, else ``DEFAULT_WEIGHTS`` for each phase (custom plans, unlisted configs)."""
+    """Default (γ, Q1, Q2, R) of every phase: the table's entry for the environment's named plan, else
+    for its configuration, when it has one per phase of the plan; else ``DEFAULT_WEIGHTS`` for each
+    phase (custom plans, unlisted configs)."""
     n_phases = len(unwrapped.plan)
-    listed = HINF_WEIGHTS.get(tuning_key(unwrapped))
+    key = tuning_key(unwrapped)
+    listed = HINF_WEIGHTS.get(key + (getattr(unwrapped, "plan_name", None),), HINF_WEIGHTS.get(key))
     return list(listed) if listed is not None and len(listed) == n_phases else [DEFAULT_WEIGHTS] * n_phases
 
 

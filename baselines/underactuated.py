@@ -6,9 +6,14 @@ controlled joints, the passive rows fix the accelerations of the remaining joint
 
     q̈_r = −M_ur^# (M_uc q̈_c + b_u)
 
-(an inverse when there are as many remaining joints as passive equations, possibility 1 and 2; the
-pseudo-inverse with z = 0 in the actuation-redundant case, q_c passive only and n_p < n_a), and the
-active rows give the torques, ``τ_a = M_ar q̈_r + M_ac q̈_c + b_a``. Everything is batched.
+(an inverse when there are as many remaining joints as passive equations, possibility 1 and 2), and
+the active rows give the torques, ``τ_a = M_ar q̈_r + M_ac q̈_c + b_a``. Everything is batched.
+
+In the actuation-redundant case (q_c passive only, n_p < n_a) the remaining joints have a null space
+the passive rows do not see: q̈_r = M_ur^# rhs + (I − M_ur^# M_ur) z. The paper takes z = 0, which
+leaves that motion undamped (under the paper's disturbance APA's joint 3 swings to 235°);
+``null_space_damping`` = k takes z = −k q̇_r, damping the redundant joints' motion without touching
+the controlled ones.
 """
 
 from __future__ import annotations
@@ -45,7 +50,7 @@ class PhaseStructure:
 
 
 def active_torques(nominal, ps: PhaseStructure, q: np.ndarray, qd: np.ndarray, qdd_c: np.ndarray,
-                   extra_bias: np.ndarray | None = None, dynamics=None) -> np.ndarray:
+                   extra_bias: np.ndarray | None = None, dynamics=None, null_space_damping: float = 0.0) -> np.ndarray:
     """Joint torques ``(B, n)`` (zero on passive and locked joints) realising ``qdd_c``.
 
     Parameters
@@ -62,6 +67,8 @@ def active_torques(nominal, ps: PhaseStructure, q: np.ndarray, qd: np.ndarray, q
         Added to b (e.g. a disturbance estimate); zero by default.
     dynamics : tuple, optional
         ``nominal.dynamics(q, qd, ps.free)`` when the caller has it already.
+    null_space_damping : float
+        k ≥ 0 (s⁻¹) of z = −k q̇_r in an actuation-redundant phase (0: the paper's z = 0).
     """
     free = ps.free
     B = q.shape[0]
@@ -80,8 +87,13 @@ def active_torques(nominal, ps: PhaseStructure, q: np.ndarray, qd: np.ndarray, q
         M_ur = M[:, u][:, :, r]
         if len(u) == len(r):
             qdd[:, r] = np.linalg.solve(M_ur, rhs[..., None])[..., 0]
-        else:  # actuation-redundant: minimum-norm solution, z = 0
-            qdd[:, r] = np.einsum("bij,bj->bi", np.linalg.pinv(M_ur), rhs)
+        else:  # actuation-redundant: minimum-norm solution plus the damped null-space motion
+            pinv = np.linalg.pinv(M_ur)
+            qdd[:, r] = np.einsum("bij,bj->bi", pinv, rhs)
+            if null_space_damping:
+                z = -null_space_damping * qd[:, np.asarray(free)[r]]
+                null = np.eye(len(r)) - np.einsum("bij,bjk->bik", pinv, M_ur)
+                qdd[:, r] += np.einsum("bij,bj->bi", null, z)
     tau = np.zeros((B, ps.n))
     tau[:, np.asarray(free)[a]] = np.einsum("bij,bj->bi", M[:, a], qdd) + b[:, a]
     return tau

@@ -50,8 +50,8 @@ class SCARAEnv(ArmEnv, EzPickle):
     disturbance for one episode.
 
     ## Episode End
-    Truncated after 80 s (8000 control steps of 10 ms, the registered time limit); terminated on
-    divergence (non-finite or unstable state, or a speed above ``max_speed``).
+    Truncated after 80 s (8000 control steps of 10 ms; the environment truncates itself); terminated
+    on divergence (non-finite or unstable state, or a speed above ``max_speed``).
 
     ## Arguments
     The SCARA's own arguments and defaults; every other keyword argument is the UArm II's
@@ -65,15 +65,17 @@ class SCARAEnv(ArmEnv, EzPickle):
     | setpoint | 0 | target of both joints (rad) |
     | q0 | (60°, −30°) | start position (rad) |
     | nominal_load | 0.5 | load assumed by ``env.unwrapped.nominal`` |
-    | frame_skip | 10 | 1 ms physics steps per control step (control period 10 ms) |
     | hold_time | 0.0 | seconds after the plan before truncation |
 
     ``disturbance="random"`` (the default) is bounded by 0.002 N·m per joint; ``"paper"`` is the
     Siqueira–Terra signal on joints 0 and 1 at a 0.01 N·m peak scale (Lin & Brandt have no exogenous
-    disturbance).
+    disturbance). The control period is 10 ms; ``physics_timestep`` defaults to it (one RK4 step).
 
     ## Version History
-    * v0: initial release (MuJoCo 4, Gymnasium 1.x).
+    * v1: one RK4 step of 10 ms per control step (was ten of 1 ms; joint angles within 5e-8° of v0's
+      under H∞). No TimeLimit: the env truncates itself. (Its single step phase has no quintic, and
+      both joints are active: the reference and disturbance changes of the UArm II's v1 do not apply.)
+    * v0: initial release (MuJoCo 4, Gymnasium 1.x; ``physics_timestep=0.001``).
     """
 
     robot = SCARA

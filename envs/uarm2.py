@@ -140,8 +140,12 @@ class UArmIIEnv(ArmEnv, EzPickle):
     | 21 | phase index | integer |
     | 22 | progress of the phase | [0, 1] |
 
-    Joints outside the controlled set keep the last reference they had (their start position before
-    they were first controlled), with zero reference velocity and acceleration.
+    Each phase's reference of a controlled joint is a quintic from its measured position and
+    velocity when the phase begins (after the brakes' impulse; zero initial acceleration) to rest on
+    its target at the phase's end, then held: continuous in position and velocity at a phase change.
+    ``reference="rest"`` starts it at rest instead (the paper's literal reading, v0). Joints outside
+    the controlled set keep the last reference they had (their start position before they were first
+    controlled), with zero reference velocity and acceleration.
 
     ## Rewards
     ``reward = reward_tracking + reward_velocity + reward_torque + reward_divergence`` with
@@ -158,8 +162,9 @@ class UArmIIEnv(ArmEnv, EzPickle):
 
     ## Episode End
     Truncated after the plan plus ``hold_time`` (1 s): ``env.unwrapped.episode_steps`` control steps
-    of 5 ms (AAA 1000; APA, AAP, PAA, APP 1200; PAP 1940; PPA 1860), which is also the registered
-    time limit. A longer custom plan needs ``max_episode_steps`` in ``gym.make``. Terminated on divergence: a non-finite
+    of 5 ms (AAA 1000; APA, AAP, PAA, APP 1200; PAP 1940; PPA 1860). The environment truncates
+    itself (the ids register no TimeLimit), so a plan or ``hold_time`` that keyword arguments
+    lengthen runs to its end. Terminated on divergence: a non-finite
     or unstable MuJoCo state, or a joint speed above ``max_speed`` (50 rad/s); then
     ``info["diverged"]`` is True.
 
@@ -176,10 +181,13 @@ class UArmIIEnv(ArmEnv, EzPickle):
     | nominal_load | 0.0 | load assumed by ``env.unwrapped.nominal`` |
     | mass_scale, inertia_scale, friction_scale | 1.0 | scale of the true plant's parameters (scalar or per link) |
     | disturbance | "random" | "none", "paper", "random" or a callable w(t) → (3,) N·m |
+    | paper_joints | "active" | where "paper" acts: w1 on the first active joint, w3 on the last (with one active joint, w1 alone); "ends": joints 0 and 2 whatever they are (v0). "random" acts on every joint (external pushes) |
     | disturbance_amplitude | None | N·m; "paper" defaults to the paper's 0.5, "random" to a 0.1 bound per joint |
     | plane | "horizontal" | "vertical" adds gravity (Appendix A's G(q)) |
     | torque_limits | (6, 4, 2) | N·m at action ±1 |
-    | frame_skip | 5 | 1 ms physics steps per control step (control period 5 ms, zero-order hold) |
+    | physics_timestep | None | physics step (s); None: one RK4 step per control period (5 ms); 0.001 is v0's |
+    | frame_skip | None | physics steps per control step (control period = frame_skip × physics_timestep; None: from the 5 ms control period) |
+    | reference | "measured" | where each phase's quintic starts: "measured" (position and velocity) or "rest" (v0) |
     | hold_time | 1.0 | seconds after the plan before truncation |
     | tracking_weight, velocity_weight, torque_weight | 10, 0.1, 0.01 | reward weights |
     | divergence_penalty, max_speed | 100, 50 rad/s | divergence handling |
@@ -191,7 +199,11 @@ class UArmIIEnv(ArmEnv, EzPickle):
     ``controlled``, ``locked``, ``diverged`` and the reward terms.
 
     ## Version History
-    * v0: initial release (MuJoCo 4, Gymnasium 1.x).
+    * v1: references start at the measured position and velocity of each phase's joints; the paper's
+      disturbance acts on the active joints; one RK4 step of 5 ms per control step (was five of 1 ms;
+      joint angles within 8e-4° of v0's physics). No TimeLimit: the env truncates itself.
+    * v0: initial release (MuJoCo 4, Gymnasium 1.x): rest-start references, the paper's disturbance on
+      joints 0 and 2, 1 ms RK4 (``reference="rest", paper_joints="ends", physics_timestep=0.001``).
     """
 
     robot = UARM2
@@ -199,6 +211,7 @@ class UArmIIEnv(ArmEnv, EzPickle):
     def __init__(self, config: str = "AAA", plan="default", setpoint=SETPOINT, **kwargs):
         EzPickle.__init__(self, config=config, plan=plan, setpoint=setpoint, **kwargs)
         self.config = config
+        self.plan_name = plan if isinstance(plan, str) else None  # a named plan, or None for a custom one
         active = active_mask(config)
         named = (lambda sp, q0: paper_plan(config, plan, sp, q0)) if isinstance(plan, str) else plan
         super().__init__(active=active, plan=named, setpoint=setpoint, **kwargs)

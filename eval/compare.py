@@ -23,7 +23,7 @@ from .worst_case import worst_case_gain
 
 DEFAULT_ENV = "robustarms/UArmII-APA-v0"
 TABLE = ("rms_error_deg", "max_error_deg", "final_error_deg", "settle_time_s", "success_rate", "torque_rms",
-         "control_energy", "l2_gain", "l2_gain_worst", "robustness_score")
+         "control_energy", "l2_gain", "l2_gain_worst", "robustness_score", "robustness_error_deg")
 
 
 def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: int = 0,
@@ -55,7 +55,7 @@ def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: i
         worst = worst_case_gain(env_id, pol, env_kwargs, seed=seed)["gain"] if full else math.nan
         row["l2_gain_worst"] = max(worst, row["l2_gain"]) if full else math.nan
         rob = robustness_suite(env_id, pol, env_kwargs, seed=seed) if full else {}
-        for c in ("robustness_score",) + CATEGORY_COLUMNS:
+        for c in ("robustness_score",) + CATEGORY_COLUMNS + ("robustness_error_deg",):
             row[c] = rob.get(c, math.nan)
         row.update(version=version(), created_at=utc_now())
         rows.append(row)

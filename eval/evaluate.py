@@ -73,7 +73,7 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
                                                     seed=seed, progress=bar)["gain"], row["l2_gain"])
                                 if worst_case else math.nan)
         rob = robustness_suite(env_id, pol, env_kwargs, repetitions, seed, progress=bar) if robustness else {}
-    for c in ("robustness_score",) + CATEGORY_COLUMNS:
+    for c in ("robustness_score",) + CATEGORY_COLUMNS + ("robustness_error_deg",):
         row[c] = rob.get(c, math.nan)
     designs = getattr(pol.policy, "designs", None)
     return {"env_id": env_id, "policy": pol.name, "kind": pol.kind, "seed": int(seed), **row,

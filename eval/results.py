@@ -25,7 +25,8 @@ from .robustness import CATEGORY_COLUMNS
 
 COLUMNS = ("env_id", "policy", "kind", "episodes", "seed", "rms_error_deg", "max_error_deg", "final_error_deg",
            "settle_time_s", "success_rate", "torque_rms", "control_energy", "l2_gain", "l2_gain_worst",
-           "robustness_score", *CATEGORY_COLUMNS, "version", "created_at")
+           "robustness_score", *CATEGORY_COLUMNS, "robustness_error_deg", "version", "created_at")
+ADDED = {"robustness_error_deg": "nan"}  # columns files written before them lack, with the value they read as
 AGENT_KINDS = ("rl", "residual", "robust")
 KINDS = POLICY_KINDS + AGENT_KINDS
 RENAMED = {"robustness_perturbation": "robustness_torque_pulses"}  # old column name → new
@@ -44,6 +45,10 @@ def read(path: str) -> list[dict]:
     if not rows:
         raise LeaderboardError(f"{path}: empty file, not a leaderboard (expected the header {','.join(COLUMNS)})")
     header = tuple(RENAMED.get(c, c) for c in rows[0])
+    missing = [c for c in ADDED if c not in header]
+    legacy = tuple(c for c in COLUMNS if c not in missing)
+    if missing and header[: len(legacy)] == legacy:  # an older layout: the added columns read as their default
+        header, rows = _with_added(header, rows, missing)
     if header[: len(COLUMNS)] != COLUMNS:
         raise LeaderboardError(f"{path}: malformed leaderboard header; expected the columns {', '.join(COLUMNS)} first, "
                                f"found {', '.join(header)}; not overwriting it")
@@ -60,6 +65,17 @@ def read(path: str) -> list[dict]:
     return out
 
 
+def _with_added(header: tuple, rows: list, missing: list) -> tuple[tuple, list]:
+    at = {c: COLUMNS.index(c) for c in missing}
+    new_header, new_rows = list(header), [list(r) for r in rows[1:]]
+    for c in missing:
+        new_header.insert(at[c], c)
+        for r in new_rows:
+            if len(r) == len(header):  # ragged rows are reported below, as they are
+                r.insert(at[c], ADDED[c])
+    return tuple(new_header), [new_header] + new_rows
+
+
 def merge(old: list[dict], new: list[dict]) -> list[dict]:
     """Rows of ``old`` with those of ``new`` replacing the same (env_id, policy), sorted by env then policy."""
     rows = {(r["env_id"], r["policy"]): r for r in old}
@@ -70,7 +86,7 @@ def merge(old: list[dict], new: list[dict]) -> list[dict]:
         if r["kind"] not in KINDS:
             raise ValueError(f"kind must be one of {KINDS}, found {r['kind']!r}")
         rows[(r["env_id"], r["policy"])] = r
-    order = {e: i for i, e in enumerate(E.ENV_IDS)}
+    order = {e: i for i, e in enumerate(E.ALL_IDS)}
     return sorted(rows.values(), key=lambda r: (order.get(r["env_id"], len(order)), r["env_id"], r["policy"]))
 
 
@@ -111,7 +127,7 @@ def to_csv(rows: list[dict]) -> str:
 
 
 MD_COLUMNS = ("env_id", "policy", "kind", "rms_error_deg", "max_error_deg", "final_error_deg", "success_rate",
-              "l2_gain", "l2_gain_worst", "robustness_score")
+              "l2_gain", "l2_gain_worst", "robustness_score", "robustness_error_deg")
 
 
 def to_markdown(rows: list[dict]) -> str:

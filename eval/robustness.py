@@ -7,7 +7,9 @@ levels. The suite, the batched perturbations and the leaderboard's columns are a
 
 Levels of each category are swept with ``repetitions`` seeds on the nominal load with no other
 disturbance; a run succeeds when it ends within 1° of the targets without diverging. A category's
-score is its fraction of successes, ``robustness_score`` their mean. Each category runs as one
+score is its fraction of successes, ``robustness_score`` their mean. ``robustness_error_deg`` is the
+median final error over every episode of the suite (a diverged episode counts as infinite): a
+continuous companion that still ranks policies that never reach the 1° band. Each category runs as one
 :class:`~robustarms.envs.batched.BatchedArmEnv` (settings × repetitions instances, each with its own
 plant and perturbation level, :mod:`.perturbations`), so the policy sees one batch per step.
 """
@@ -92,17 +94,20 @@ def robustness_suite(env_id: str, policy, env_kwargs: dict | None = None, repeti
     probe = BatchedArmEnv(env_id, 1, **base).proto
     base.setdefault("load", probe.nominal_load)
     base["disturbance"] = "none"
-    out, detail = {}, {}
+    out, detail, finals = {}, {}, []
     for cat in CATEGORIES:
         settings = cat.settings(probe.robot)
         venv = category_batch(env_id, settings, repetitions, base)
         seeds = [seed + i % repetitions for i in range(venv.num_envs)]
-        ok = episode_metrics(rollout_batched(venv, policy, seeds, progress=progress))["success"]
+        m = episode_metrics(rollout_batched(venv, policy, seeds, progress=progress))
+        ok = m["success"]
+        finals.append(np.where(m["diverged"], np.inf, m["final_error_deg"]))
         venv.close()
         out[cat.column] = float(np.mean(ok))
         detail[cat.name] = {label: float(np.mean(ok[j * repetitions:(j + 1) * repetitions]))
                             for j, (_, _, label) in enumerate(settings)}
     out["robustness_score"] = float(np.mean([out[c] for c in CATEGORY_COLUMNS]))
+    out["robustness_error_deg"] = float(np.median(np.concatenate(finals)))
     out["robustness_detail"] = detail
     return out
 

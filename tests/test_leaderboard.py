@@ -10,7 +10,7 @@ from robustarms.eval import results as lb
 DESIGN_COLUMNS = ("env_id, policy, kind, episodes, seed, rms_error_deg, max_error_deg, final_error_deg, "
                   "settle_time_s, success_rate, torque_rms, control_energy, l2_gain, l2_gain_worst, robustness_score, "
                   "robustness_model, robustness_velocity_noise, robustness_torque_noise, robustness_actuator_lag, "
-                  "robustness_delay, robustness_torque_pulses, version, created_at").split(", ")
+                  "robustness_delay, robustness_torque_pulses, robustness_error_deg, version, created_at").split(", ")
 
 
 def _row(env="robustarms/UArmII-AAA-v0", policy="pd", rms=1.0):
@@ -122,3 +122,12 @@ def test_concurrent_writers_lose_no_row(tmp_path):
 def _write_many(path, tag):
     for i in range(30):
         lb.update(path, [_row(policy=f"{tag}{i}")])
+
+
+def test_files_without_the_error_column_read_it_as_nan(tmp_path):
+    path = tmp_path / "lb.csv"
+    old = [c for c in lb.COLUMNS if c != "robustness_error_deg"]
+    row = _row()
+    path.write_text(",".join(old) + "\n" + ",".join(lb._fmt(row[c]) for c in old) + "\n")
+    rows = lb.read(str(path))
+    assert rows[0]["robustness_error_deg"] == "nan" and rows[0]["policy"] == "pd"
