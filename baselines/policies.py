@@ -15,7 +15,6 @@ from .single_obs_kernel import HINF, LINEAR, SingleObsKernel
 from .tuning import hinf_weights, lin_brandt_tuning
 from .underactuated import PhaseStructure, active_torques
 
-
 # s⁻¹: z = −k q̇_r in actuation-redundant phases (APA's plan="redundant"). With the paper's z = 0 and its
 # disturbance, APA's joint 3 swings to 235° and the plan ends 6.97° off; k = 10 s⁻¹ (the PD's bandwidth)
 # keeps every joint within 90° of its start and ends within 0.5° (tests/test_hinf.py).

@@ -28,7 +28,8 @@ ALL_IDS = tuple(i for v in sorted(VERSIONS, reverse=True) for i in IDS_BY_VERSIO
 uarm2.register_ids()
 scara.register_ids()
 
-__all__ = ["ENV_IDS", "ALL_IDS", "V0_IDS", "IDS_BY_VERSION", "VERSIONS", "LATEST", "UARM_IDS", "SCARA_ID", "ArmEnv", "ObsLayout", "UArmIIEnv", "SCARAEnv", "NominalModel",
-           "ArmParams", "Robot", "UARM2", "SCARA", "Phase", "paper_plan", "validate_plan", "quintic", "quintic_profile",
-           "CONFIGS", "EPISODE_SECONDS", "PlanTable", "Task", "joint_vector", "load_range", "Disturbance",
-           "PaperDisturbance", "RandomDisturbance", "make_disturbance"]
+__all__ = ["ENV_IDS", "ALL_IDS", "V0_IDS", "IDS_BY_VERSION", "VERSIONS", "LATEST", "UARM_IDS", "SCARA_ID",
+           "ArmEnv", "ObsLayout", "UArmIIEnv", "SCARAEnv", "NominalModel", "ArmParams", "Robot", "UARM2", "SCARA",
+           "Phase", "paper_plan", "validate_plan", "quintic", "quintic_profile", "CONFIGS", "EPISODE_SECONDS",
+           "PlanTable", "Task", "joint_vector", "load_range", "Disturbance", "PaperDisturbance", "RandomDisturbance",
+           "make_disturbance"]
