@@ -28,7 +28,16 @@ ALL_IDS = tuple(i for v in sorted(VERSIONS, reverse=True) for i in IDS_BY_VERSIO
 uarm2.register_ids()
 scara.register_ids()
 
-__all__ = ["ENV_IDS", "ALL_IDS", "V0_IDS", "IDS_BY_VERSION", "VERSIONS", "LATEST", "UARM_IDS", "SCARA_ID",
+
+def check_id(env_id) -> str:
+    """``env_id`` if it is a robustarms id (any version), else ``ValueError`` naming the valid ones."""
+    if env_id not in ALL_IDS:
+        older = sorted(set(ALL_IDS) - set(ENV_IDS))
+        raise ValueError(f"unknown environment {env_id!r}; valid: {', '.join(ENV_IDS)} (the newest), "
+                         f"or the older {', '.join(older)}")
+    return env_id
+
+__all__ = ["check_id", "ENV_IDS", "ALL_IDS", "V0_IDS", "IDS_BY_VERSION", "VERSIONS", "LATEST", "UARM_IDS", "SCARA_ID",
            "ArmEnv", "ObsLayout", "UArmIIEnv", "SCARAEnv", "NominalModel", "ArmParams", "Robot", "UARM2", "SCARA",
            "Phase", "paper_plan", "validate_plan", "quintic", "quintic_profile", "CONFIGS", "EPISODE_SECONDS",
            "PlanTable", "Task", "joint_vector", "load_range", "Disturbance", "PaperDisturbance", "RandomDisturbance",

@@ -169,7 +169,7 @@ class UArmIIEnv(ArmEnv, EzPickle):
     ``info["diverged"]`` is True.
 
     ## Arguments
-    ``gym.make("robustarms/UArmII-APA-v0", **kwargs)`` with keyword arguments:
+    ``gym.make("robustarms/UArmII-APA-v1", **kwargs)`` with keyword arguments:
 
     | argument | default | meaning |
     |---|---|---|

@@ -1,7 +1,7 @@
 """``robustarms bench``: speed measured in one run, as ratios against references from the same run.
 
 (a) single-environment steps/s through ``gym.make`` for every id, Gymnasium's ``Reacher-v5`` and
-raw ``mj_step`` on the UArm II model (a control step is ``frame_skip`` = 5 of those); (b) ``predict``
+raw ``mj_step`` on the UArm II model (a control step is ``frame_skip`` of those: 1 on v1, 5 on v0); (b) ``predict``
 time of the H∞ and Lin–Brandt policies for one observation and for batches; (c) batched-env steps/s
 next to ``SyncVectorEnv`` and ``AsyncVectorEnv``; (d) the wall time of the whole leaderboard, read
 from the ``<leaderboard>.meta.json`` the leaderboard command writes (or measured with
@@ -23,7 +23,7 @@ import robustarms.envs as E
 
 from .provenance import machine
 
-UARM = "robustarms/UArmII-AAA-v0"
+UARM = "robustarms/UArmII-AAA-v1"
 
 
 def _rate(fn, steps: int, repeats: int = 3) -> float:
@@ -50,16 +50,17 @@ def env_steps_per_s(env_id: str, steps: int) -> float:
     return _rate(step, steps)
 
 
-def raw_mj_step_per_s(steps: int) -> float:
-    phys = gym.make(UARM).unwrapped.physics
-    m, d = phys.model, phys.data
-    return _rate(lambda: mujoco.mj_step(m, d), steps * 5)
+def raw_mj_step_per_s(steps: int) -> tuple[float, int]:
+    """Raw ``mj_step`` calls/s on the UArm II model at the env's physics step, and the steps per control step."""
+    u = gym.make(UARM).unwrapped
+    m, d = u.physics.model, u.physics.data
+    return _rate(lambda: mujoco.mj_step(m, d), steps * u.frame_skip), u.frame_skip
 
 
 def predict_us(name: str, batch: int, calls: int) -> float:
     from robustarms.baselines import make_policy
 
-    env = gym.make("robustarms/UArmII-APA-v0")
+    env = gym.make("robustarms/UArmII-APA-v1")
     obs, _ = env.reset(seed=0)
     policy = make_policy(name, env)
     x = obs if batch == 1 else np.repeat(obs[None], batch, axis=0)
@@ -114,7 +115,7 @@ def bench(tiny: bool = False, leaderboard_meta: str = "leaderboard.csv.meta.json
         elif kind == "reacher":
             out["reacher_v5_steps_per_s"] = env_steps_per_s("Reacher-v5", steps)
         elif kind == "raw":
-            out["raw_mj_step_per_s"] = raw_mj_step_per_s(steps)
+            out["raw_mj_step_per_s"], out["physics_steps_per_control_step"] = raw_mj_step_per_s(steps)
         elif kind == "predict":
             key = "hinf" if t[1] == "hinf" else "lin_brandt"
             out[f"{key}_predict_batch_us"][str(t[2])] = predict_us(t[1], t[2], max(5, calls // max(1, t[2] // 16)))
@@ -124,7 +125,7 @@ def bench(tiny: bool = False, leaderboard_meta: str = "leaderboard.csv.meta.json
             out[f"{kind}_vector_steps_per_s"][str(t[1])] = vector_steps_per_s(kind, t[1], max(5, steps // t[1]))
     out["hinf_predict_us"] = out["hinf_predict_batch_us"]["1"]
     out["lin_brandt_predict_us"] = out["lin_brandt_predict_batch_us"]["1"]
-    out["raw_control_steps_per_s"] = out["raw_mj_step_per_s"] / 5
+    out["raw_control_steps_per_s"] = out["raw_mj_step_per_s"] / out["physics_steps_per_control_step"]
     out["leaderboard_wall_s"] = _leaderboard_wall(leaderboard_meta, run_leaderboard)
     out["machine"] = machine()
     out["ratios"] = {

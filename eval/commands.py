@@ -102,7 +102,7 @@ def cmd_bench(args) -> int:
     for k, v in out["env_steps_per_s"].items():
         print(f"{k:<28}{v:>12.0f}")
     print(f"{'Reacher-v5':<28}{out['reacher_v5_steps_per_s']:>12.0f}")
-    print(f"{'raw mj_step (1 ms)':<28}{out['raw_mj_step_per_s']:>12.0f}")
+    print(f"{'raw control steps (mj_step)':<28}{out['raw_control_steps_per_s']:>12.0f}")
     print("batched steps/s " + ", ".join(f"N={n}: {v:.0f}" for n, v in out["batched_steps_per_s"].items()))
     print("SyncVectorEnv " + ", ".join(f"N={n}: {v:.0f}" for n, v in out["sync_vector_steps_per_s"].items())
           + "; AsyncVectorEnv " + ", ".join(f"N={n}: {v:.0f}" for n, v in out["async_vector_steps_per_s"].items()))

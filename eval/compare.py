@@ -21,7 +21,7 @@ from .robustness import CATEGORY_COLUMNS, robustness_suite
 from .rollout import rollout_batched
 from .worst_case import worst_case_gain
 
-DEFAULT_ENV = "robustarms/UArmII-APA-v0"
+DEFAULT_ENV = "robustarms/UArmII-APA-v1"
 TABLE = ("rms_error_deg", "max_error_deg", "final_error_deg", "settle_time_s", "success_rate", "torque_rms",
          "control_energy", "l2_gain", "l2_gain_worst", "robustness_score", "robustness_error_deg")
 
@@ -62,9 +62,9 @@ def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: i
         records[pol.name] = rec
         short = env_id.split("/")[-1]
         files.append(episode_figure(rec, 0, f"{short}, {pol.name}, seed {seed}, load ε = {rec['load'][0]:.2f}",
-                                    os.path.join(out, f"{_safe(pol.name)}.png")))
+                                    os.path.join(out, f"{_safe(pol.name)}.png"), plan=probe.unwrapped.plan))
     files.append(error_figure(records, 0, f"{env_id.split('/')[-1]}: tracking error, seed {seed}",
-                              os.path.join(out, "errors.png")))
+                              os.path.join(out, "errors.png"), plan=probe.unwrapped.plan))
     csv_path = os.path.join(out, "compare.csv")
     results.atomic_write(csv_path, results.to_csv(rows))
     files.insert(0, csv_path)

@@ -20,8 +20,7 @@ from .worst_case import on_reference_start, worst_case_gain
 
 
 def check_env_id(env_id: str) -> None:
-    if env_id not in E.ENV_IDS:
-        raise ValueError(f"unknown environment {env_id!r}; valid: {', '.join(E.ENV_IDS)}")
+    E.check_id(env_id)
 
 
 def check_episodes(episodes) -> int:

@@ -46,7 +46,8 @@ def jobs(envs: list[str], policies: list[str] | None, settings: dict) -> list[tu
                 out += [(e, a, settings) for a in shipped_agents(e)]
             elif p in registered or p in shipped_agents(e):
                 out.append((e, p, settings))
-    out.sort(key=lambda j: -gym.spec(j[0]).max_episode_steps)
+    steps = {e: gym.make(e).unwrapped.episode_steps for e in envs}
+    out.sort(key=lambda j: -steps[j[0]])
     return out
 
 

@@ -57,7 +57,7 @@ def test_compare_writes_table_csv_and_figures(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["eval", "--env", "robustarms/UArmII-XYZ-v0", "--policy", "pd"], "valid: robustarms/UArmII-AAA-v0"),
+    (["eval", "--env", "robustarms/UArmII-XYZ-v0", "--policy", "pd"], "valid: robustarms/UArmII-AAA-v1"),
     (["eval", "--env", AAA, "--policy", "magic"], "unknown policy 'magic'; valid: hinf, lin-brandt, pd"),
     (["eval", "--env", AAA, "--policy", "missing/model.zip"], "does not exist"),
     (["compare", "--policies", "hinf,lqr"], "unknown policy 'lqr'"),

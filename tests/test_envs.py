@@ -24,11 +24,18 @@ def rollout(env, seed, steps, actions=None):
     return np.array(out[1:])
 
 
+def _only_the_unbounded_box_warning_is_allowed():
+    """Every warning an env checker gives is an error, except the documented one: the observation
+    Box is unbounded (±inf), as Gymnasium's MuJoCo environments' are."""
+    warnings.simplefilter("error")
+    warnings.filterwarnings("ignore", message=r".*Box observation space (minimum|maximum) value is -?infinity")
+
+
 @pytest.mark.parametrize("env_id", E.ENV_IDS)
 def test_gymnasium_check_env(env_id):
     env = gym.make(env_id)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # float64 observations are Gymnasium's MuJoCo convention
+        _only_the_unbounded_box_warning_is_allowed()
         check_env(env.unwrapped, skip_render_check=True)
 
 
@@ -36,7 +43,7 @@ def test_gymnasium_check_env(env_id):
 def test_sb3_check_env(env_id):
     sb3 = pytest.importorskip("stable_baselines3.common.env_checker")
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
+        _only_the_unbounded_box_warning_is_allowed()
         sb3.check_env(gym.make(env_id).unwrapped, warn=True)
 
 
@@ -58,12 +65,35 @@ def test_observation_layout_and_info(env_id):
     assert obs.shape == env.observation_space.shape == (7 * u.n + 2,)
     assert np.allclose(parts["q"], u.q0) and parts["phase"][0] == 0 and parts["progress"][0] == 0
     assert set(info) >= {"phase", "disturbance", "load", "tracking_error", "diverged"}
-    obs, r, term, trunc, info = env.step(np.zeros(env.action_space.shape))
-    assert {"reward_tracking", "reward_velocity", "reward_torque"} <= set(info)
-    terms = sum(v for k, v in info.items() if k.startswith("reward_"))
-    assert r == pytest.approx(terms)
+    a = np.linspace(0.9, -0.9, env.action_space.shape[0]).astype(np.float32)  # a push the reward sees
+    for _ in range(20):
+        obs, r, term, trunc, info = env.step(a)
+    s, c = u.layout.split(obs), info["controlled"]
+    e, ed = np.where(c, s["q"] - s["q_ref"], 0.0), np.where(c, s["qd"] - s["qd_ref"], 0.0)
+    assert info["reward_tracking"] == pytest.approx(-10.0 * np.sum(e**2), rel=1e-12) and info["reward_tracking"] < -1e-8
+    assert info["reward_velocity"] == pytest.approx(-0.1 * np.sum(ed**2), rel=1e-12) and info["reward_velocity"] < -1e-6
+    assert info["reward_torque"] == pytest.approx(-0.01 * np.sum(a.astype(float) ** 2), rel=1e-12)
+    assert info["reward_divergence"] == 0.0
+    assert r == pytest.approx(info["reward_tracking"] + info["reward_velocity"] + info["reward_torque"], rel=1e-12)
     assert info["load"] == 0.3 and info["disturbance"].shape == (u.n,)
     assert env.spec.max_episode_steps is None  # no TimeLimit: the env truncates itself at the end of its plan
+
+
+@pytest.mark.parametrize("weight, term", [("tracking_weight", "reward_tracking"), ("velocity_weight", "reward_velocity"),
+                                          ("torque_weight", "reward_torque")])
+def test_each_reward_weight_scales_its_own_term(weight, term):
+    def terms(**kw):
+        env = gym.make("robustarms/UArmII-AAA-v1", disturbance="none", load=0.0, **kw)
+        env.reset(seed=0)
+        for _ in range(20):
+            info = env.step(np.array([0.9, 0.0, -0.9], np.float32))[4]
+        return info
+
+    base, scaled = terms(), terms(**{weight: 3.0 * {"tracking_weight": 10.0, "velocity_weight": 0.1,
+                                                    "torque_weight": 0.01}[weight]})
+    assert scaled[term] == pytest.approx(3.0 * base[term], rel=1e-12) and base[term] < 0
+    for other in {"reward_tracking", "reward_velocity", "reward_torque"} - {term}:
+        assert scaled[other] == base[other]
 
 
 @pytest.mark.parametrize("env_id", E.ENV_IDS)
@@ -152,9 +182,10 @@ def test_kinetic_energy_is_conserved_without_friction():
     assert env.physics.kinetic_energy() == pytest.approx(ke0, rel=1e-6)
 
 
-def test_brakes_hold_while_other_joints_move_at_full_torque():
+@pytest.mark.parametrize("env_id", ["robustarms/UArmII-APA-v0", "robustarms/UArmII-APA-v1"])  # 1 ms and 5 ms steps
+def test_brakes_hold_while_other_joints_move_at_full_torque(env_id):
     # APA phase 1 (index 1) locks joint 1; drive joints 0 and 2 at full torque with opposite signs.
-    env = gym.make("robustarms/UArmII-APA-v0", disturbance="none", load=1.0,
+    env = gym.make(env_id, disturbance="none", load=1.0,
                    plan=[{"controlled": (1, 2), "duration": 0.1}, {"controlled": (0, 2), "duration": 3.0, "locked": (1,)}])
     env.reset(seed=0)
     held, worst = None, 0.0

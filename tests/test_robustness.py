@@ -138,7 +138,7 @@ def _perturbed_lockstep(env_id, specs, steps, seed=5, instance_kwargs=None, **kw
 def test_batched_perturbations_match_single_wrappers_through_autoreset(env_id):
     specs = [{"velocity_std": 0.03}, {"torque_std": 0.05, "lag_tau": 0.01}, {"delay": 0.015, "velocity_std": 0.01},
              {"pulses": 0.3}, {}]
-    steps = gym.spec(env_id).max_episode_steps + 30  # every instance truncates once, then autoresets
+    steps = gym.make(env_id).unwrapped.episode_steps + 30  # every instance truncates once, then autoresets
     worst, ends = _perturbed_lockstep(env_id, specs, steps, disturbance="none")
     assert ends == len(specs)
     assert worst < 1e-9

@@ -9,7 +9,7 @@ pin torch to one thread, so a job's result does not depend on the backend.
 A sweep file (YAML, read with ``yaml.safe_load``)::
 
     algos: [sac, ppo]
-    envs: [robustarms/UArmII-AAA-v0]
+    envs: [robustarms/UArmII-AAA-v1]
     seeds: [0, 1]
     residual: null           # or hinf
     timesteps: 20000         # optional: else each hyperparameter file's n_timesteps
@@ -39,7 +39,7 @@ def load_sweep(path: str) -> dict:
     for key in ("algos", "envs", "seeds"):
         if not isinstance(spec.get(key), list) or not spec[key]:
             raise ValueError(f"{path}: '{key}' must be a non-empty list")
-    from robustarms.envs import ENV_IDS
+    from robustarms.envs import check_id
 
     from .train import ALGOS
 
@@ -47,8 +47,10 @@ def load_sweep(path: str) -> dict:
         if a not in ALGOS:
             raise ValueError(f"{path}: unknown algorithm {a!r}; valid: {', '.join(ALGOS)}")
     for e in spec["envs"]:
-        if e not in ENV_IDS:
-            raise ValueError(f"{path}: unknown environment {e!r}; valid: {', '.join(ENV_IDS)}")
+        try:
+            check_id(e)
+        except ValueError as err:
+            raise ValueError(f"{path}: {err}") from None
     spec.setdefault("out", "runs/sweep")
     spec.setdefault("leaderboard", os.path.join(spec["out"], "leaderboard.csv"))
     spec.setdefault("eval", {})

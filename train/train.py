@@ -126,8 +126,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     from stable_baselines3.common.callbacks import CallbackList
     from stable_baselines3.common.noise import NormalActionNoise
 
-    if env_id not in E.ENV_IDS:
-        raise ValueError(f"unknown environment {env_id!r}; valid: {', '.join(E.ENV_IDS)}")
+    E.check_id(env_id)
     bases = policy_names(residual_base=True)
     if residual is not None and residual not in bases:
         raise ValueError(f"--residual must name a registered policy ({', '.join(bases)}), found {residual!r}")

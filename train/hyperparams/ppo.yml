@@ -18,9 +18,11 @@ default:
   policy_kwargs:
     net_arch: [64, 64]
     log_std_init: -1.0
-robustarms/SCARA-v0:
+robustarms/SCARA-v0: &scara
   gamma: 0.995
   action_scale: 0.02   # see sac.yml
   residual_scale: 0.005
   env_kwargs:   # training only: ending the episode by spinning up past max_speed must cost more
     divergence_penalty: 100000.0   # than tracking badly for the rest of it (8000 steps of e² up to ~10)
+# the v1 ids take their v0 entries (the agents shipped so far were trained on v0)
+robustarms/SCARA-v1: *scara

@@ -27,22 +27,30 @@ default:
   target_entropy: -9.0   # three active joints
   policy_kwargs:
     net_arch: [64, 64]
-robustarms/UArmII-AAP-v0:
+robustarms/UArmII-AAP-v0: &uarmii_aap
   target_entropy: -6.0
-robustarms/UArmII-APA-v0:
+robustarms/UArmII-APA-v0: &uarmii_apa
   target_entropy: -6.0
-robustarms/UArmII-PAA-v0:
+robustarms/UArmII-PAA-v0: &uarmii_paa
   target_entropy: -6.0
-robustarms/UArmII-APP-v0:
+robustarms/UArmII-APP-v0: &uarmii_app
   target_entropy: -3.0
-robustarms/UArmII-PAP-v0:
+robustarms/UArmII-PAP-v0: &uarmii_pap
   target_entropy: -3.0
-robustarms/UArmII-PPA-v0:
+robustarms/UArmII-PPA-v0: &uarmii_ppa
   target_entropy: -3.0
-robustarms/SCARA-v0:
+robustarms/SCARA-v0: &scara
   gamma: 0.995   # 10 ms steps and an 80 s regulation: a longer horizon
   target_entropy: -6.0
   action_scale: 0.02   # a fifth of the UArm's: at 0.1 the light arm spins (PPO: 3700° RMS)
   residual_scale: 0.005  # H∞'s torque RMS here is 0.0014 N·m
   env_kwargs:   # training only: ending the episode by spinning up past max_speed must cost more
     divergence_penalty: 100000.0   # than tracking badly for the rest of it (8000 steps of e² up to ~10)
+# the v1 ids take their v0 entries (the agents shipped so far were trained on v0)
+robustarms/UArmII-AAP-v1: *uarmii_aap
+robustarms/UArmII-APA-v1: *uarmii_apa
+robustarms/UArmII-PAA-v1: *uarmii_paa
+robustarms/UArmII-APP-v1: *uarmii_app
+robustarms/UArmII-PAP-v1: *uarmii_pap
+robustarms/UArmII-PPA-v1: *uarmii_ppa
+robustarms/SCARA-v1: *scara
