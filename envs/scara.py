@@ -72,7 +72,7 @@ class SCARAEnv(ArmEnv, EzPickle):
     disturbance). The control period is 10 ms; ``physics_timestep`` defaults to it (one RK4 step).
 
     ## Version History
-    * v1: one RK4 step of 10 ms per control step (was ten of 1 ms; joint angles within 5e-8° of v0's
+    * v1: one RK4 step of 10 ms per control step (was ten of 1 ms; joint angles within 4e-8° of v0's
       under H∞). No TimeLimit: the env truncates itself. (Its single step phase has no quintic, and
       both joints are active: the reference and disturbance changes of the UArm II's v1 do not apply.)
     * v0: initial release (MuJoCo 4, Gymnasium 1.x; ``physics_timestep=0.001``).

@@ -201,7 +201,7 @@ class UArmIIEnv(ArmEnv, EzPickle):
     ## Version History
     * v1: references start at the measured position and velocity of each phase's joints; the paper's
       disturbance acts on the active joints; one RK4 step of 5 ms per control step (was five of 1 ms;
-      joint angles within 8e-4° of v0's physics). No TimeLimit: the env truncates itself.
+      joint angles within 0.002° of 1 ms steps under H∞). No TimeLimit: the env truncates itself.
     * v0: initial release (MuJoCo 4, Gymnasium 1.x): rest-start references, the paper's disturbance on
       joints 0 and 2, 1 ms RK4 (``reference="rest", paper_joints="ends", physics_timestep=0.001``).
     """

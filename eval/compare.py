@@ -76,10 +76,11 @@ def _safe(name: str) -> str:
 
 
 def format_table(rows: list[dict], columns=TABLE) -> str:
-    head = f"{'policy':<14}" + "".join(f"{c:>17}" for c in columns)
+    widths = [max(12, len(c) + 2) for c in columns]
+    head = f"{'policy':<14}" + "".join(f"{c:>{w}}" for c, w in zip(columns, widths, strict=True))
     lines = [head, "-" * len(head)]
     for r in rows:
-        lines.append(f"{r['policy']:<14}" + "".join(f"{_num(r.get(c)):>17}" for c in columns))
+        lines.append(f"{r['policy']:<14}" + "".join(f"{_num(r.get(c)):>{w}}" for c, w in zip(columns, widths, strict=True)))
     return "\n".join(lines)
 
 

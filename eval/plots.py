@@ -6,7 +6,9 @@ import os
 
 import numpy as np
 
-COINCIDE_DEG = 1e-2  # two policies' error curves closer than this everywhere are said to coincide
+# two policies' error curves are said to (nearly) coincide when they stay within this share of the
+# larger one's peak, or within COINCIDE_DEG: one hides the other (Lin–Brandt under PD on the UArm II)
+COINCIDE_SHARE, COINCIDE_DEG = 0.15, 1e-2
 
 
 def _plt():
@@ -101,8 +103,8 @@ def episode_figure(rec: dict, i: int, title: str, path: str, plan=None) -> str:
 
 
 def coinciding(records: dict[str, dict], i: int) -> list[tuple[str, str, float]]:
-    """Pairs of policies whose controlled-joint errors of episode ``i`` stay within ``COINCIDE_DEG``
-    of each other, with the largest difference (deg)."""
+    """Pairs of policies whose controlled-joint errors of episode ``i`` stay within ``COINCIDE_SHARE``
+    of the larger peak (or ``COINCIDE_DEG``) of each other, with the largest difference (deg)."""
     names, out = list(records), []
     err = {k: np.where(r["controlled"][i] & r["valid"][i][:, None], np.rad2deg(r["q"][i] - r["q_ref"][i]), 0.0)
            for k, r in records.items()}
@@ -111,7 +113,7 @@ def coinciding(records: dict[str, dict], i: int) -> list[tuple[str, str, float]]
             ea, eb = err[names[a]], err[names[b]]
             if ea.shape == eb.shape:
                 d = float(np.abs(ea - eb).max())
-                if d < COINCIDE_DEG:
+                if d < max(COINCIDE_DEG, COINCIDE_SHARE * max(np.abs(ea).max(), np.abs(eb).max())):
                     out.append((names[a], names[b], d))
     return out
 
@@ -123,7 +125,7 @@ def error_figure(records: dict[str, dict], i: int, title: str, path: str, plan=N
     n = next(iter(records.values()))["q"].shape[-1]
     fig, axes = plt.subplots(n, 1, figsize=(9, 2.2 * n + 1.2), sharex=True, squeeze=False)
     same = coinciding(records, i)
-    note = {b: f"{b} (coincides with {a}: ≤ {d:.1e}°)" for a, b, d in same}
+    note = {b: f"{b} ≈ {a} (within {d:.2g}°)" for a, b, d in same}
     for name, rec in records.items():
         v = rec["valid"][i]
         e = np.rad2deg(rec["q"][i] - rec["q_ref"][i])

@@ -107,3 +107,17 @@ def test_bench_tiny_writes_every_field(tmp_path):
     assert set(b["env_steps_per_s"]) == set(robustarms.envs.ENV_IDS) and all(v > 0 for v in b["env_steps_per_s"].values())
     assert b["raw_mj_step_per_s"] > 0 and b["hinf_predict_us"] > 0 and b["leaderboard_wall_s"] is None
     assert set(b["batched_steps_per_s"]) == {"1", "4"} and b["machine"]["cpus"] >= 1
+
+
+def test_figures_name_policies_whose_error_curves_coincide():
+    from robustarms.eval.plots import coinciding
+
+    t = np.linspace(0, 1, 50)
+    base = {"q": np.zeros((1, 50, 2)), "q_ref": np.zeros((1, 50, 2)), "controlled": np.ones((1, 50, 2), bool),
+            "valid": np.ones((1, 50), bool), "time": t[None]}
+    a = {**base, "q": np.sin(2 * np.pi * t)[None, :, None].repeat(2, axis=2) * 0.1}
+    b = {**a, "q": a["q"] * 1.01}  # 1 % apart: one curve hides the other
+    c = {**a, "q": -a["q"]}
+    pairs = coinciding({"pd": a, "lin-brandt": b, "hinf": c}, 0)
+    assert [(x, y) for x, y, _ in pairs] == [("pd", "lin-brandt")]
+    assert pairs[0][2] == pytest.approx(np.rad2deg(0.001), rel=0.05)
