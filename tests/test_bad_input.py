@@ -148,3 +148,15 @@ def test_random_configurations_plans_and_actions_never_break(cp, seed, disturban
         if term or trunc:
             break
     assert trunc or info["diverged"]
+
+
+@pytest.mark.parametrize("env_id", E.ENV_IDS)
+def test_misdimensioned_actions_raise_gymnasiums_mujoco_message(env_id):
+    """Gymnasium's own test_mujoco_action_dimensions, on our ids: every mis-dimensioned action raises
+    ValueError("Action dimension mismatch ...") and names the shapes."""
+    env = gym.make(env_id, disable_env_checker=True)
+    env.reset(seed=0)
+    (n,) = env.action_space.shape
+    for bad in (np.zeros(n - 1), np.zeros(n + 1), np.zeros(()), np.zeros((1, n)), np.zeros((n, 1)) if n > 1 else np.zeros((2,))):
+        with pytest.raises(ValueError, match=rf"Action dimension mismatch: expected shape \({n},\) but found"):
+            env.step(bad)
