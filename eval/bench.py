@@ -24,6 +24,13 @@ import robustarms.envs as E
 from .provenance import machine
 
 UARM = "robustarms/UArmII-AAA-v1"
+# Sections a higher layer adds to bench.json: name → fn(tiny) → value (the training package registers
+# "train_steps_per_s"; this module never imports it).
+SECTIONS: dict = {}
+
+
+def add_section(name: str, fn) -> None:
+    SECTIONS[name] = fn
 
 
 def _rate(fn, steps: int, repeats: int = 3) -> float:
@@ -126,6 +133,8 @@ def bench(tiny: bool = False, leaderboard_meta: str = "leaderboard.csv.meta.json
     out["hinf_predict_us"] = out["hinf_predict_batch_us"]["1"]
     out["lin_brandt_predict_us"] = out["lin_brandt_predict_batch_us"]["1"]
     out["raw_control_steps_per_s"] = out["raw_mj_step_per_s"] / out["physics_steps_per_control_step"]
+    for name, fn in SECTIONS.items():
+        out[name] = fn(tiny)
     out["leaderboard_wall_s"] = _leaderboard_wall(leaderboard_meta, run_leaderboard)
     out["machine"] = machine()
     out["ratios"] = {

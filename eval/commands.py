@@ -107,6 +107,8 @@ def cmd_bench(args) -> int:
     print("SyncVectorEnv " + ", ".join(f"N={n}: {v:.0f}" for n, v in out["sync_vector_steps_per_s"].items())
           + "; AsyncVectorEnv " + ", ".join(f"N={n}: {v:.0f}" for n, v in out["async_vector_steps_per_s"].items()))
     print(f"predict: H∞ {out['hinf_predict_us']:.0f} µs, Lin–Brandt {out['lin_brandt_predict_us']:.0f} µs (one observation)")
+    for algo, v in (out.get("train_steps_per_s") or {}).items():
+        print(f"train {algo}: DummyVecEnv {v['dummy']:.0f}, batched {v['batched']:.0f} env steps/s ({v['speed_up']:.2f}x)")
     print(f"leaderboard wall: {out['leaderboard_wall_s']} s; wrote {args.out}")
     return 0
 

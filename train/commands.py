@@ -26,9 +26,23 @@ def cmd_sweep(args) -> int:
     return 0
 
 
+def _train_speed(tiny: bool):
+    try:
+        import stable_baselines3  # noqa: F401
+    except ImportError:
+        return None  # the rl extra is not installed: no training figures
+    from .bench import train_steps_per_s
+
+    return train_steps_per_s(tiny)
+
+
 def add_commands(sub) -> None:
-    """Add train and sweep to the subparsers ``sub``."""
+    """Add train and sweep to the subparsers ``sub``, and the training speed to ``robustarms bench``."""
+    from robustarms.eval.bench import add_section
+
     from .train import ALGOS
+
+    add_section("train_steps_per_s", _train_speed)
 
     p = sub.add_parser("train", help="train a stable-baselines3 agent (PPO, SAC, TD3; residual over an analytic law)",
                        formatter_class=HELP)

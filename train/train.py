@@ -60,23 +60,34 @@ def latest_checkpoint(folder: Path) -> Path | None:
 
 
 def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, scale: float,
-                   normalize_reward: bool = False, gamma: float = 0.99, env_kwargs: dict | None = None):
-    """DummyVecEnv of monitored envs; ``normalize_reward`` wraps it in VecNormalize on rewards only (the
+                   normalize_reward: bool = False, gamma: float = 0.99, env_kwargs: dict | None = None,
+                   vec_env: str = "auto"):
+    """The training VecEnv: with ``n_envs > 1`` (``vec_env="auto"``) the batched env
+    (:class:`~robustarms.train.vec_env.BatchedVecEnv` under ``VecMonitor``, the N instances in one
+    physics call), else a ``DummyVecEnv`` of monitored single envs (``vec_env="dummy"`` forces it; they
+    give the same transitions). ``normalize_reward`` wraps it in VecNormalize on rewards only (the
     tracking reward reaches −1e6 per episode early on; the observation, and so the policy, is unchanged)."""
     from stable_baselines3.common.monitor import Monitor
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor, VecNormalize
 
     from robustarms.baselines import make_policy
 
     from .residual import ResidualWrapper
+    from .vec_env import BatchedVecEnv
 
-    def make():
-        env = gym.make(env_id, **(env_kwargs or {}))
-        if residual or scale != 1.0:
-            env = ResidualWrapper(env, make_policy(residual, env) if residual else None, scale)
-        return Monitor(env)
+    if vec_env not in ("auto", "dummy", "batched"):
+        raise ValueError(f"vec_env must be auto, dummy or batched, found {vec_env!r}")
+    if vec_env == "batched" or (vec_env == "auto" and n_envs > 1):
+        base = make_policy(residual, gym.make(env_id, **(env_kwargs or {}))) if residual else None
+        venv = VecMonitor(BatchedVecEnv(env_id, n_envs, base, scale, env_kwargs))
+    else:
+        def make():
+            env = gym.make(env_id, **(env_kwargs or {}))
+            if residual or scale != 1.0:
+                env = ResidualWrapper(env, make_policy(residual, env) if residual else None, scale)
+            return Monitor(env)
 
-    venv = DummyVecEnv([make] * n_envs)
+        venv = DummyVecEnv([make] * n_envs)
     venv.seed(seed)
     return VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=gamma) if normalize_reward else venv
 

@@ -1,0 +1,75 @@
+"""The SB3 VecEnv over the batched env gives DummyVecEnv's transitions, and SB3 trains on it."""
+
+import numpy as np
+import pytest
+
+sb3 = pytest.importorskip("stable_baselines3")
+
+from stable_baselines3.common.env_checker import check_env  # noqa: E402
+from stable_baselines3.common.vec_env import VecNormalize  # noqa: E402
+
+from robustarms.train.train import make_train_env  # noqa: E402
+from robustarms.train.vec_env import BatchedVecEnv  # noqa: E402
+
+SHORT = {"plan": [{"controlled": (0, 1, 2), "duration": 0.2}], "hold_time": 0.05}  # 50-step episodes: autoresets
+
+
+def _lockstep(env_id, n, steps, residual=None, scale=1.0, env_kwargs=None, seed=3):
+    batched = make_train_env(env_id, n, seed, residual, scale, env_kwargs=env_kwargs, vec_env="batched")
+    dummy = make_train_env(env_id, n, seed, residual, scale, env_kwargs=env_kwargs, vec_env="dummy")
+    ob, od = batched.reset(), dummy.reset()
+    np.testing.assert_allclose(ob, od, rtol=0, atol=1e-12)
+    rng = np.random.default_rng(0)
+    ends = 0
+    for _ in range(steps):
+        a = rng.uniform(-1, 1, (n,) + batched.action_space.shape).astype(np.float32)
+        ob, rb, db, ib = batched.step(a)
+        od, rd, dd, id_ = dummy.step(a)
+        np.testing.assert_array_equal(db, dd)
+        np.testing.assert_allclose(ob, od, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(rb, rd, rtol=1e-6)
+        for i in np.flatnonzero(dd):
+            np.testing.assert_allclose(ib[i]["terminal_observation"], id_[i]["terminal_observation"], rtol=0, atol=1e-9)
+            assert ib[i]["TimeLimit.truncated"] == id_[i]["TimeLimit.truncated"]
+            assert ib[i]["episode"]["l"] == id_[i]["episode"]["l"]
+            assert ib[i]["episode"]["r"] == pytest.approx(id_[i]["episode"]["r"], rel=1e-5)
+        ends += int(dd.sum())
+    return ends
+
+
+@pytest.mark.parametrize("residual, scale", [(None, 1.0), (None, 0.1), ("hinf", 0.02)])
+def test_same_transitions_as_dummy_vec_env_through_autoreset(residual, scale):
+    ends = _lockstep("robustarms/UArmII-AAA-v1", 3, 130, residual, scale, SHORT)
+    assert ends == 6  # each of 3 instances ended twice: terminal observations compared
+
+
+def test_same_transitions_on_an_underactuated_env_with_brakes():
+    plan = [{"controlled": (1, 2), "duration": 0.1}, {"controlled": (0, 2), "duration": 0.1, "locked": (1,)}]
+    assert _lockstep("robustarms/UArmII-APA-v1", 2, 90, env_kwargs={"plan": plan, "hold_time": 0.0}) == 4
+
+
+def test_divergence_ends_like_dummy_vec_env():
+    kw = {"max_speed": 3.0, "disturbance": "none"}
+    assert _lockstep("robustarms/SCARA-v1", 2, 120, env_kwargs=kw) >= 2
+
+
+def test_full_infos_carry_the_envs_info_per_instance():
+    venv = BatchedVecEnv("robustarms/UArmII-AAA-v1", 2, env_kwargs={**SHORT, "load": 0.4}, full_infos=True)
+    venv.reset()
+    _, _, _, infos = venv.step(np.zeros((2, 3), np.float32))
+    assert [i["load"] for i in infos] == [0.4, 0.4] and infos[1]["torque"].shape == (3,) and infos[0]["phase"] == 0
+
+
+def test_passes_sb3_checks_and_trains_ppo_and_sac():
+    venv = BatchedVecEnv("robustarms/UArmII-AAA-v1", 4, env_kwargs=SHORT)
+    assert venv.get_attr("dt") == [0.005] * 4 and venv.env_method("reference")[0][0].shape == (3,)
+    check_env(venv.venv.proto, warn=False)
+    venv = make_train_env("robustarms/UArmII-AAA-v1", 8, 0, None, 0.1, normalize_reward=True, env_kwargs=SHORT)
+    assert isinstance(venv, VecNormalize)
+    ppo = sb3.PPO("MlpPolicy", venv, n_steps=16, batch_size=32, n_epochs=1, device="cpu", seed=0)
+    ppo.learn(512)  # 64 steps per instance: every one ends a 50-step episode
+    assert ppo.num_timesteps == 512 and len(ppo.ep_info_buffer) >= 8  # VecMonitor reported episodes
+    sac = sb3.SAC("MlpPolicy", make_train_env("robustarms/UArmII-AAA-v1", 4, 0, None, 0.1, env_kwargs=SHORT),
+                  learning_starts=32, batch_size=16, device="cpu", seed=0)
+    sac.learn(128)
+    assert sac.num_timesteps == 128 and sac.replay_buffer.size() > 0
