@@ -84,14 +84,26 @@ def test_hinf_l2_gain_on_nominal_aaa_and_its_certificate():
     assert cert["ratio"] <= cert["gamma"] == 3.0  # measured 1.85
 
 
-def test_worst_case_search_beats_the_paper_disturbance():
+def test_worst_case_search_beats_the_paper_disturbance_improves_and_replays():
     envs = _paper_aaa()
     policy = HInfPolicy.from_env(envs[0])
     paper = episode_metrics(rollout(envs, policy, [0]))["l2_gain"][0]
-    worst = worst_case_gain("robustarms/UArmII-AAA-v0", policy, population=4, iterations=2, seed=0)
+    worst = worst_case_gain("robustarms/UArmII-AAA-v0", policy, population=4, iterations=3, seed=0)
     assert worst["gain"] >= paper  # measured 3.9 (24 episodes) against 3.2
-    assert np.abs(worst["values"]).max() <= worst["amplitude"] == pytest.approx(0.1)
-    assert worst["history"] == sorted(worst["history"]) and worst["episodes"] == 8
+    assert worst["history"][-1] > worst["history"][0]  # the search itself improved on its random first draws
+    # replaying the returned disturbance reproduces the returned gain
+    from robustarms.envs.batched import BatchedArmEnv
+    from robustarms.envs.disturbances import PiecewiseConstant
+    from robustarms.eval.metrics import disturbance_gain
+    from robustarms.eval.rollout import rollout_batched
+
+    venv = BatchedArmEnv("robustarms/UArmII-AAA-v0", 1)
+    horizon = venv.proto.episode_steps * venv.proto.dt
+    start = {"load": venv.proto.nominal_load}
+    rec = rollout_batched(venv, policy, [0], {**start, "disturbance": [PiecewiseConstant(worst["values"], horizon)]})
+    calm = rollout_batched(BatchedArmEnv("robustarms/UArmII-AAA-v0", 1), policy, [0], {**start, "disturbance": "none"})
+    assert disturbance_gain(rec, calm)[0] == pytest.approx(worst["gain"], rel=1e-9)
+    assert np.abs(worst["values"]).max() <= worst["amplitude"] == pytest.approx(0.1) and worst["episodes"] == 12
 
 
 def test_metrics_of_a_rollout_match_the_episode_it_ran():

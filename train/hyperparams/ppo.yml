@@ -6,6 +6,10 @@ default:
   n_timesteps: 1500000
   action_scale: 0.1
   residual_scale: 0.02
+  # 4 × 1024 samples per update. 64 envs × 64 steps (the same 4096) runs 3× the env steps/s on the
+  # batched env (bench.json train_steps_per_s) but learned far worse on AAA-v1 in 1.5M steps (8.07° RMS,
+  # 22.7° final, against 0.83° / 1.85° for 4 × 1024 on v0): the 64 instances step in lockstep, so each
+  # update sees one 64-step window of every 1000-step episode. Staggered starts would be needed.
   n_envs: 4
   n_steps: 1024
   batch_size: 256
