@@ -47,15 +47,22 @@ def test_redundant_plan_only_for_apa():
         gym.make(AAA, plan="redundant")
 
 
-@pytest.mark.parametrize("load", [-0.1, (0.5, 0.2), (-1, 1), float("nan"), (0, 1, 2), "heavy"])
-def test_bad_load(load):
-    with pytest.raises(ValueError, match="load"):
+@pytest.mark.parametrize("load, message", [
+    (-0.1, r"load must satisfy 0 <= low <= high \(finite\), found -0.1"),
+    ((0.5, 0.2), r"load must satisfy 0 <= low <= high \(finite\), found \(0.5, 0.2\)"),
+    ((-1, 1), r"load must satisfy 0 <= low <= high \(finite\), found \(-1, 1\)"),
+    (float("nan"), r"load must satisfy 0 <= low <= high \(finite\), found nan"),
+    ((0, 1, 2), r"load must be a number or a \(low, high\) pair, found \(0, 1, 2\)"),
+    ("heavy", r"load must be a number or a \(low, high\) pair, found 'heavy'"),
+])
+def test_bad_load(load, message):
+    with pytest.raises(ValueError, match=message):
         gym.make(AAA, load=load)
 
 
 def test_bad_load_in_reset_options_and_unknown_option():
     env = gym.make(AAA)
-    with pytest.raises(ValueError, match="load"):
+    with pytest.raises(ValueError, match=r"load must satisfy 0 <= low <= high \(finite\), found -1.0"):
         env.reset(options={"load": -1.0})
     with pytest.raises(ValueError, match="unknown reset options"):
         env.reset(options={"mass": 1.0})

@@ -106,3 +106,21 @@ def test_bad_input():
         venv.step(np.zeros(3))
     with pytest.raises(ValueError, match="unknown reset options"):
         venv.reset(options={"mass": 1})
+
+
+def test_start_noise_and_info_fields_equal_the_single_envs():
+    kw = dict(reset_noise_scale=0.05, disturbance="random")
+    env_id = "robustarms/UArmII-APA-v1"
+    batched = BatchedArmEnv(env_id, 2, **kw)
+    singles = [gym.make(env_id, **kw) for _ in range(2)]
+    ob, ib = batched.reset(seed=7)
+    os_ = np.stack([s.reset(seed=7 + i)[0] for i, s in enumerate(singles)])
+    np.testing.assert_array_equal(ob, os_)
+    assert np.abs(ob[:, :3]).max() > 1e-3  # the start noise is there
+    a = np.array([[0.3, -0.2], [-0.1, 0.4]], np.float32)
+    for _ in range(210):  # through APA's phase change at 1 s
+        ob, _, _, _, ib = batched.step(a)
+        infos = [s.step(a[i])[4] for i, s in enumerate(singles)]
+    for k in ("time", "phase", "load", "tracking_error", "controlled", "locked", "torque", "disturbance"):
+        np.testing.assert_allclose(ib[k], np.stack([i[k] for i in infos]), rtol=0, atol=1e-9, err_msg=k)
+    assert list(ib["phase"]) == [1, 1]

@@ -68,9 +68,11 @@ def test_bad_names_list_the_valid_ones(argv, message, capsys):
     assert message in capsys.readouterr().err
 
 
-def test_bad_episodes_are_refused_by_the_parser():
-    with pytest.raises(SystemExit):
+def test_bad_episodes_are_refused_by_the_parser(capsys):
+    with pytest.raises(SystemExit) as e:
         main(["eval", "--env", AAA, "--policy", "pd", "--episodes", "0"])
+    assert e.value.code == 2
+    assert "argument --episodes: expected an integer >= 1, found '0'" in capsys.readouterr().err
 
 
 def test_malformed_leaderboard_is_refused_before_any_work(tmp_path, capsys):

@@ -103,9 +103,27 @@ def test_make_vec(env_id):
     assert obs.shape == (4,) + envs.single_observation_space.shape
     obs, r, term, trunc, info = envs.step(np.zeros((4,) + envs.single_action_space.shape))
     assert np.all(np.isfinite(obs)) and r.shape == (4,)
-    loads = info["load"]
-    assert len(set(np.round(loads, 12))) == 4  # each instance draws its own load
+    singles = [gym.make(env_id) for _ in range(4)]
+    for i, s in enumerate(singles):
+        s.reset(seed=3 + i)
+    np.testing.assert_array_equal(info["load"], [s.unwrapped.load for s in singles])  # instance i is seed 3 + i
+    assert len(set(np.round(info["load"], 12))) == 4
     envs.close()
+
+
+def test_brake_engagement_conserves_the_free_joints_momentum():
+    """The impulse q̇ ← q̇ − M⁻¹Sᵀλ stops the newly locked joints and leaves (M q̇) of every other joint
+    unchanged: the brake absorbs only the momentum of the joints it locks."""
+    env = gym.make("robustarms/UArmII-AAA-v1", disturbance="none", load=0.6).unwrapped
+    env.reset(seed=0)
+    ph = env.physics
+    ph.data.qpos[:], ph.data.qvel[:] = [0.3, -0.8, 1.1], [1.5, -2.0, 3.0]
+    ph.forward()
+    before = ph.mass_matrix() @ ph.qd
+    ph.set_brakes(np.array([False, True, False]))
+    after = ph.mass_matrix() @ ph.qd
+    assert ph.qd[1] == 0.0 and abs(ph.qd[0] - 1.5) > 0.05  # the free joints' velocities did change
+    np.testing.assert_allclose(after[[0, 2]], before[[0, 2]], rtol=1e-12, atol=1e-12)
 
 
 def test_pickle_round_trips_non_default_kwargs():

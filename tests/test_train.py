@@ -143,3 +143,27 @@ def test_bad_sweep_files(tmp_path):
     f.write_text("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: []\nextra: 1\n")
     with pytest.raises(ValueError, match="unknown keys"):
         load_sweep(str(f))
+
+
+def test_training_wrapper_and_evaluated_residual_policy_act_identically():
+    from robustarms.baselines import make_policy
+    from robustarms.baselines.residual import ResidualPolicy
+    from robustarms.train.residual import ResidualWrapper
+
+    class Learned:  # a fixed "agent": the same learned action for every observation
+        observation_space = action_space = None
+
+        def predict(self, obs, deterministic=True):
+            a = np.array([0.7, -1.0, 1.0], np.float32)
+            return (a if np.ndim(obs) == 1 else np.tile(a, (len(obs), 1))), None
+
+    env = gym.make("robustarms/UArmII-AAA-v1", disturbance="none", load=0.0)
+    hinf = make_policy("hinf", env)
+    wrapper, policy = ResidualWrapper(env, hinf, 0.5), ResidualPolicy(Learned(), hinf, 0.5)
+    obs, _ = wrapper.reset(seed=0)
+    for _ in range(30):
+        expected = policy.predict(obs)[0]  # one observation, as the wrapper sees it
+        base = hinf.predict(obs)[0]
+        np.testing.assert_array_equal(expected, np.clip(base + 0.5 * np.array([0.7, -1.0, 1.0]), -1, 1).astype(np.float32))
+        obs, _, _, _, info = wrapper.step(Learned().predict(obs)[0])
+        np.testing.assert_allclose(info["torque"], expected * env.unwrapped.torque_limits, rtol=1e-6)
