@@ -164,6 +164,7 @@ def test_training_wrapper_and_evaluated_residual_policy_act_identically():
     for _ in range(30):
         expected = policy.predict(obs)[0]  # one observation, as the wrapper sees it
         base = hinf.predict(obs)[0]
-        np.testing.assert_array_equal(expected, np.clip(base + 0.5 * np.array([0.7, -1.0, 1.0]), -1, 1).astype(np.float32))
+        learned = np.array([0.7, -1.0, 1.0], np.float32).astype(float)
+        np.testing.assert_array_equal(expected, np.clip(base + 0.5 * learned, -1, 1).astype(np.float32))
         obs, _, _, _, info = wrapper.step(Learned().predict(obs)[0])
         np.testing.assert_allclose(info["torque"], expected * env.unwrapped.torque_limits, rtol=1e-6)
