@@ -58,7 +58,7 @@ def cmd_compare(args) -> int:
     from .compare import compare, format_table
 
     res = compare(args.env, [p.strip() for p in args.policies.split(",") if p.strip()], args.episodes, args.seed,
-                  args.out, dict(args.env_kwarg), full=args.full, progress=not args.quiet)
+                  args.out, dict(args.env_kwarg), full=args.full, progress=not args.quiet, force=args.force)
     print(f"{args.env}: {args.episodes} episodes per policy, seeds {args.seed}..{args.seed + args.episodes - 1}")
     print(format_table(res["rows"]))
     print("wrote " + ", ".join(res["files"]))
@@ -69,7 +69,8 @@ def cmd_eval(args) -> int:
     from .evaluate import evaluate
 
     row = evaluate(args.env, args.policy, args.episodes, args.seed, dict(args.env_kwarg), worst_case=not args.no_worst_case,
-                   robustness=not args.no_robustness, repetitions=args.repetitions, progress=not args.quiet)
+                   robustness=not args.no_robustness, repetitions=args.repetitions, progress=not args.quiet,
+                   force=args.force)
     width = max(len(k) for k in row)
     for k, v in row.items():
         if k != "robustness_detail":
@@ -113,9 +114,24 @@ def cmd_bench(args) -> int:
     return 0
 
 
+def seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, found {text!r}")
+    return value
+
+
+def force_option(p) -> None:
+    p.add_argument("--force", action="store_true",
+                   help="evaluate a saved agent on an environment other than the one its config.yml names")
+
+
 def common(p, episodes: int) -> None:
     p.add_argument("--episodes", type=positive_int, default=episodes)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=seed, default=0)
     p.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
@@ -136,6 +152,7 @@ def add_commands(sub) -> None:
                    help=f"comma-separated names ({names}, a shipped agent's) or model paths")
     p.add_argument("--out", default="compare", help="output folder")
     p.add_argument("--full", action="store_true", help="add the worst-case L2 gain and the robustness suite")
+    force_option(p)
     kwarg_option(p)
     common(p, 5)
     p.set_defaults(func=cmd_compare)
@@ -147,6 +164,7 @@ def add_commands(sub) -> None:
     p.add_argument("--repetitions", type=positive_int, default=2, help="robustness runs per level")
     p.add_argument("--no-worst-case", action="store_true")
     p.add_argument("--no-robustness", action="store_true")
+    force_option(p)
     kwarg_option(p)
     common(p, 10)
     p.set_defaults(func=cmd_eval)

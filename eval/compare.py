@@ -27,7 +27,8 @@ TABLE = ("rms_error_deg", "max_error_deg", "final_error_deg", "settle_time_s", "
 
 
 def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: int = 0,
-            out: str = "compare", env_kwargs: dict | None = None, full: bool = False, progress: bool = True) -> dict:
+            out: str = "compare", env_kwargs: dict | None = None, full: bool = False, progress: bool = True,
+            force: bool = False) -> dict:
     """Run every policy on episodes with seeds ``seed, …, seed + episodes − 1``; write ``out/compare.csv``,
     ``out/<policy>.png`` (episode ``seed``: positions and references, velocities, torques, disturbances,
     phases marked) and ``out/errors.png`` (the tracking errors overlaid). ``full`` adds the worst-case
@@ -38,7 +39,7 @@ def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: i
     episodes = check_episodes(episodes)
     env_kwargs = dict(env_kwargs or {})
     probe = gym.make(env_id, **env_kwargs)
-    loaded = [load_policy(p, probe) for p in policies]  # every name/path is checked before any work
+    loaded = [load_policy(p, probe, force) for p in policies]  # every name/path is checked before any work
     if not loaded:
         raise ValueError("compare needs at least one policy")
     rows, records, files = [], {}, []

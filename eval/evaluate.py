@@ -44,7 +44,7 @@ def l2_gain_nominal(venv, policy, seeds) -> float:
 
 def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kwargs: dict | None = None,
              worst_case: bool = True, robustness: bool = True, population: int = 8, iterations: int = 3,
-             repetitions: int = 2, progress: bool = True) -> dict:
+             repetitions: int = 2, progress: bool = True, force: bool = False) -> dict:
     """Every metric of docs/design.md §6 of ``policy`` (a name or a model path) on ``env_id``.
 
     ``episodes`` episodes with seeds ``seed, seed + 1, …`` under the environment's own randomization
@@ -59,7 +59,7 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
     episodes = check_episodes(episodes)
     env_kwargs = dict(env_kwargs or {})
     probe = gym.make(env_id, **env_kwargs)  # bad kwargs fail here, before any work
-    pol = load_policy(policy, probe)
+    pol = load_policy(policy, probe, force)
     total = episodes + (population * iterations if worst_case else 0) + (suite_size(repetitions) if robustness else 0)
     with tqdm(total=total, desc=f"{env_id.split('/')[-1]} {pol.name}", unit="ep", disable=not progress,
               leave=False) as bar:

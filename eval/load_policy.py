@@ -42,22 +42,37 @@ def shipped_agents(env_id: str) -> list[str]:
     return sorted(n for n in os.listdir(d) if os.path.isfile(os.path.join(d, n, "model.zip"))) if os.path.isdir(d) else []
 
 
-def load_policy(name_or_path: str, env) -> LoadedPolicy:
+def _read(folder: str, name: str) -> str | None:
+    path = os.path.join(folder, name)
+    if not os.path.exists(path):
+        return None
+    with open(path, encoding="utf-8") as f:
+        return f.read().strip()
+
+
+def load_policy(name_or_path: str, env, force: bool = False) -> LoadedPolicy:
     """Resolve a registered policy (``hinf``, ``lin-brandt``, ``pd``, …), a shipped agent's name (``sac``,
     ``ppo``, ``residual-sac``, …, from ``models/<env>/<name>/``) or the path of a saved SB3 model (``.zip``)
     for ``env``.
 
     A model's algorithm is read from ``algo.txt`` beside it (written by ``robustarms train``) or found by
     trying PPO, SAC and TD3; ``residual.json`` beside it makes it the residual over that analytic policy.
-    Raises ``ValueError`` — before any work starts — for an unknown name, an unreadable file, or a model
-    whose observation or action space does not match the environment.
+    A run folder (``runs/ppo/UArmII-AAA-v1_0``) stands for its ``model.zip``; an agent loaded by path is
+    named ``<name>@<run folder>`` (``ppo@UArmII-AAA-v1_0``), so that it never takes a shipped agent's name.
+    Raises ``ValueError`` — before any work starts — for an unknown name, an unreadable file, a model
+    whose observation or action space does not match the environment, or one whose ``config.yml`` says
+    it was trained on another environment id (spaces can fit across configurations and versions: an
+    AAP agent on APA, a v0 agent on v1) unless ``force``.
     """
     if name_or_path in policy_names():
         return LoadedPolicy(make_policy(name_or_path, env), name_or_path, policy_entry(name_or_path).kind)
     path = str(name_or_path)
     env_id = env.spec.id if env.spec is not None else ""
-    if path in shipped_agents(env_id):
+    shipped = path in shipped_agents(env_id)
+    if shipped:
         path = os.path.join(models_folder(), env_id.split("/")[-1], path, "model.zip")
+    elif os.path.isdir(path):
+        path = os.path.join(path, "model.zip")
     if not (path.endswith(".zip") or os.path.sep in path or os.path.exists(path)):
         agents = shipped_agents(env_id)
         raise ValueError(f"unknown policy {name_or_path!r}; valid: {', '.join(policy_names())}"
@@ -67,13 +82,14 @@ def load_policy(name_or_path: str, env) -> LoadedPolicy:
         raise ValueError(f"policy file {path!r} does not exist")
     if not zipfile.is_zipfile(path):
         raise ValueError(f"policy file {path!r} is not a stable-baselines3 model (not a zip archive)")
+    folder = os.path.dirname(os.path.abspath(path))
+    _check_trained_on(folder, env_id, path, force)
     model, algo = _load_sb3(path)
     _check_spaces(model, env, path)
-    folder = os.path.dirname(os.path.abspath(path))
-    read = lambda f: open(os.path.join(folder, f)).read().strip() if os.path.exists(os.path.join(folder, f)) else None  # noqa: E731
-    kind = read("kind.txt") or "rl"
-    name = read("name.txt") or os.path.basename(folder) or algo.lower()
-    residual = read("residual.json")
+    kind = _read(folder, "kind.txt") or "rl"
+    given = _read(folder, "name.txt")
+    name = given if shipped else (f"{given}@{os.path.basename(folder)}" if given else os.path.basename(folder) or algo.lower())
+    residual = _read(folder, "residual.json")
     if residual:
         spec = json.loads(residual)  # base None: a plain agent acting on a fraction of the torque range
         model = ResidualPolicy(model, make_policy(spec["base"], env) if spec["base"] else None, spec["scale"])
@@ -81,13 +97,28 @@ def load_policy(name_or_path: str, env) -> LoadedPolicy:
     return LoadedPolicy(model, name, kind)
 
 
+def _check_trained_on(folder: str, env_id: str, path: str, force: bool) -> None:
+    text = _read(folder, "config.yml")
+    if text is None or force:
+        return
+    import yaml
+
+    try:
+        trained = (yaml.safe_load(text) or {}).get("env_id")
+    except yaml.YAMLError:
+        trained = None
+    if trained and env_id and trained != env_id:
+        raise ValueError(f"model {path!r} was trained on {trained}, not {env_id} (its config.yml says so); "
+                         f"pass --force (force=True) to evaluate it there anyway")
+
+
 def _load_sb3(path: str):
     try:
         import stable_baselines3 as sb3
     except ImportError as e:
         raise ValueError("loading a saved model needs the rl extra: pip install 'robustarms[rl]'") from e
-    hint = os.path.join(os.path.dirname(path), "algo.txt")
-    algos = [open(hint).read().strip().upper()] if os.path.exists(hint) else list(SB3_ALGOS)
+    hint = _read(os.path.dirname(path), "algo.txt")
+    algos = [hint.upper()] if hint else list(SB3_ALGOS)
     errors = []
     for algo in algos:
         cls = getattr(sb3, algo, None)

@@ -123,3 +123,28 @@ def test_figures_name_policies_whose_error_curves_coincide():
     pairs = coinciding({"pd": a, "lin-brandt": b, "hinf": c}, 0)
     assert [(x, y) for x, y, _ in pairs] == [("pd", "lin-brandt")]
     assert pairs[0][2] == pytest.approx(np.rad2deg(0.001), rel=0.05)
+
+
+def test_a_run_folder_stands_for_its_model_and_an_agent_trained_elsewhere_is_refused(tmp_path, capsys):
+    sb3 = pytest.importorskip("stable_baselines3")
+    run = tmp_path / "ppo" / "UArmII-APA-v0_0"
+    model = sb3.PPO("MlpPolicy", gym.make("robustarms/UArmII-APA-v0"), n_steps=64, device="cpu")
+    model.save(run / "model.zip")
+    (run / "name.txt").write_text("ppo\n")
+    (run / "config.yml").write_text("env_id: robustarms/UArmII-APA-v0\n")
+    loaded = load_policy(str(run), gym.make("robustarms/UArmII-APA-v0"))
+    assert loaded.name == "ppo@UArmII-APA-v0_0" and loaded.kind == "rl"  # never the shipped agent's bare name
+    # the same spaces on another id (v1, or another two-action configuration): refused unless forced
+    for other in ("robustarms/UArmII-APA-v1", "robustarms/UArmII-AAP-v0"):
+        with pytest.raises(ValueError, match=r"was trained on robustarms/UArmII-APA-v0, not .*; pass --force"):
+            load_policy(str(run), gym.make(other))
+    assert load_policy(str(run), gym.make("robustarms/UArmII-APA-v1"), force=True).name == "ppo@UArmII-APA-v0_0"
+    assert main(["eval", "--env", "robustarms/UArmII-APA-v1", "--policy", str(run), "--episodes", "1", "--no-worst-case",
+                 "--no-robustness", "--quiet"]) == 2
+    assert "was trained on robustarms/UArmII-APA-v0" in capsys.readouterr().err
+
+
+def test_a_negative_seed_is_refused_by_the_parser(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["eval", "--env", AAA, "--policy", "pd", "--seed", "-1"])
+    assert e.value.code == 2 and "argument --seed: expected an integer >= 0, found '-1'" in capsys.readouterr().err

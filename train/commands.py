@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 from robustarms.baselines import policy_names
-from robustarms.eval.commands import HELP, positive_int
+from robustarms.eval.commands import HELP, positive_int, seed
 
 
 def cmd_train(args) -> int:
@@ -49,7 +49,7 @@ def add_commands(sub) -> None:
     p.add_argument("--algo", required=True, help=", ".join(ALGOS))
     p.add_argument("--env", required=True)
     p.add_argument("--timesteps", type=positive_int, default=None, help="default: the hyperparameter file's n_timesteps")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=seed, default=0)
     p.add_argument("--residual", default=None,
                    help=f"learn a bounded residual over this registered policy ({', '.join(policy_names(residual_base=True))})")
     p.add_argument("--scale", type=float, default=None,
