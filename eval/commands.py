@@ -87,7 +87,7 @@ def cmd_leaderboard(args) -> int:
     res = run_leaderboard(args.out, args.envs.split(",") if args.envs else None,
                           args.policies.split(",") if args.policies is not None else None, args.episodes, args.seed,
                           args.repetitions, args.population, args.iterations, args.workers, args.markdown, args.readme,
-                          command=command_line(), progress=not args.quiet)
+                          command=command_line(), progress=not args.quiet, backend=args.backend, address=args.address)
     print(f"wrote {args.out} ({len(res['rows'])} rows) in {res['wall_s']:.0f} s with {res['workers']} workers"
           + (f"; {args.markdown}" if args.markdown else ""))
     return 0
@@ -178,6 +178,9 @@ def add_commands(sub) -> None:
                    help=f"comma-separated names: registered ones ({names}), shipped agents (sac, residual-sac, …) or "
                         f"'agents' for every shipped agent (default: the registry's defaults and all agents)")
     p.add_argument("--workers", type=positive_int, default=None, help="processes (default: CPU count)")
+    p.add_argument("--backend", default="local", choices=("local", "ray"),
+                   help="local: a process pool; ray: Ray tasks (a cluster at --address, or a local instance)")
+    p.add_argument("--address", default=None, help="Ray cluster address (with --backend ray)")
     p.add_argument("--repetitions", type=positive_int, default=2)
     p.add_argument("--population", type=positive_int, default=8)
     p.add_argument("--iterations", type=positive_int, default=3)

@@ -19,6 +19,7 @@ from robustarms.baselines import policy_names
 from . import results
 from .evaluate import check_env_id, evaluate
 from .load_policy import shipped_agents
+from .parallel import BACKENDS, check_ray, run_jobs
 from .provenance import machine
 
 README_BEGIN, README_END = "<!-- leaderboard:begin -->", "<!-- leaderboard:end -->"
@@ -56,27 +57,15 @@ def _evaluate_job(job) -> dict:
     return evaluate(env_id, policy, progress=False, **settings)
 
 
-def _rows_as_they_finish(todo: list, workers: int):
-    """Evaluated rows in the order they finish: in this process with one worker (what it registered
-    is there), else on a spawned process pool."""
-    if workers == 1:
-        for job in todo:
-            yield _evaluate_job(job)
-        return
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
-    # spawn, not fork: a forked child inherits mujoco.rollout's thread pool without its threads and hangs
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        for f in as_completed([pool.submit(_evaluate_job, j) for j in todo]):
-            yield f.result()
-
-
 def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None, policies: list[str] | None = None,
                     episodes: int = 10, seed: int = 0, repetitions: int = 2, population: int = 8, iterations: int = 3,
                     workers: int | None = None, markdown: str | None = None, readme: str | None = None,
-                    command: str | None = None, progress: bool = True) -> dict:
+                    command: str | None = None, progress: bool = True, backend: str = "local",
+                    address: str | None = None) -> dict:
     """Evaluate every pair into ``out``; returns ``{"rows", "wall_s", "workers", "pairs"}``.
+
+    ``backend``: ``local`` (a process pool of ``workers``; one worker runs in this process) or ``ray``
+    (Ray tasks on the cluster at ``address``, or a local Ray instance); the rows are the same.
 
     ``envs`` None: every id. The meta file is written only for a whole run (``envs`` and ``policies``
     None): only that says how long the whole leaderboard takes.
@@ -85,6 +74,10 @@ def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None,
 
     import robustarms.envs as E
 
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r}; valid: {', '.join(BACKENDS)}")
+    if backend == "ray":
+        check_ray()
     results.read(out)  # a malformed file is refused before any work
     if readme is not None:
         _readme_parts(readme)
@@ -93,7 +86,7 @@ def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None,
     workers = max(1, min(workers or os.cpu_count() or 1, len(todo)))
     start = time.perf_counter()
     with tqdm(total=len(todo), desc="leaderboard", unit="pair", disable=not progress) as bar:
-        for row in _rows_as_they_finish(todo, workers):
+        for row in run_jobs(_evaluate_job, todo, backend, workers, address):
             row["episodes"] = episodes
             results.update(out, [{k: v for k, v in row.items() if k in results.COLUMNS}], markdown)
             bar.update(1)

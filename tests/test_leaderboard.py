@@ -131,3 +131,23 @@ def test_files_without_the_error_column_read_it_as_nan(tmp_path):
     path.write_text(",".join(old) + "\n" + ",".join(lb._fmt(row[c]) for c in old) + "\n")
     rows = lb.read(str(path))
     assert rows[0]["robustness_error_deg"] == "nan" and rows[0]["policy"] == "pd"
+
+
+def test_the_ray_backend_writes_the_local_backends_rows(tmp_path):
+    pytest.importorskip("ray")
+    from robustarms.eval.leaderboard import run_leaderboard
+
+    kw = dict(envs=["robustarms/UArmII-AAA-v1"], policies=["pd", "hinf"], episodes=1, repetitions=1, population=2,
+              iterations=1, progress=False)
+    local = run_leaderboard(str(tmp_path / "local.csv"), workers=1, **kw)["rows"]
+    remote = run_leaderboard(str(tmp_path / "ray.csv"), workers=2, backend="ray", **kw)["rows"]
+    strip = lambda rows: [{k: v for k, v in r.items() if k != "created_at"} for r in rows]  # noqa: E731
+    assert strip(local) == strip(remote) and len(local) == 2
+
+
+def test_unknown_backend_is_refused_before_any_work(tmp_path):
+    from robustarms.eval.leaderboard import run_leaderboard
+
+    with pytest.raises(ValueError, match="unknown backend 'dask'; valid: local, ray"):
+        run_leaderboard(str(tmp_path / "lb.csv"), backend="dask")
+    assert not (tmp_path / "lb.csv").exists()

@@ -87,47 +87,20 @@ def sweep(path: str, backend: str = "local", workers: int | None = None, address
     from tqdm.auto import tqdm
 
     from robustarms.eval import results as lb
+    from robustarms.eval.parallel import BACKENDS, check_ray, run_jobs
 
-    if backend not in ("local", "ray"):
-        raise ValueError(f"unknown backend {backend!r}; valid: local, ray")
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r}; valid: {', '.join(BACKENDS)}")
+    if backend == "ray":
+        check_ray()
     spec = load_sweep(path)
     lb.read(spec["leaderboard"])  # a malformed file is refused before any work
     todo = jobs(spec)
     rows = []
     bar = tqdm(total=len(todo), desc=f"sweep ({backend})", unit="job", disable=not progress)
-    for row in (_local(todo, workers) if backend == "local" else _ray(todo, address, workers)):
+    for row in run_jobs(run_job, todo, backend, workers, address):
         rows.append(row)
         lb.update(spec["leaderboard"], [{k: v for k, v in row.items() if k in lb.COLUMNS}])
         bar.update(1)
     bar.close()
     return rows
-
-
-def _local(todo, workers):
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
-    ctx = multiprocessing.get_context("spawn")  # fork would inherit mujoco.rollout's pool without its threads
-    with ProcessPoolExecutor(max(1, min(workers or os.cpu_count() or 1, len(todo))), mp_context=ctx) as pool:
-        for f in as_completed([pool.submit(run_job, j) for j in todo]):
-            yield f.result()
-
-
-def _ray(todo, address, workers):
-    try:
-        import ray
-    except ImportError as e:
-        raise ValueError("the ray backend needs the distributed extra: pip install 'robustarms[distributed]'") from e
-    started = not ray.is_initialized()
-    if started:
-        ray.init(address=address, num_cpus=None if address else (workers or os.cpu_count()),
-                 include_dashboard=False, log_to_driver=False, ignore_reinit_error=True)
-    try:
-        task = ray.remote(num_cpus=1)(run_job)
-        pending = [task.remote(j) for j in todo]
-        while pending:
-            done, pending = ray.wait(pending, num_returns=1)
-            yield ray.get(done[0])
-    finally:
-        if started:
-            ray.shutdown()

@@ -1,0 +1,62 @@
+"""Run independent jobs in parallel and yield their results as they finish: on a local process pool
+or as Ray tasks. The leaderboard's (env, policy) pairs and the sweep's train-and-evaluate jobs use it.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Callable, Iterable
+
+BACKENDS = ("local", "ray")
+
+
+def run_jobs(fn: Callable, jobs: list, backend: str = "local", workers: int | None = None,
+             address: str | None = None) -> Iterable:
+    """``fn(job)`` for every job, yielded as each finishes. ``local``: this process when one worker is
+    asked for (what it registered is there), else a spawned process pool; ``ray``: Ray tasks on the
+    cluster at ``address`` (default: a local instance), one CPU each."""
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r}; valid: {', '.join(BACKENDS)}")
+    workers = max(1, min(workers or os.cpu_count() or 1, len(jobs) or 1))
+    return _ray(fn, jobs, address, workers) if backend == "ray" else _local(fn, jobs, workers)
+
+
+def check_ray() -> None:
+    """Refuse the ray backend, before any work, where Ray is not installed."""
+    try:
+        import ray  # noqa: F401
+    except ImportError as e:
+        raise ValueError("the ray backend needs the distributed extra: pip install 'robustarms[distributed]'") from e
+
+
+def _local(fn, jobs, workers):
+    if workers == 1:
+        for job in jobs:
+            yield fn(job)
+        return
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    # spawn, not fork: a forked child inherits mujoco.rollout's thread pool without its threads and hangs
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        for f in as_completed([pool.submit(fn, j) for j in jobs]):
+            yield f.result()
+
+
+def _ray(fn, jobs, address, workers):
+    check_ray()
+    import ray
+
+    started = not ray.is_initialized()
+    if started:
+        ray.init(address=address, num_cpus=None if address else workers, include_dashboard=False,
+                 log_to_driver=False, ignore_reinit_error=True)
+    try:
+        task = ray.remote(num_cpus=1)(fn)
+        pending = [task.remote(j) for j in jobs]
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            yield ray.get(done[0])
+    finally:
+        if started:
+            ray.shutdown()
