@@ -9,9 +9,10 @@ Levels of each category are swept with ``repetitions`` seeds on the nominal load
 disturbance; a run succeeds when it ends within 1° of the targets without diverging. A category's
 score is its fraction of successes, ``robustness_score`` their mean. ``robustness_error_deg`` is the
 median final error over every episode of the suite (a diverged episode counts as infinite): a
-continuous companion that still ranks policies that never reach the 1° band. Each category runs as one
+continuous companion that still ranks policies that never reach the 1° band. The suite runs as one
 :class:`~robustarms.envs.batched.BatchedArmEnv` (settings × repetitions instances, each with its own
-plant and perturbation level, :mod:`.perturbations`), so the policy sees one batch per step.
+plant and perturbation level, :mod:`.perturbations`), all categories together, so the policy sees
+one batch per step.
 """
 
 from __future__ import annotations
@@ -84,8 +85,10 @@ def robustness_suite(env_id: str, policy, env_kwargs: dict | None = None, repeti
                      progress=None) -> dict:
     """Scores per category (``robustness_<category>``), ``robustness_score`` and the per-setting successes.
 
-    Every setting runs ``repetitions`` episodes (seeds ``seed``, ``seed + 1``, …), all settings of a
-    category in one batch, on the nominal load with ``disturbance="none"`` unless the category sets them.
+    Every setting runs ``repetitions`` episodes (seeds ``seed``, ``seed + 1``, …) on the nominal load
+    with ``disturbance="none"`` unless the category sets them — all settings of all categories side by
+    side in one batch (each instance has its own plant and perturbation level, so an episode is what it
+    would be in a batch of its own; one loop instead of one per category).
     """
     if isinstance(repetitions, bool) or int(repetitions) != repetitions or int(repetitions) < 1:
         raise ValueError(f"repetitions must be an integer >= 1, found {repetitions!r}")
@@ -94,20 +97,21 @@ def robustness_suite(env_id: str, policy, env_kwargs: dict | None = None, repeti
     probe = BatchedArmEnv(env_id, 1, **base).proto
     base.setdefault("load", probe.nominal_load)
     base["disturbance"] = "none"
-    out, detail, finals = {}, {}, []
-    for cat in CATEGORIES:
-        settings = cat.settings(probe.robot)
-        venv = category_batch(env_id, settings, repetitions, base)
-        seeds = [seed + i % repetitions for i in range(venv.num_envs)]
-        m = episode_metrics(rollout_batched(venv, policy, seeds, progress=progress))
-        ok = m["success"]
-        finals.append(np.where(m["diverged"], np.inf, m["final_error_deg"]))
-        venv.close()
+    per_cat = [cat.settings(probe.robot) for cat in CATEGORIES]
+    venv = category_batch(env_id, [s for settings in per_cat for s in settings], repetitions, base)
+    seeds = [seed + i % repetitions for i in range(venv.num_envs)]
+    m = episode_metrics(rollout_batched(venv, policy, seeds, progress=progress))
+    venv.close()
+    finals = np.where(m["diverged"], np.inf, m["final_error_deg"])
+    out, detail, at = {}, {}, 0
+    for cat, settings in zip(CATEGORIES, per_cat, strict=True):
+        ok = m["success"][at:at + len(settings) * repetitions]
+        at += len(settings) * repetitions
         out[cat.column] = float(np.mean(ok))
         detail[cat.name] = {label: float(np.mean(ok[j * repetitions:(j + 1) * repetitions]))
                             for j, (_, _, label) in enumerate(settings)}
     out["robustness_score"] = float(np.mean([out[c] for c in CATEGORY_COLUMNS]))
-    out["robustness_error_deg"] = float(np.median(np.concatenate(finals)))
+    out["robustness_error_deg"] = float(np.median(finals))
     out["robustness_detail"] = detail
     return out
 
