@@ -1,7 +1,6 @@
 """Training: hyperparameter lookup, smoke runs of every algorithm and the residual, resume, shipped agents."""
 
 import json
-import math
 
 import gymnasium as gym
 import numpy as np
@@ -96,14 +95,31 @@ def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_p
         train("sac", AAA, timesteps=600, resume=True, **kw)
 
 
+# Each shipped agent's episode with seed 0 (rms, final error in degrees), measured when they were
+# re-evaluated this round: a loading or composition change that alters an agent shows here.
+SHIPPED_SEED0 = {
+    ("UArmII-AAA-v0", "ppo"): (0.787556, 1.79806), ("UArmII-AAA-v0", "residual-sac"): (1.69224, 0.526787),
+    ("UArmII-AAA-v0", "sac"): (1.85572, 3.93131), ("UArmII-AAP-v0", "ppo"): (2.83492, 16.6784),
+    ("UArmII-AAP-v0", "sac"): (4.07457, 16.5934), ("UArmII-APA-v0", "ppo"): (1.14905, 3.14571),
+    ("UArmII-APA-v0", "residual-sac"): (1.67265, 2.74802), ("UArmII-APA-v0", "sac"): (4.01002, 11.0346),
+    ("UArmII-PAA-v0", "ppo"): (3.59194, 10.6521), ("UArmII-PAA-v0", "sac"): (3.76249, 18.2889),
+    ("UArmII-APP-v0", "ppo"): (4.45286, 14.031), ("UArmII-APP-v0", "sac"): (4.64662, 13.524),
+    ("UArmII-PAP-v0", "ppo"): (4.45685, 18.4628), ("UArmII-PAP-v0", "residual-sac"): (7.05845, 4.53324),
+    ("UArmII-PAP-v0", "sac"): (3.9824, 18.1206), ("UArmII-PPA-v0", "ppo"): (4.23316, 8.75008),
+    ("UArmII-PPA-v0", "sac"): (5.26017, 19.5206), ("SCARA-v0", "ppo"): (17611.1, 50536.3),
+    ("SCARA-v0", "residual-sac"): (5.21834, 2.43663), ("SCARA-v0", "sac"): (1896.26, 7879.46),
+}
+
+
 @pytest.mark.parametrize("env_id", E.V0_IDS)  # the shipped agents were trained on the v0 ids
-def test_every_environment_ships_an_agent_that_evaluates_to_finite_metrics(env_id):
+def test_every_environment_ships_agents_that_reproduce_their_numbers(env_id):
     names = shipped_agents(env_id)
     assert names, f"no shipped agent for {env_id}"
     for name in names:
         m = evaluate(env_id, name, episodes=1, worst_case=False, robustness=False, progress=False)
         assert m["kind"] in ("rl", "residual") and m["policy"] == name
-        assert all(math.isfinite(m[k]) for k in ("rms_error_deg", "max_error_deg", "final_error_deg", "torque_rms"))
+        rms, final = SHIPPED_SEED0[(env_id.split("/")[1], name)]
+        assert (m["rms_error_deg"], m["final_error_deg"]) == (pytest.approx(rms, rel=1e-5), pytest.approx(final, rel=1e-5))
 
 
 def _tiny_sweep(tmp_path, backend):
