@@ -136,6 +136,9 @@ def bench(tiny: bool = False, leaderboard_meta: str = "leaderboard.csv.meta.json
     for name, fn in SECTIONS.items():
         out[name] = fn(tiny)
     out["leaderboard_wall_s"] = _leaderboard_wall(leaderboard_meta, run_leaderboard)
+    # where that figure comes from: this run, the leaderboard command's own record, or nowhere
+    out["leaderboard_wall_source"] = ("measured in this run" if run_leaderboard else
+                                      f"read from {leaderboard_meta}" if out["leaderboard_wall_s"] is not None else None)
     out["machine"] = machine()
     out["ratios"] = {
         "uarm_aaa_over_reacher_v5": out["env_steps_per_s"][UARM] / out["reacher_v5_steps_per_s"],

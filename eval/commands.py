@@ -110,7 +110,9 @@ def cmd_bench(args) -> int:
     print(f"predict: H∞ {out['hinf_predict_us']:.0f} µs, Lin–Brandt {out['lin_brandt_predict_us']:.0f} µs (one observation)")
     for algo, v in (out.get("train_steps_per_s") or {}).items():
         print(f"train {algo}: DummyVecEnv {v['dummy']:.0f}, batched {v['batched']:.0f} env steps/s ({v['speed_up']:.2f}x)")
-    print(f"leaderboard wall: {out['leaderboard_wall_s']} s; wrote {args.out}")
+    wall, source = out["leaderboard_wall_s"], out["leaderboard_wall_source"]
+    print((f"leaderboard wall: {wall:.0f} s ({source})" if wall is not None else "leaderboard wall: not measured")
+          + f"; wrote {args.out}")
     return 0
 
 
