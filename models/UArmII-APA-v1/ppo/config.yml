@@ -1,0 +1,23 @@
+algo: ppo
+env_id: robustarms/UArmII-APA-v1
+seed: 0
+timesteps: 1500000
+residual: null
+scale: 0.1
+device: auto
+env_kwargs: {}
+hyperparameters:
+  policy: MlpPolicy
+  n_steps: 1024
+  batch_size: 256
+  n_epochs: 10
+  learning_rate: 0.0003
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs:
+    net_arch:
+    - 64
+    - 64
+    log_std_init: -1.0
