@@ -29,6 +29,13 @@ def check_ray() -> None:
         raise ValueError("the ray backend needs the distributed extra: pip install 'robustarms[distributed]'") from e
 
 
+def _ignore_sigint() -> None:
+    """Workers leave Ctrl-C to the parent, which stops them (no traceback from every worker)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _local(fn, jobs, workers):
     if workers == 1:
         for job in jobs:
@@ -38,9 +45,16 @@ def _local(fn, jobs, workers):
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
     # spawn, not fork: a forked child inherits mujoco.rollout's thread pool without its threads and hangs
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+    pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=_ignore_sigint)
+    try:
         for f in as_completed([pool.submit(fn, j) for j in jobs]):
             yield f.result()
+    except BaseException:  # Ctrl-C (or a failed job): drop the queue and stop the running jobs now
+        for p in list(getattr(pool, "_processes", {}).values()):
+            p.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
 
 
 def _ray(fn, jobs, address, workers):

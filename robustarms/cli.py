@@ -38,6 +38,9 @@ def main(argv=None) -> int:
     except ValueError as e:  # bad input: one clear line, no traceback
         print(f"robustarms {args.command}: error: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # Ctrl-C: what finished is written (results are merged as they finish)
+        print(f"robustarms {args.command}: interrupted; results finished before it are kept", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

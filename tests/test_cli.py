@@ -148,3 +148,31 @@ def test_a_negative_seed_is_refused_by_the_parser(capsys):
     with pytest.raises(SystemExit) as e:
         main(["eval", "--env", AAA, "--policy", "pd", "--seed", "-1"])
     assert e.value.code == 2 and "argument --seed: expected an integer >= 0, found '-1'" in capsys.readouterr().err
+
+
+def test_ctrl_c_stops_the_leaderboard_within_seconds_and_keeps_finished_rows(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "lb.csv"
+    envs = ",".join(robustarms.envs.ENV_IDS[:7])  # 21 UArm II pairs: far more than finish before the signal
+    cmd = [sys.executable, "-m", "robustarms.cli", "leaderboard", "--out", str(out), "--envs", envs, "--policies",
+           "pd,hinf,lin-brandt", "--episodes", "1", "--repetitions", "1", "--population", "2", "--iterations", "1",
+           "--workers", "2", "--quiet"]
+    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONWARNINGS": "ignore"})
+    deadline = time.time() + 240
+    while time.time() < deadline and not (out.exists() and len(lb.read(str(out))) >= 1):
+        time.sleep(0.5)
+    assert out.exists(), "no row finished within 240 s"
+    sent = time.time()
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert time.time() - sent < 5.0
+    assert proc.returncode == 130
+    assert err.strip().splitlines()[-1] == "robustarms leaderboard: interrupted; results finished before it are kept"
+    assert "Traceback" not in err
+    rows = lb.read(str(out))
+    assert 1 <= len(rows) < 21
