@@ -184,3 +184,50 @@ def test_training_wrapper_and_evaluated_residual_policy_act_identically():
         np.testing.assert_array_equal(expected, np.clip(base + 0.5 * learned, -1, 1).astype(np.float32))
         obs, _, _, _, info = wrapper.step(Learned().predict(obs)[0])
         np.testing.assert_allclose(info["torque"], expected * env.unwrapped.torque_limits, rtol=1e-6)
+
+
+def test_resume_reaches_the_runs_own_total_keeps_its_history_and_statistics(tmp_path):
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, n_steps: 50, batch_size: 25, n_epochs: 1, normalize_reward: true, "
+                  "n_timesteps: 100000, policy_kwargs: {net_arch: [8]}}\n")
+    kw = dict(seed=0, out=str(tmp_path), checkpoint_freq=100, hyperparams=str(hp), progress=False)
+    run = train("ppo", AAA, timesteps=300, **kw)
+    assert sorted(p.name for p in (run / "checkpoints").glob("model_vecnormalize_*_steps.pkl")) == [
+        "model_vecnormalize_100_steps.pkl", "model_vecnormalize_200_steps.pkl", "model_vecnormalize_300_steps.pkl"]
+    # killed after the checkpoint at 200: no model, no train.json, no checkpoint at 300
+    for p in (run / "model.zip", run / "train.json", run / "checkpoints" / "model_300_steps.zip"):
+        p.unlink()
+    run = train("ppo", AAA, resume=True, **kw)  # no --timesteps: the run's own 300, not the file's 100 000
+    info = json.loads((run / "train.json").read_text())
+    assert info["resumed_from"] == 200 and info["steps"] == 300
+    assert yaml_load(run / "config.yml")["timesteps"] == 300
+    assert len((run / "command.txt").read_text().splitlines()) == 2  # both commands, in order
+    with pytest.raises(ValueError, match="--timesteps 250 is below the 300 steps"):
+        train("ppo", AAA, timesteps=250, resume=True, **kw)
+    wall = info["wall_s"]
+    run = train("ppo", AAA, timesteps=400, resume=True, **kw)
+    info = json.loads((run / "train.json").read_text())
+    assert info["steps"] == 400 and info["wall_s"] > wall  # the wall time of every segment, summed
+
+
+def test_a_run_shorter_than_the_checkpoint_frequency_resumes_from_its_model(tmp_path):
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, n_steps: 32, batch_size: 16, n_epochs: 1, policy_kwargs: {net_arch: [8]}}\n")
+    kw = dict(seed=0, out=str(tmp_path), checkpoint_freq=10000, hyperparams=str(hp), progress=False)
+    run = train("ppo", AAA, timesteps=64, **kw)
+    assert not list((run / "checkpoints").glob("model_*_steps.zip"))
+    run = train("ppo", AAA, timesteps=128, resume=True, **kw)
+    assert json.loads((run / "train.json").read_text())["resumed_from"] == 64
+
+
+def test_an_off_policy_run_below_learning_starts_is_warned_about(tmp_path):
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, learning_starts: 500, batch_size: 16, policy_kwargs: {net_arch: [8]}}\n")
+    with pytest.warns(UserWarning, match="do not exceed learning_starts=500; the run will make no gradient step"):
+        train("sac", AAA, timesteps=100, seed=0, out=str(tmp_path), hyperparams=str(hp), progress=False)
+
+
+def yaml_load(path):
+    import yaml
+
+    return yaml.safe_load(path.read_text())

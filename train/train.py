@@ -16,6 +16,7 @@ import re
 import shlex
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import gymnasium as gym
@@ -92,8 +93,37 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
     return VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=gamma) if normalize_reward else venv
 
 
-def _checkpoints(save_freq: int, folder: Path, buffers: bool):
-    """SB3's CheckpointCallback, keeping only the newest replay buffer (each is tens of MB)."""
+def _stored_config(run: Path) -> dict | None:
+    path = run / "config.yml"
+    if not path.exists():
+        return None
+    try:
+        config = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    except yaml.YAMLError as e:
+        raise ValueError(f"{path} is not a readable run configuration ({e}); not resuming over it") from None
+    return config if isinstance(config.get("timesteps"), int) else None
+
+
+def _resume_point(run: Path):
+    """``(steps, model path, VecNormalize statistics or None)`` of the newest saved state of a run: its
+    newest checkpoint, or its finished ``model.zip`` when that has at least as many steps (a run shorter
+    than the checkpoint frequency has only that). None when there is neither."""
+    found = []
+    ckpt = latest_checkpoint(run / "checkpoints") if (run / "checkpoints").exists() else None
+    if ckpt is not None:
+        steps = int(re.match(r"model_(\d+)_steps", ckpt.stem).group(1))
+        stats = ckpt.with_name(f"model_vecnormalize_{steps}_steps.pkl")
+        found.append((steps, ckpt, stats if stats.exists() else None))
+    if (run / "model.zip").exists() and (run / "train.json").exists():
+        steps = int(json.loads((run / "train.json").read_text())["steps"])
+        stats = run / "vecnormalize.pkl"
+        found.append((steps, run / "model.zip", stats if stats.exists() else None))
+    return max(found, key=lambda f: f[0]) if found else None
+
+
+def _checkpoints(save_freq: int, folder: Path, buffers: bool, vecnormalize: bool = False):
+    """SB3's CheckpointCallback (with the VecNormalize statistics of each checkpoint when the run
+    normalises rewards), keeping only the newest replay buffer (each is tens of MB)."""
     from stable_baselines3.common.callbacks import CheckpointCallback
 
     class Checkpoints(CheckpointCallback):
@@ -105,7 +135,8 @@ def _checkpoints(save_freq: int, folder: Path, buffers: bool):
                     p.unlink()
             return ok
 
-    return Checkpoints(save_freq=save_freq, save_path=str(folder), name_prefix="model", save_replay_buffer=buffers)
+    return Checkpoints(save_freq=save_freq, save_path=str(folder), name_prefix="model", save_replay_buffer=buffers,
+                       save_vecnormalize=vecnormalize)
 
 
 class _Progress:
@@ -142,7 +173,10 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     if residual is not None and residual not in bases:
         raise ValueError(f"--residual must name a registered policy ({', '.join(bases)}), found {residual!r}")
     hp = load_hyperparams(algo, env_id, hyperparams)
-    total = int(timesteps if timesteps is not None else hp.pop("n_timesteps", 100000))
+    run = run_folder(out, algo, env_id, seed, residual)
+    stored = _stored_config(run) if resume else None
+    # a resumed run keeps its own total unless --timesteps extends it (not the hyperparameter file's)
+    total = int(timesteps if timesteps is not None else stored["timesteps"] if stored else hp.pop("n_timesteps", 100000))
     hp.pop("n_timesteps", None)
     if total < 1:
         raise ValueError(f"timesteps must be >= 1, found {total}")
@@ -157,36 +191,44 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
         scale = action_scale if scale is None else float(scale)
     elif scale is None:
         scale = float(hp_scale) if hp_scale is not None else DEFAULT_SCALE
-    run = run_folder(out, algo, env_id, seed, residual)
     ckpts = run / "checkpoints"
-    latest = latest_checkpoint(ckpts) if ckpts.exists() else None
+    latest = _resume_point(run) if resume else None
     if resume and latest is None:
-        raise ValueError(f"--resume: no checkpoint in {ckpts}")
+        raise ValueError(f"--resume: no checkpoint in {ckpts} and no finished model.zip in {run}")
+    if resume and total < latest[0]:
+        raise ValueError(f"--timesteps {total} is below the {latest[0]} steps {run} has done already; "
+                         f"resume to at least {latest[0]}")
     if not resume and (run / "model.zip").exists():
         raise ValueError(f"{run} already holds a trained model; pass --resume, another --seed or another --out")
+    if algo in ("sac", "td3") and total <= int(hp.get("learning_starts", 100)):
+        warnings.warn(f"{algo}: {total} timesteps do not exceed learning_starts={hp.get('learning_starts', 100)}; "
+                      f"the run will make no gradient step", stacklevel=2)
     run.mkdir(parents=True, exist_ok=True)
     config = {"algo": algo, "env_id": env_id, "seed": seed, "timesteps": total, "residual": residual, "scale": scale,
               "device": device, "env_kwargs": env_kwargs, "hyperparameters": hp}
     _atomic(run / "config.yml", yaml.safe_dump(config, sort_keys=False))
-    _atomic(run / "command.txt", " ".join(shlex.quote(a) for a in ["robustarms"] + sys.argv[1:]) + "\n"
-            if os.path.basename(sys.argv[0]).startswith("robustarms") else f"train({config})\n")
+    command = (" ".join(shlex.quote(a) for a in ["robustarms"] + sys.argv[1:])
+               if os.path.basename(sys.argv[0]).startswith("robustarms") else f"train({config})")
+    history = (run / "command.txt").read_text(encoding="utf-8") if resume and (run / "command.txt").exists() else ""
+    _atomic(run / "command.txt", history + command + "\n")  # every command that trained this run, in order
 
     import torch
 
     torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
     venv = make_train_env(env_id, n_envs, seed, residual, scale, normalize_reward, hp.get("gamma", 0.99), env_kwargs)
-    if resume and normalize_reward and (run / "vecnormalize.pkl").exists():
+    if resume and normalize_reward and latest[2] is not None:  # the reward statistics saved with that state
         from stable_baselines3.common.vec_env import VecNormalize
 
-        venv = VecNormalize.load(str(run / "vecnormalize.pkl"), venv.venv)
+        venv = VecNormalize.load(str(latest[2]), venv.venv)
     cls = getattr(sb3, algo.upper())
     if resume:
+        steps_done, path, _ = latest
         try:
-            model = cls.load(latest, env=venv, device=device, tensorboard_log=str(run / "tb"))
+            model = cls.load(path, env=venv, device=device, tensorboard_log=str(run / "tb"))
         except Exception as e:  # noqa: BLE001 - any failure to read it means it is not usable
-            raise ValueError(f"checkpoint {latest} is corrupted or unreadable ({type(e).__name__}: {e}); "
+            raise ValueError(f"checkpoint {path} is corrupted or unreadable ({type(e).__name__}: {e}); "
                              f"not retraining over it") from e
-        buffer = latest.with_name(latest.stem.replace("model_", "model_replay_buffer_") + ".pkl")
+        buffer = path.with_name(path.stem.replace("model_", "model_replay_buffer_") + ".pkl")
         if hasattr(model, "load_replay_buffer") and buffer.exists():
             model.load_replay_buffer(buffer)
     else:
@@ -197,8 +239,8 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
         model = cls(env=venv, seed=seed, device=device, tensorboard_log=str(run / "tb"), verbose=0, **hp, **extra)
     done = int(model.num_timesteps)
     start = time.perf_counter()
-    callbacks = CallbackList([_checkpoints(max(1, checkpoint_freq // n_envs), ckpts, hasattr(model, "replay_buffer")),
-                              _Progress(total, done, progress)])
+    callbacks = CallbackList([_checkpoints(max(1, checkpoint_freq // n_envs), ckpts, hasattr(model, "replay_buffer"),
+                                           normalize_reward), _Progress(total, done, progress)])
     if total > done:
         model.learn(total_timesteps=total - done, reset_num_timesteps=False, callback=callbacks, tb_log_name="tb")
     tmp = run / ".model.tmp.zip"
