@@ -231,3 +231,17 @@ def yaml_load(path):
     import yaml
 
     return yaml.safe_load(path.read_text())
+
+
+@pytest.mark.parametrize("kwargs, hp, message", [
+    ({"scale": -1.0}, "", r"residual scale must be in \(0, 2\]"),
+    ({}, ", warp_factor: 9", r"ppo cannot be built with these hyperparameters .*warp_factor"),
+    ({}, ", learning_rate: fast", r"ppo cannot be built with these hyperparameters .*learning_rate='fast'"),
+    ({"device": "bogus"}, "", r"ppo cannot be built with these hyperparameters .*device='bogus'"),
+])
+def test_refused_training_leaves_no_run_folder(tmp_path, kwargs, hp, message):
+    f = tmp_path / "hp.yml"
+    f.write_text(f"default: {{policy: MlpPolicy, n_steps: 32, batch_size: 16{hp}}}\n")
+    with pytest.raises(ValueError, match=message):
+        train("ppo", AAA, timesteps=64, seed=0, out=str(tmp_path / "runs"), hyperparams=str(f), progress=False, **kwargs)
+    assert not (tmp_path / "runs").exists()

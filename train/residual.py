@@ -10,7 +10,7 @@ import gymnasium as gym
 
 from robustarms.baselines.residual import DEFAULT_SCALE, ResidualPolicy, check_scale, compose
 
-__all__ = ["ResidualWrapper", "ResidualPolicy", "DEFAULT_SCALE"]
+__all__ = ["ResidualWrapper", "ResidualPolicy", "DEFAULT_SCALE", "check_scale"]
 
 
 class ResidualWrapper(gym.Wrapper):

@@ -26,7 +26,7 @@ import yaml
 import robustarms.envs as E
 from robustarms.baselines import policy_names
 
-from .residual import DEFAULT_SCALE
+from .residual import DEFAULT_SCALE, check_scale
 
 ALGOS = ("ppo", "sac", "td3")
 HYPERPARAMS = Path(__file__).with_name("hyperparams")
@@ -191,6 +191,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
         scale = action_scale if scale is None else float(scale)
     elif scale is None:
         scale = float(hp_scale) if hp_scale is not None else DEFAULT_SCALE
+    check_scale(scale)  # refused here, before anything is built or written
     ckpts = run / "checkpoints"
     latest = _resume_point(run) if resume else None
     if resume and latest is None:
@@ -203,15 +204,6 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     if algo in ("sac", "td3") and total <= int(hp.get("learning_starts", 100)):
         warnings.warn(f"{algo}: {total} timesteps do not exceed learning_starts={hp.get('learning_starts', 100)}; "
                       f"the run will make no gradient step", stacklevel=2)
-    run.mkdir(parents=True, exist_ok=True)
-    config = {"algo": algo, "env_id": env_id, "seed": seed, "timesteps": total, "residual": residual, "scale": scale,
-              "device": device, "env_kwargs": env_kwargs, "hyperparameters": hp}
-    _atomic(run / "config.yml", yaml.safe_dump(config, sort_keys=False))
-    command = (" ".join(shlex.quote(a) for a in ["robustarms"] + sys.argv[1:])
-               if os.path.basename(sys.argv[0]).startswith("robustarms") else f"train({config})")
-    history = (run / "command.txt").read_text(encoding="utf-8") if resume and (run / "command.txt").exists() else ""
-    _atomic(run / "command.txt", history + command + "\n")  # every command that trained this run, in order
-
     import torch
 
     torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
@@ -236,7 +228,21 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
         if noise_std is not None:
             n = venv.action_space.shape[0]
             extra["action_noise"] = NormalActionNoise(np.zeros(n), float(noise_std) * np.ones(n))
-        model = cls(env=venv, seed=seed, device=device, tensorboard_log=str(run / "tb"), verbose=0, **hp, **extra)
+        try:  # bad hyperparameters, types or device fail here, before a run folder exists
+            model = cls(env=venv, seed=seed, device=device, tensorboard_log=str(run / "tb"), verbose=0, **hp, **extra)
+        except (TypeError, ValueError, RuntimeError, AssertionError) as e:
+            given = ", ".join(f"{k}={v!r}" for k, v in hp.items())
+            raise ValueError(f"{algo} cannot be built with these hyperparameters ({given}, device={device!r}): "
+                             f"{type(e).__name__}: {e}") from None
+    run.mkdir(parents=True, exist_ok=True)
+    config = {"algo": algo, "env_id": env_id, "seed": seed, "timesteps": total, "residual": residual, "scale": scale,
+              "device": device, "env_kwargs": env_kwargs, "hyperparameters": hp}
+    _atomic(run / "config.yml", yaml.safe_dump(config, sort_keys=False))
+    command = (" ".join(shlex.quote(a) for a in ["robustarms"] + sys.argv[1:])
+               if os.path.basename(sys.argv[0]).startswith("robustarms") else f"train({config})")
+    history = (run / "command.txt").read_text(encoding="utf-8") if resume and (run / "command.txt").exists() else ""
+    _atomic(run / "command.txt", history + command + "\n")  # every command that trained this run, in order
+
     done = int(model.num_timesteps)
     start = time.perf_counter()
     callbacks = CallbackList([_checkpoints(max(1, checkpoint_freq // n_envs), ckpts, hasattr(model, "replay_buffer"),
