@@ -66,6 +66,23 @@ class ObsLayout:
         return {k: obs[..., s] for k, s in self.slices.items()}
 
 
+def _number(name: str, value, low: float = 0.0, strict: bool = False) -> float:
+    """``value`` as a finite float ≥ ``low`` (> ``low`` when ``strict``); errors name the argument."""
+    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
+    if not ok or not np.isfinite(value) or value < low or (strict and value == low):
+        rule = f"> {low:g}" if strict else f">= {low:g}"
+        raise ValueError(f"{name} must be a finite number {rule}, found {value!r}")
+    return float(value)
+
+
+def _scale(name: str, value, n: int):
+    """A mass or inertia scale: positive, a scalar or one per link (a zero mass has no dynamics)."""
+    arr = np.asarray(value, dtype=float) if not isinstance(value, (bool, str)) else np.array(np.nan)
+    if arr.ndim not in (0, 1) or (arr.ndim == 1 and arr.shape != (n,)) or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+        raise ValueError(f"{name}: expected a positive scalar or {n} positive values, found {value!r}")
+    return value
+
+
 class ArmEnv(gym.Env):
     """Phase-planned tracking on a planar arm in MuJoCo. See the domain classes for documentation.
 
@@ -93,8 +110,12 @@ class ArmEnv(gym.Env):
         self.q0 = joint_vector("q0", q0, n)
         # a domain's named plan is a function of the set-point and start (PPA's strokes depend on them)
         self.plan: tuple[Phase, ...] = validate_plan(plan(self.setpoint, self.q0) if callable(plan) else plan, self.active)
+        if isinstance(load, bool):
+            raise ValueError(f"load must be a number or a (low, high) pair in [0, 1], found {load!r}")
         self.load_range = load_range(load)
-        self.scales = dict(mass_scale=mass_scale, inertia_scale=inertia_scale, friction_scale=friction_scale)
+        self.scales = dict(mass_scale=_scale("mass_scale", mass_scale, n),
+                           inertia_scale=_scale("inertia_scale", inertia_scale, n), friction_scale=friction_scale)
+        nominal_load = _number("nominal_load", nominal_load)
         self.plane = plane
         self.plant_params: ArmParams = self.plant_at(self.load_range[0])  # validates scales and plane
         self.nominal = NominalModel(robot.plant(float(nominal_load), plane=plane))
@@ -104,17 +125,17 @@ class ArmEnv(gym.Env):
         if np.any(self.torque_limits <= 0):
             raise ValueError(f"torque_limits must be > 0, found {self.torque_limits.tolist()}")
         timestep, self.frame_skip = self._timing(physics_timestep, frame_skip)
-        if not (np.isfinite(hold_time) and hold_time >= 0):
-            raise ValueError(f"hold_time must be >= 0, found {hold_time!r}")
+        hold_time = _number("hold_time", hold_time)
         if reference not in REFERENCES:
             raise ValueError(f"reference must be one of {', '.join(REFERENCES)}, found {reference!r}")
         self.reference_mode = reference
         self.paper_joints = joints_of_paper_signals(self.active, paper_joints)
         self.disturbance = self.make_disturbance(disturbance, disturbance_amplitude)
-        self.weights = dict(tracking=float(tracking_weight), velocity=float(velocity_weight),
-                            torque=float(torque_weight))
-        self.divergence_penalty, self.max_speed = float(divergence_penalty), float(max_speed)
-        self.reset_noise_scale = float(reset_noise_scale)
+        self.weights = dict(tracking=_number("tracking_weight", tracking_weight),
+                            velocity=_number("velocity_weight", velocity_weight), torque=_number("torque_weight", torque_weight))
+        self.divergence_penalty = _number("divergence_penalty", divergence_penalty)
+        self.max_speed = _number("max_speed", max_speed, strict=True)
+        self.reset_noise_scale = _number("reset_noise_scale", reset_noise_scale)
 
         self.physics = self.make_physics(self.plant_params, timestep)
         self.dt = self.physics.timestep * self.frame_skip
@@ -130,7 +151,10 @@ class ArmEnv(gym.Env):
         self.render_mode = render_mode
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, found {render_mode!r}")
-        self.width, self.height = width, height
+        for name, v in (("width", width), ("height", height)):
+            if not (isinstance(v, (int, np.integer)) and not isinstance(v, bool) and v >= 1):
+                raise ValueError(f"{name} must be an integer >= 1 (pixels), found {v!r}")
+        self.width, self.height = int(width), int(height)
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
         self._renderer = None
         self._start_episode(self.q0, self.load_range[0], np.zeros((self.episode_steps + 1, n)))
@@ -155,6 +179,18 @@ class ArmEnv(gym.Env):
             raise ValueError(f"physics_timestep={ts!r} does not divide the control period of {period} s; "
                              f"pass frame_skip too, or a divisor such as {period / 5:g}")
         return float(ts), steps
+
+    @classmethod
+    def check_keywords(cls, kwargs: dict, own: tuple = ()) -> None:
+        """Refuse keyword arguments neither this class nor the domain (``own``) takes, naming them and
+        the valid ones (instead of Python's TypeError from deep inside ``gym.make``)."""
+        import inspect
+
+        base = [p for p in inspect.signature(ArmEnv.__init__).parameters if p not in ("self", "active", "plan")]
+        unknown = sorted(k for k in kwargs if k not in base and k not in own)
+        if unknown:
+            raise ValueError(f"unknown keyword argument{'s' if len(unknown) > 1 else ''} {', '.join(map(repr, unknown))} "
+                             f"for {cls.__name__}; valid: {', '.join(sorted(set(base) | set(own)))}")
 
     # --- what the batched env shares ------------------------------------------------------------
     def make_task(self, num: int) -> Task:
@@ -239,6 +275,8 @@ class ArmEnv(gym.Env):
         return obs[0], self._info(self.task.infos(zeros, zeros, [False], None, self.task.errors(obs)[0]))
 
     def step(self, action):
+        if np.iscomplexobj(action):
+            raise ValueError(f"action must be real, found {action!r}")
         a = np.asarray(action, dtype=float)
         if a.shape != self.action_space.shape:
             raise ValueError(f"Action dimension mismatch: expected shape {self.action_space.shape} but found {a.shape}")

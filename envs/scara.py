@@ -84,6 +84,7 @@ class SCARAEnv(ArmEnv, EzPickle):
                  hold_time: float = 0.0, **kwargs):
         EzPickle.__init__(self, plan=plan, duration=duration, q0=q0, nominal_load=nominal_load, hold_time=hold_time,
                           **kwargs)
+        self.check_keywords(kwargs, ("plan", "duration", "q0", "nominal_load", "hold_time"))
         if isinstance(plan, str):
             if plan != "default":
                 raise ValueError(f"plan must be 'default' or a sequence of phases, found {plan!r}")

@@ -26,10 +26,13 @@ _PHASE_EPS = 1e-9  # s: a phase ends when the step time reaches its end within t
 
 def joint_vector(name: str, value, n: int) -> np.ndarray:
     """``value`` as ``n`` finite floats (a scalar is broadcast); errors name ``name``."""
-    arr = np.asarray(value, dtype=float)
-    if arr.ndim == 0:
+    try:
+        arr = np.asarray(value, dtype=float) if not isinstance(value, bool) else None
+    except (TypeError, ValueError):
+        arr = None
+    if arr is not None and arr.ndim == 0:
         arr = np.full(n, float(arr))
-    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
+    if arr is None or arr.shape != (n,) or not np.all(np.isfinite(arr)):
         raise ValueError(f"{name}: expected a finite scalar or {n} values but found {value!r}")
     return arr
 

@@ -210,6 +210,7 @@ class UArmIIEnv(ArmEnv, EzPickle):
 
     def __init__(self, config: str = "AAA", plan="default", setpoint=SETPOINT, **kwargs):
         EzPickle.__init__(self, config=config, plan=plan, setpoint=setpoint, **kwargs)
+        self.check_keywords(kwargs, ("config", "plan", "setpoint"))
         self.config = config
         self.plan_name = plan if isinstance(plan, str) else None  # a named plan, or None for a custom one
         active = active_mask(config)

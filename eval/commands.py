@@ -25,6 +25,8 @@ def env_kwarg(text: str) -> tuple[str, object]:
     if "=" not in text:
         raise argparse.ArgumentTypeError(f"--env-kwarg expects key=value, found {text!r}")
     key, value = text.split("=", 1)
+    if not key.isidentifier():
+        raise argparse.ArgumentTypeError(f"--env-kwarg expects key=value with a keyword name, found {text!r}")
     try:
         return key, ast.literal_eval(value)
     except (ValueError, SyntaxError):

@@ -72,7 +72,7 @@ def test_bad_load_in_reset_options_and_unknown_option():
     ({"disturbance": "wind"}, "unknown disturbance 'wind'; valid: none, paper, random"),
     ({"disturbance_amplitude": -1.0, "disturbance": "random"}, "disturbance_amplitude"),
     ({"plane": "sideways"}, "plane must be 'horizontal' or 'vertical'"),
-    ({"mass_scale": [1.0, 2.0]}, r"mass_scale: expected a scalar or shape \(3,\)"),
+    ({"mass_scale": [1.0, 2.0]}, r"mass_scale: expected a positive scalar or 3 positive values, found \[1.0, 2.0\]"),
     ({"friction_scale": -1.0}, "friction_scale: expected finite non-negative"),
     ({"torque_limits": [1.0, 0.0, 1.0]}, "torque_limits must be > 0"),
     ({"setpoint": [0.1, 0.2]}, "setpoint: expected a finite scalar or 3 values"),
@@ -167,3 +167,39 @@ def test_misdimensioned_actions_raise_gymnasiums_mujoco_message(env_id):
     for bad in (np.zeros(n - 1), np.zeros(n + 1), np.zeros(()), np.zeros((1, n)), np.zeros((n, 1)) if n > 1 else np.zeros((2,))):
         with pytest.raises(ValueError, match=rf"Action dimension mismatch: expected shape \({n},\) but found"):
             env.step(bad)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"lod": 0.5}, r"unknown keyword argument 'lod' for UArmIIEnv; valid: .*load"),
+    ({"max_speed": 0}, r"max_speed must be a finite number > 0, found 0"),
+    ({"max_speed": float("nan")}, r"max_speed must be a finite number > 0, found nan"),
+    ({"max_speed": "abc"}, r"max_speed must be a finite number > 0, found 'abc'"),
+    ({"hold_time": "x"}, r"hold_time must be a finite number >= 0, found 'x'"),
+    ({"tracking_weight": -1.0}, r"tracking_weight must be a finite number >= 0, found -1.0"),
+    ({"velocity_weight": float("inf")}, r"velocity_weight must be a finite number >= 0, found inf"),
+    ({"torque_weight": float("nan")}, r"torque_weight must be a finite number >= 0, found nan"),
+    ({"divergence_penalty": -100.0}, r"divergence_penalty must be a finite number >= 0, found -100.0"),
+    ({"reset_noise_scale": -0.1}, r"reset_noise_scale must be a finite number >= 0, found -0.1"),
+    ({"load": True}, r"load must be a number or a \(low, high\) pair in \[0, 1\], found True"),
+    ({"mass_scale": 0.0}, r"mass_scale: expected a positive scalar or 3 positive values, found 0.0"),
+    ({"inertia_scale": [1.0, 0.0, 1.0]}, r"inertia_scale: expected a positive scalar or 3 positive values"),
+    ({"width": 0}, r"width must be an integer >= 1 \(pixels\), found 0"),
+    ({"height": -5}, r"height must be an integer >= 1 \(pixels\), found -5"),
+    ({"nominal_load": "x"}, r"nominal_load must be a finite number >= 0, found 'x'"),
+    ({"q0": "abc"}, r"q0: expected a finite scalar or 3 values but found 'abc'"),
+    ({"physics_timestep": -0.001}, r"physics_timestep must be a number > 0 \(s\) or None, found -0.001"),
+    ({"reference": "loose"}, r"reference must be one of measured, rest, found 'loose'"),
+    ({"paper_joints": "all"}, r"paper_joints must be one of active, ends, found 'all'"),
+])
+def test_nonsense_keywords_are_refused_with_their_name(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        gym.make("robustarms/UArmII-AAA-v1", **kwargs)
+
+
+def test_unknown_scara_keyword_and_complex_action():
+    with pytest.raises(ValueError, match=r"unknown keyword argument 'config' for SCARAEnv"):
+        gym.make("robustarms/SCARA-v1", config="AAA")
+    env = gym.make("robustarms/UArmII-AAA-v1")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="action must be real"):
+        env.step(np.array([1j, 0, 0]))
