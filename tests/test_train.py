@@ -245,3 +245,22 @@ def test_refused_training_leaves_no_run_folder(tmp_path, kwargs, hp, message):
     with pytest.raises(ValueError, match=message):
         train("ppo", AAA, timesteps=64, seed=0, out=str(tmp_path / "runs"), hyperparams=str(f), progress=False, **kwargs)
     assert not (tmp_path / "runs").exists()
+
+
+def test_a_tiny_run_writes_its_learning_curve(tmp_path):
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, n_steps: 64, batch_size: 32, n_epochs: 1, action_scale: 0.1, "
+                  "policy_kwargs: {net_arch: [8]}}\n")
+    run = train("ppo", AAA, timesteps=256, seed=0, out=str(tmp_path), hyperparams=str(hp), progress=False,
+                eval_freq=128, eval_episodes=2)
+    rows = (run / "learning_curve.csv").read_text().splitlines()
+    assert rows[0] == "steps,rms_error_deg,final_error_deg,success_rate" and len(rows) == 3  # at 128 and 256 steps
+    assert (run / "learning_curve.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # the last point is the agent's own score on seeds 0 and 1, as the evaluation computes it
+    from robustarms.envs.batched import BatchedArmEnv
+    from robustarms.eval.metrics import episode_metrics
+    from robustarms.eval.rollout import rollout_batched
+
+    m = episode_metrics(rollout_batched(BatchedArmEnv(AAA, 2), load_policy(str(run), gym.make(AAA)), [0, 1]))
+    last = [float(x) for x in rows[-1].split(",")]
+    assert last[0] == 256 and last[1] == pytest.approx(float(np.mean(m["rms_error_deg"])), rel=1e-9)

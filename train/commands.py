@@ -11,7 +11,8 @@ def cmd_train(args) -> int:
     from .train import train
 
     run = train(args.algo, args.env, args.timesteps, args.seed, args.residual, args.scale, args.device, args.out,
-                args.resume, args.checkpoint_freq, args.hyperparams, progress=not args.quiet)
+                args.resume, args.checkpoint_freq, args.hyperparams, progress=not args.quiet, eval_freq=args.eval_freq,
+                eval_episodes=args.eval_episodes)
     print(f"trained {args.algo}{' residual over ' + args.residual if args.residual else ''} on {args.env}: {run}")
     return 0
 
@@ -59,6 +60,9 @@ def add_commands(sub) -> None:
     p.add_argument("--out", default="runs")
     p.add_argument("--resume", action="store_true", help="continue from the last checkpoint to the same total steps")
     p.add_argument("--checkpoint-freq", type=positive_int, default=10000)
+    p.add_argument("--eval-freq", type=int, default=50000,
+                   help="steps between learning-curve points (learning_curve.csv/.png in the run folder; 0: only the end)")
+    p.add_argument("--eval-episodes", type=positive_int, default=3, help="fixed-seed episodes per learning-curve point")
     p.add_argument("--hyperparams", default=None, help="a YAML file instead of train/hyperparams/<algo>.yml")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_train)

@@ -162,8 +162,11 @@ class _Progress:
 
 def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, residual: str | None = None,
           scale: float | None = None, device: str = "auto", out: str = "runs", resume: bool = False,
-          checkpoint_freq: int = 10000, hyperparams: str | None = None, progress: bool = True) -> Path:
-    """Train (or resume) one agent; returns its run folder."""
+          checkpoint_freq: int = 10000, hyperparams: str | None = None, progress: bool = True,
+          eval_freq: int = 50000, eval_episodes: int = 3) -> Path:
+    """Train (or resume) one agent; returns its run folder. Every ``eval_freq`` steps (0: only at the
+    end) the agent is scored on ``eval_episodes`` fixed seeds into the run's learning curve
+    (:mod:`.curves`)."""
     import stable_baselines3 as sb3
     from stable_baselines3.common.callbacks import CallbackList
     from stable_baselines3.common.noise import NormalActionNoise
@@ -180,6 +183,9 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     hp.pop("n_timesteps", None)
     if total < 1:
         raise ValueError(f"timesteps must be >= 1, found {total}")
+    for name, v in (("eval_freq", eval_freq), ("eval_episodes", eval_episodes)):
+        if isinstance(v, bool) or not isinstance(v, int) or v < (0 if name == "eval_freq" else 1):
+            raise ValueError(f"{name} must be an integer >= {0 if name == 'eval_freq' else 1}, found {v!r}")
     n_envs = int(hp.pop("n_envs", 1))
     noise_std = hp.pop("action_noise_std", None)
     normalize_reward = bool(hp.pop("normalize_reward", False))
@@ -245,8 +251,12 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
 
     done = int(model.num_timesteps)
     start = time.perf_counter()
+    from .curves import learning_curve_callback
+
+    curve = learning_curve_callback(env_id, env_kwargs, residual, scale, eval_freq if eval_freq > 0 else 2**62,
+                                    eval_episodes, run, f"{policy_name(algo, residual)} on {env_id}, seed {seed}")
     callbacks = CallbackList([_checkpoints(max(1, checkpoint_freq // n_envs), ckpts, hasattr(model, "replay_buffer"),
-                                           normalize_reward), _Progress(total, done, progress)])
+                                           normalize_reward), _Progress(total, done, progress), curve])
     if total > done:
         model.learn(total_timesteps=total - done, reset_num_timesteps=False, callback=callbacks, tb_log_name="tb")
     tmp = run / ".model.tmp.zip"

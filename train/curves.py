@@ -1,0 +1,133 @@
+"""Learning curves: the agent's tracking on fixed seeds against training steps, written as it trains.
+
+Every ``every`` env steps (and at the end) the model in training is run — as it will be evaluated,
+through the same residual composition — on ``episodes`` episodes with fixed seeds (0, 1, …) of the
+training environment's own randomization, on the batched env; the run folder gets
+``learning_curve.csv`` (steps, rms_error_deg, final_error_deg, success_rate) and
+``learning_curve.png``. A resumed run appends to its curve.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+from pathlib import Path
+
+import numpy as np
+
+FIELDS = ("steps", "rms_error_deg", "final_error_deg", "success_rate")
+
+
+def read_curve(path: Path) -> list[dict]:
+    if not path.exists():
+        return []
+    with open(path, newline="", encoding="utf-8") as f:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def write_curve(folder: Path, rows: list[dict], title: str) -> None:
+    """``learning_curve.csv`` and ``learning_curve.png`` of ``rows`` in ``folder``."""
+    from robustarms.eval.plots import _plt
+
+    tmp = folder / ".learning_curve.csv.tmp"
+    with open(tmp, "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=FIELDS)
+        w.writeheader()
+        w.writerows(rows)
+    os.replace(tmp, folder / "learning_curve.csv")
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    steps = [r["steps"] for r in rows]
+    ax.plot(steps, [r["rms_error_deg"] for r in rows], marker="o", ms=3, label="RMS tracking error")
+    ax.plot(steps, [r["final_error_deg"] for r in rows], marker="s", ms=3, label="final error")
+    ax.axhline(1.0, color="0.5", ls=":", lw=0.8, label="1° success band")
+    if rows and max(max(r["rms_error_deg"], r["final_error_deg"]) for r in rows) > 20:
+        ax.set_yscale("log")
+    ax.set_xlabel("training steps")
+    ax.set_ylabel("degrees (mean over fixed seeds)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="upper right")
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(folder / "learning_curve.png", dpi=110)
+    plt.close(fig)
+
+
+def learning_curve_callback(env_id: str, env_kwargs: dict, residual: str | None, scale: float, every: int,
+                            episodes: int, folder: Path, title: str):
+    """An SB3 callback that evaluates and records the curve (see the module docstring)."""
+    import gymnasium as gym
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from robustarms.baselines import make_policy
+    from robustarms.baselines.residual import ResidualPolicy
+    from robustarms.envs.batched import BatchedArmEnv
+    from robustarms.eval.metrics import episode_metrics
+    from robustarms.eval.rollout import rollout_batched
+
+    class Curve(BaseCallback):
+        def _on_training_start(self) -> None:
+            self.rows = read_curve(folder / "learning_curve.csv")
+            self.next = (self.num_timesteps // every + 1) * every
+            self.venv = BatchedArmEnv(env_id, episodes, **env_kwargs)
+            self.base = make_policy(residual, gym.make(env_id, **env_kwargs)) if residual else None
+
+        def _record(self) -> None:
+            policy = ResidualPolicy(self.model, self.base, scale) if (self.base is not None or scale != 1.0) else self.model
+            m = episode_metrics(rollout_batched(self.venv, policy, list(range(episodes))))
+            row = {"steps": float(self.num_timesteps), "rms_error_deg": float(np.mean(m["rms_error_deg"])),
+                   "final_error_deg": float(np.mean(m["final_error_deg"])), "success_rate": float(np.mean(m["success"]))}
+            self.rows = [r for r in self.rows if r["steps"] < row["steps"]] + [row]
+            write_curve(folder, self.rows, title)
+
+        def _on_step(self) -> bool:
+            if self.num_timesteps >= self.next:
+                self._record()
+                self.next += every
+            return True
+
+        def _on_training_end(self) -> None:
+            # always: a point taken during the last rollout predates PPO's last update (it is replaced)
+            self._record()
+
+    return Curve()
+
+
+def curve_from_checkpoints(run: Path, every: int = 100000, episodes: int = 3) -> list[dict]:
+    """A finished run's learning curve rebuilt from its checkpoints (one every ``every`` steps, and the
+    final model), for runs trained before curves were recorded. Writes the run's curve files."""
+    import re
+
+    import gymnasium as gym
+    import yaml
+
+    from robustarms.baselines.residual import ResidualPolicy
+    from robustarms.envs.batched import BatchedArmEnv
+    from robustarms.eval.load_policy import load_policy
+    from robustarms.eval.metrics import episode_metrics
+    from robustarms.eval.rollout import rollout_batched
+
+    config = yaml.safe_load((run / "config.yml").read_text(encoding="utf-8"))
+    env_id, kwargs = config["env_id"], dict(config.get("env_kwargs") or {})
+    final = load_policy(str(run), gym.make(env_id, **kwargs))
+    cls = type(final.policy.model if isinstance(final.policy, ResidualPolicy) else final.policy)
+    saved = (run / "checkpoints").glob("model_*_steps.zip")
+    points = sorted((int(re.match(r"model_(\d+)_steps", p.stem).group(1)), p) for p in saved)
+    chosen, mark = [], 0
+    for steps, path in points:
+        if steps >= mark:
+            chosen.append((steps, path))
+            mark = (steps // every + 1) * every
+    venv, rows = BatchedArmEnv(env_id, episodes, **kwargs), []
+    for steps, path in chosen + [(None, None)]:
+        if path is None:
+            policy, steps = final, int(yaml.safe_load((run / "train.json").read_text())["steps"])
+        else:
+            model = cls.load(path, device="cpu")
+            p = final.policy
+            policy = ResidualPolicy(model, p.base, p.scale) if isinstance(p, ResidualPolicy) else model
+        m = episode_metrics(rollout_batched(venv, policy, list(range(episodes))))
+        rows.append({"steps": float(steps), "rms_error_deg": float(np.mean(m["rms_error_deg"])),
+                     "final_error_deg": float(np.mean(m["final_error_deg"])), "success_rate": float(np.mean(m["success"]))})
+    write_curve(run, rows, f"{final.name.split('@')[0]} on {env_id}, seed {config['seed']} (from its checkpoints)")
+    return rows
