@@ -58,3 +58,29 @@ def test_compiled_single_observation_path_equals_the_batched_numpy_path(env_id, 
         compiled = np.array([policy._single(x) for x in batch])
         np.testing.assert_allclose(compiled, policy.torques(batch), rtol=1e-10, atol=1e-12)
     assert len(np.unique(states[:, sl["phase"]])) == len(env.unwrapped.plan)
+
+
+@pytest.mark.parametrize("policy_name", ["hinf", "pd"])
+@pytest.mark.parametrize("kwargs, damping", [
+    ({"plan": "redundant"}, 10.0),  # the actuation-redundant phase: pseudo-inverse plus the damped null space
+    ({"plan": "redundant"}, 0.0),   # the paper's z = 0
+    ({"plane": "vertical"}, 10.0),  # gravity in the model
+])
+def test_compiled_path_equals_numpy_on_redundant_and_vertical_arms(policy_name, kwargs, damping):
+    env = gym.make("robustarms/UArmII-APA-v1", disturbance="paper", **kwargs)
+    policy = make_policy(policy_name, env, null_space_damping=damping)
+    obs, _ = env.reset(seed=2)
+    states = [obs]
+    for _ in range(300):  # through the phase change at 1 s
+        obs, *_ = env.step(policy.predict(obs)[0])
+        states.append(obs)
+    states = np.array(states[::7])
+    sl = env.unwrapped.obs_slices
+    states[:, sl["qd"]] += np.random.default_rng(3).uniform(-2, 2, states[:, sl["qd"]].shape)  # null-space motion
+    compiled = np.array([policy._single(x) for x in states])
+    np.testing.assert_allclose(compiled, policy.torques(states), rtol=1e-10, atol=1e-12)
+    assert len(np.unique(states[:, sl["phase"]])) == 2
+    if kwargs.get("plan") == "redundant":  # the damping acts: the torques differ from z = 0's in the first phase
+        other = make_policy(policy_name, env, null_space_damping=10.0 - damping)
+        first = states[states[:, sl["phase"]][:, 0] == 0]
+        assert np.abs(other.torques(first) - policy.torques(first)).max() > 1e-3
