@@ -123,3 +123,33 @@ def test_disturbance_gain_removes_the_undisturbed_tracking_error():
     hit = {**base, "q": 1.0 + 1.5 * w, "qd": np.zeros((1, steps, n)), "disturbance": w}
     assert M.disturbance_gain(hit, calm)[0] == pytest.approx(1.5, rel=1e-12)
     assert M.l2_gain(M.tracking_state_error(hit), w, base["valid"], DT)[0] > 2.0  # the plain ratio counts the 1 rad too
+
+
+def test_evaluate_is_deterministic_and_its_l2_gain_is_the_episodes_own_ratio():
+    import json
+
+    from robustarms.envs.batched import BatchedArmEnv
+    from robustarms.eval.evaluate import evaluate
+    from robustarms.eval.rollout import rollout_batched
+
+    env_id = "robustarms/UArmII-APA-v1"
+    kw = dict(episodes=2, seed=4, worst_case=False, robustness=False, progress=False)
+    a, b = evaluate(env_id, "hinf", **kw), evaluate(env_id, "hinf", **kw)
+    same = lambda r: json.dumps({k: v for k, v in r.items() if k != "created_at"}, sort_keys=True, default=str)  # noqa: E731
+    assert same(a) == same(b)  # NaN-aware: the skipped parts are NaN in both
+    # l2_gain recomputed by hand: the nominal load, the same seeds' disturbances, minus the same episodes without w
+    policy = HInfPolicy.from_env(gym.make(env_id))
+    venv = BatchedArmEnv(env_id, 2)
+    nominal = {"load": venv.proto.nominal_load}
+    rec = rollout_batched(venv, policy, [4, 5], nominal)
+    calm = rollout_batched(venv, policy, [4, 5], {**nominal, "disturbance": "none"})
+    gains = []
+    for i in range(2):
+        v = rec["valid"][i] & calm["valid"][i]
+        c, cc = rec["controlled"][i][v], calm["controlled"][i][v]
+        x = np.concatenate([np.where(c, rec["q"][i][v] - rec["q_ref"][i][v], 0),
+                            np.where(c, rec["qd"][i][v] - rec["qd_ref"][i][v], 0)], 1)
+        x0 = np.concatenate([np.where(cc, calm["q"][i][v] - calm["q_ref"][i][v], 0),
+                             np.where(cc, calm["qd"][i][v] - calm["qd_ref"][i][v], 0)], 1)
+        gains.append(np.sqrt(np.sum((x - x0) ** 2) / np.sum(rec["disturbance"][i][v] ** 2)))
+    assert a["l2_gain"] == pytest.approx(max(gains), rel=1e-9) and a["l2_gain"] > 0.1
