@@ -11,6 +11,7 @@ import argparse
 import ast
 import json
 import math
+import os
 import sys
 
 from robustarms.baselines import policy_names
@@ -51,6 +52,32 @@ def jsonable(v):
     return v.item() if hasattr(v, "item") else v
 
 
+def check_writable(path: str | None, what: str, folder: bool = False) -> None:
+    """Refuse, before any work, an output that cannot be written: a folder where a file is meant (or
+    a file where a folder is), or a location without write permission."""
+    if path is None:
+        return
+    if os.path.exists(path):
+        if folder != os.path.isdir(path):
+            found, expected = ("a file", "a folder") if folder else ("a folder", "a file")
+            raise ValueError(f"{what} {path!r} is {found}; expected {expected}")
+        if not os.access(path, os.W_OK):
+            raise ValueError(f"{what} {path!r} is not writable")
+        return
+    parent = os.path.dirname(os.path.abspath(path))
+    while not os.path.exists(parent):
+        parent = os.path.dirname(parent)
+    if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
+        raise ValueError(f"{what} {path!r} cannot be created: {parent!r} is not a writable folder")
+
+
+def population(text: str) -> int:
+    value = positive_int(text)
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 2 (the search refits to its 2 best candidates), found {text!r}")
+    return value
+
+
 def command_line() -> str:
     """The command as typed, for provenance files."""
     return " ".join(["robustarms"] + sys.argv[1:])
@@ -59,6 +86,7 @@ def command_line() -> str:
 def cmd_compare(args) -> int:
     from .compare import compare, format_table
 
+    check_writable(args.out, "--out", folder=True)
     res = compare(args.env, [p.strip() for p in args.policies.split(",") if p.strip()], args.episodes, args.seed,
                   args.out, dict(args.env_kwarg), full=args.full, progress=not args.quiet, force=args.force)
     print(f"{args.env}: {args.episodes} episodes per policy, seeds {args.seed}..{args.seed + args.episodes - 1}")
@@ -70,6 +98,7 @@ def cmd_compare(args) -> int:
 def cmd_eval(args) -> int:
     from .evaluate import evaluate
 
+    check_writable(args.json, "--json")
     row = evaluate(args.env, args.policy, args.episodes, args.seed, dict(args.env_kwarg), worst_case=not args.no_worst_case,
                    robustness=not args.no_robustness, repetitions=args.repetitions, progress=not args.quiet,
                    force=args.force)
@@ -86,6 +115,8 @@ def cmd_eval(args) -> int:
 def cmd_leaderboard(args) -> int:
     from .leaderboard import run_leaderboard
 
+    for path, what in ((args.out, "--out"), (args.markdown, "--markdown"), (args.readme, "--readme")):
+        check_writable(path, what)
     res = run_leaderboard(args.out, args.envs.split(",") if args.envs else None,
                           args.policies.split(",") if args.policies is not None else None, args.episodes, args.seed,
                           args.repetitions, args.population, args.iterations, args.workers, args.markdown, args.readme,
@@ -98,6 +129,7 @@ def cmd_leaderboard(args) -> int:
 def cmd_bench(args) -> int:
     from .bench import bench
 
+    check_writable(args.out, "--out")
     out = bench(tiny=args.tiny, leaderboard_meta=args.leaderboard_meta, run_leaderboard=args.run_leaderboard,
                 progress=not args.quiet)
     results.atomic_write(args.out, json.dumps(jsonable(out), indent=2) + "\n")
@@ -186,7 +218,7 @@ def add_commands(sub) -> None:
                    help="local: a process pool; ray: Ray tasks (a cluster at --address, or a local instance)")
     p.add_argument("--address", default=None, help="Ray cluster address (with --backend ray)")
     p.add_argument("--repetitions", type=positive_int, default=2)
-    p.add_argument("--population", type=positive_int, default=8)
+    p.add_argument("--population", type=population, default=8)
     p.add_argument("--iterations", type=positive_int, default=3)
     common(p, 10)
     p.set_defaults(func=cmd_leaderboard)

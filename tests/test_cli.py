@@ -176,3 +176,24 @@ def test_ctrl_c_stops_the_leaderboard_within_seconds_and_keeps_finished_rows(tmp
     assert "Traceback" not in err
     rows = lb.read(str(out))
     assert 1 <= len(rows) < 21
+
+
+@pytest.mark.parametrize("argv, message", [
+    # FILE is a plain file: a path under it cannot be created (permissions cannot be relied on: tests may run as root)
+    (["eval", "--env", AAA, "--policy", "pd", "--json", "FILE/m.json"], "--json 'FILE/m.json' cannot be created"),
+    (["leaderboard", "--envs", AAA, "--markdown", "FILE/x.md"], "--markdown 'FILE/x.md' cannot be created"),
+    (["leaderboard", "--envs", AAA, "--out", "DIR"], "--out 'DIR' is a folder; expected a file"),
+    (["compare", "--out", "FILE"], "--out 'FILE' is a file; expected a folder"),
+    (["bench", "--out", "FILE/b.json"], "--out 'FILE/b.json' cannot be created"),
+])
+def test_outputs_that_cannot_be_written_are_refused_before_any_work(argv, message, tmp_path, capsys):
+    (tmp_path / "f").write_text("x")
+    sub = lambda s: s.replace("FILE", str(tmp_path / "f")).replace("DIR", str(tmp_path))  # noqa: E731
+    assert main([sub(a) for a in argv]) == 2
+    assert sub(message) in capsys.readouterr().err
+
+
+def test_a_population_of_one_is_refused_by_the_parser(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["leaderboard", "--population", "1"])
+    assert e.value.code == 2 and "argument --population: expected an integer >= 2" in capsys.readouterr().err
