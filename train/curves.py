@@ -18,6 +18,16 @@ import numpy as np
 FIELDS = ("steps", "rms_error_deg", "final_error_deg", "success_rate")
 
 
+def score(venv, policy, steps: float) -> dict:
+    """One curve point: ``policy`` on every instance of ``venv`` with seeds 0, 1, …"""
+    from robustarms.eval.metrics import episode_metrics
+    from robustarms.eval.rollout import rollout_batched
+
+    m = episode_metrics(rollout_batched(venv, policy, list(range(venv.num_envs))))
+    return {"steps": float(steps), "rms_error_deg": float(np.mean(m["rms_error_deg"])),
+            "final_error_deg": float(np.mean(m["final_error_deg"])), "success_rate": float(np.mean(m["success"]))}
+
+
 def read_curve(path: Path) -> list[dict]:
     if not path.exists():
         return []
@@ -62,8 +72,6 @@ def learning_curve_callback(env_id: str, env_kwargs: dict, residual: str | None,
     from robustarms.baselines import make_policy
     from robustarms.baselines.residual import ResidualPolicy
     from robustarms.envs.batched import BatchedArmEnv
-    from robustarms.eval.metrics import episode_metrics
-    from robustarms.eval.rollout import rollout_batched
 
     class Curve(BaseCallback):
         def _on_training_start(self) -> None:
@@ -74,9 +82,7 @@ def learning_curve_callback(env_id: str, env_kwargs: dict, residual: str | None,
 
         def _record(self) -> None:
             policy = ResidualPolicy(self.model, self.base, scale) if (self.base is not None or scale != 1.0) else self.model
-            m = episode_metrics(rollout_batched(self.venv, policy, list(range(episodes))))
-            row = {"steps": float(self.num_timesteps), "rms_error_deg": float(np.mean(m["rms_error_deg"])),
-                   "final_error_deg": float(np.mean(m["final_error_deg"])), "success_rate": float(np.mean(m["success"]))}
+            row = score(self.venv, policy, self.num_timesteps)
             self.rows = [r for r in self.rows if r["steps"] < row["steps"]] + [row]
             write_curve(folder, self.rows, title)
 
@@ -104,8 +110,6 @@ def curve_from_checkpoints(run: Path, every: int = 100000, episodes: int = 3) ->
     from robustarms.baselines.residual import ResidualPolicy
     from robustarms.envs.batched import BatchedArmEnv
     from robustarms.eval.load_policy import load_policy
-    from robustarms.eval.metrics import episode_metrics
-    from robustarms.eval.rollout import rollout_batched
 
     config = yaml.safe_load((run / "config.yml").read_text(encoding="utf-8"))
     env_id, kwargs = config["env_id"], dict(config.get("env_kwargs") or {})
@@ -126,8 +130,6 @@ def curve_from_checkpoints(run: Path, every: int = 100000, episodes: int = 3) ->
             model = cls.load(path, device="cpu")
             p = final.policy
             policy = ResidualPolicy(model, p.base, p.scale) if isinstance(p, ResidualPolicy) else model
-        m = episode_metrics(rollout_batched(venv, policy, list(range(episodes))))
-        rows.append({"steps": float(steps), "rms_error_deg": float(np.mean(m["rms_error_deg"])),
-                     "final_error_deg": float(np.mean(m["final_error_deg"])), "success_rate": float(np.mean(m["success"]))})
+        rows.append(score(venv, policy, steps))
     write_curve(run, rows, f"{final.name.split('@')[0]} on {env_id}, seed {config['seed']} (from its checkpoints)")
     return rows
