@@ -33,7 +33,7 @@ class ResidualPolicy:
 
     def __init__(self, model, base, scale: float = DEFAULT_SCALE):
         self.model, self.base, self.scale = model, base, check_scale(scale)
-        self.observation_space, self.action_space = model.observation_space, model.action_space
+        self.observation_space, self.action_space = getattr(model, "observation_space", None), model.action_space
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         learned, _ = self.model.predict(observation, deterministic=deterministic)

@@ -10,6 +10,7 @@ import zipfile
 import numpy as np
 
 from robustarms.baselines import make_policy, policy_entry, policy_names
+from robustarms.baselines.agent_inputs import AgentInputs, AgentPolicy
 from robustarms.baselines.residual import ResidualPolicy
 
 SB3_ALGOS = ("PPO", "SAC", "TD3")
@@ -85,6 +86,12 @@ def load_policy(name_or_path: str, env, force: bool = False) -> LoadedPolicy:
     folder = os.path.dirname(os.path.abspath(path))
     _check_trained_on(folder, env_id, path, force)
     model, algo = _load_sb3(path)
+    inputs = _read(folder, "inputs.json")
+    if inputs:
+        try:
+            model = AgentPolicy(model, AgentInputs.from_dict(json.loads(inputs)))
+        except (ValueError, KeyError, TypeError) as e:
+            raise ValueError(f"{os.path.join(folder, 'inputs.json')} does not describe this model's inputs: {e}") from None
     _check_spaces(model, env, path)
     kind = _read(folder, "kind.txt") or "rl"
     given = _read(folder, "name.txt")
@@ -133,10 +140,12 @@ def _load_sb3(path: str):
 
 
 def _check_spaces(model, env, path: str) -> None:
-    for what, mine, theirs in (("action", env.action_space, model.action_space),
-                               ("observation", env.observation_space, model.observation_space)):
-        if tuple(mine.shape) != tuple(theirs.shape):
+    # an agent behind AgentInputs reads the env's raw observation (its inputs' raw size)
+    seen = (7 * model.inputs.n + 2,) if isinstance(model, AgentPolicy) else tuple(model.observation_space.shape)
+    for what, mine, theirs in (("action", env.action_space.shape, model.action_space.shape),
+                               ("observation", env.observation_space.shape, seen)):
+        if tuple(mine) != tuple(theirs):
             raise ValueError(f"model {path!r} does not fit {env.spec.id if env.spec else env}: {what} shape expected "
-                             f"{tuple(mine.shape)} but found {tuple(theirs.shape)}")
+                             f"{tuple(mine)} but found {tuple(theirs)}")
     if hasattr(model.action_space, "low") and not np.allclose(model.action_space.low, env.action_space.low):
         raise ValueError(f"model {path!r}: action bounds differ from the environment's")

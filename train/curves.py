@@ -64,12 +64,15 @@ def write_curve(folder: Path, rows: list[dict], title: str) -> None:
 
 
 def learning_curve_callback(env_id: str, env_kwargs: dict, residual: str | None, scale: float, every: int,
-                            episodes: int, folder: Path, title: str):
-    """An SB3 callback that evaluates and records the curve (see the module docstring)."""
+                            episodes: int, folder: Path, title: str, inputs=None):
+    """An SB3 callback that evaluates and records the curve (see the module docstring); ``inputs``
+    (None: the raw observation) returns the agent's current
+    :class:`~robustarms.baselines.agent_inputs.AgentInputs`."""
     import gymnasium as gym
     from stable_baselines3.common.callbacks import BaseCallback
 
     from robustarms.baselines import make_policy
+    from robustarms.baselines.agent_inputs import AgentPolicy
     from robustarms.baselines.residual import ResidualPolicy
     from robustarms.envs.batched import BatchedArmEnv
 
@@ -81,7 +84,8 @@ def learning_curve_callback(env_id: str, env_kwargs: dict, residual: str | None,
             self.base = make_policy(residual, gym.make(env_id, **env_kwargs)) if residual else None
 
         def _record(self) -> None:
-            policy = ResidualPolicy(self.model, self.base, scale) if (self.base is not None or scale != 1.0) else self.model
+            model = AgentPolicy(self.model, inputs()) if inputs is not None else self.model
+            policy = ResidualPolicy(model, self.base, scale) if (self.base is not None or scale != 1.0) else model
             row = score(self.venv, policy, self.num_timesteps)
             self.rows = [r for r in self.rows if r["steps"] < row["steps"]] + [row]
             write_curve(folder, self.rows, title)

@@ -26,7 +26,10 @@ import yaml
 import robustarms.envs as E
 from robustarms.baselines import policy_names
 
+from robustarms.baselines.agent_inputs import AgentInputs
+
 from .residual import DEFAULT_SCALE, check_scale
+from .shaping import FeatureVecEnv, TrainingReward, check_features, check_reward
 
 ALGOS = ("ppo", "sac", "td3")
 HYPERPARAMS = Path(__file__).with_name("hyperparams")
@@ -62,12 +65,15 @@ def latest_checkpoint(folder: Path) -> Path | None:
 
 def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, scale: float,
                    normalize_reward: bool = False, gamma: float = 0.99, env_kwargs: dict | None = None,
-                   vec_env: str = "auto"):
+                   vec_env: str = "auto", features: str = "raw", reward: dict | None = None,
+                   normalize_obs: bool = False):
     """The training VecEnv: with ``n_envs > 1`` (``vec_env="auto"``) the batched env
     (:class:`~robustarms.train.vec_env.BatchedVecEnv` under ``VecMonitor``, the N instances in one
     physics call), else a ``DummyVecEnv`` of monitored single envs (``vec_env="dummy"`` forces it; they
     give the same transitions). ``normalize_reward`` wraps it in VecNormalize on rewards only (the
-    tracking reward reaches −1e6 per episode early on; the observation, and so the policy, is unchanged)."""
+    tracking reward reaches −1e6 per episode early on). ``reward`` adds the precision terms of
+    :class:`~robustarms.train.shaping.TrainingReward`; ``features`` and ``normalize_obs`` make what the
+    agent sees (:mod:`robustarms.baselines.agent_inputs`; VecNormalize on observations)."""
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor, VecNormalize
 
@@ -90,7 +96,26 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
 
         venv = DummyVecEnv([make] * n_envs)
     venv.seed(seed)
-    return VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=gamma) if normalize_reward else venv
+    n = (venv.observation_space.shape[0] - 2) // 7
+    if reward is not None and any(v for k, v in check_reward(reward).items() if k != "bonus_width_deg"):
+        venv = TrainingReward(venv, n, reward)
+    if features != "raw":
+        venv = FeatureVecEnv(venv, AgentInputs(n, check_features(features), gym.make(env_id, **(env_kwargs or {})).unwrapped.dt))
+    if normalize_reward or normalize_obs:
+        venv = VecNormalize(venv, norm_obs=bool(normalize_obs), norm_reward=bool(normalize_reward), gamma=gamma)
+    return venv
+
+
+def agent_inputs(venv, env_id: str, env_kwargs: dict, features: str, normalize_obs: bool):
+    """The :class:`AgentInputs` of a training VecEnv: its features and (``normalize_obs``) the current
+    VecNormalize statistics, as evaluation will apply them."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    env = gym.make(env_id, **(env_kwargs or {})).unwrapped
+    stats = venv.obs_rms if normalize_obs and isinstance(venv, VecNormalize) else None
+    return AgentInputs(env.n, features, env.dt, None if stats is None else stats.mean.copy(),
+                       None if stats is None else stats.var.copy(),
+                       venv.clip_obs if stats is not None else 10.0, venv.epsilon if stats is not None else 1e-8)
 
 
 def _stored_config(run: Path) -> dict | None:
@@ -189,6 +214,10 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     n_envs = int(hp.pop("n_envs", 1))
     noise_std = hp.pop("action_noise_std", None)
     normalize_reward = bool(hp.pop("normalize_reward", False))
+    normalize_obs = bool(hp.pop("normalize_obs", False))
+    features = check_features(hp.pop("features", "raw"))
+    reward = check_reward(hp.pop("reward", None))
+    normalizing = normalize_reward or normalize_obs
     # reward weights etc. for training only (evaluation scores metrics, not the reward)
     env_kwargs = dict(hp.pop("env_kwargs", None) or {})
     # the learned action's bound as a fraction of the torque limits: of the residual, or of a plain agent
@@ -213,8 +242,9 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     import torch
 
     torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
-    venv = make_train_env(env_id, n_envs, seed, residual, scale, normalize_reward, hp.get("gamma", 0.99), env_kwargs)
-    if resume and normalize_reward and latest[2] is not None:  # the reward statistics saved with that state
+    venv = make_train_env(env_id, n_envs, seed, residual, scale, normalize_reward, hp.get("gamma", 0.99), env_kwargs,
+                          features=features, reward=reward, normalize_obs=normalize_obs)
+    if resume and normalizing and latest[2] is not None:  # the normalisation statistics saved with that state
         from stable_baselines3.common.vec_env import VecNormalize
 
         venv = VecNormalize.load(str(latest[2]), venv.venv)
@@ -242,7 +272,8 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
                              f"{type(e).__name__}: {e}") from None
     run.mkdir(parents=True, exist_ok=True)
     config = {"algo": algo, "env_id": env_id, "seed": seed, "timesteps": total, "residual": residual, "scale": scale,
-              "device": device, "env_kwargs": env_kwargs, "hyperparameters": hp}
+              "device": device, "env_kwargs": env_kwargs, "features": features, "normalize_obs": normalize_obs,
+              "reward": reward, "hyperparameters": hp}
     _atomic(run / "config.yml", yaml.safe_dump(config, sort_keys=False))
     command = (" ".join(shlex.quote(a) for a in ["robustarms"] + sys.argv[1:])
                if os.path.basename(sys.argv[0]).startswith("robustarms") else f"train({config})")
@@ -253,17 +284,21 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     start = time.perf_counter()
     from .curves import learning_curve_callback
 
+    inputs = None if features == "raw" and not normalize_obs else (
+        lambda: agent_inputs(model.get_env(), env_id, env_kwargs, features, normalize_obs))
     curve = learning_curve_callback(env_id, env_kwargs, residual, scale, eval_freq if eval_freq > 0 else 2**62,
-                                    eval_episodes, run, f"{policy_name(algo, residual)} on {env_id}, seed {seed}")
+                                    eval_episodes, run, f"{policy_name(algo, residual)} on {env_id}, seed {seed}", inputs)
     callbacks = CallbackList([_checkpoints(max(1, checkpoint_freq // n_envs), ckpts, hasattr(model, "replay_buffer"),
-                                           normalize_reward), _Progress(total, done, progress), curve])
+                                           normalizing), _Progress(total, done, progress), curve])
     if total > done:
         model.learn(total_timesteps=total - done, reset_num_timesteps=False, callback=callbacks, tb_log_name="tb")
     tmp = run / ".model.tmp.zip"
     model.save(tmp)
     os.replace(tmp, run / "model.zip")
-    if normalize_reward:  # the reward statistics, for --resume (evaluation does not need them)
+    if normalizing:  # the statistics, for --resume (evaluation reads inputs.json)
         venv.save(str(run / "vecnormalize.pkl"))
+    if inputs is not None:  # what the agent sees, for load_policy
+        _atomic(run / "inputs.json", json.dumps(inputs().to_dict()) + "\n")
     for name, text in (("algo.txt", algo), ("kind.txt", "residual" if residual else "rl"),
                        ("name.txt", policy_name(algo, residual))):
         _atomic(run / name, text + "\n")

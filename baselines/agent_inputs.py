@@ -1,0 +1,143 @@
+"""What a learned agent sees: the environment's observation turned into features, then normalised.
+
+The same :class:`AgentInputs` runs in training (``robustarms.train.shaping.FeatureVecEnv``, under
+SB3's ``VecNormalize``) and in evaluation (:class:`AgentPolicy`, with the normalisation statistics
+saved in the run folder's ``inputs.json``), so an agent is scored on exactly the inputs it was
+trained on. The analytic policies and the residual base always see the raw observation.
+
+========================  ===========================================================================
+``features``              the agent's input vector (``n`` joints; e = q − q_ref and ė = q̇ − q̇_ref on
+                          the controlled joints, 0 elsewhere)
+========================  ===========================================================================
+``raw``                   the env observation as it is (``7n + 2``)
+``error``                 the observation, then e and ė (``9n + 2``)
+``error_integral``        ``error``, then ∫e dt over the episode so far (``10n + 2``): lets a memoryless
+                          policy remove a steady offset (a load mismatch, a slow disturbance)
+========================  ===========================================================================
+
+The integral is state: it restarts wherever an observation is an episode's first (phase 0 at
+progress 0), so it needs no episode-start signal and behaves alike in SB3's autoreset, in
+:func:`~robustarms.eval.rollout.rollout_batched` and in a single env.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+FEATURES = ("raw", "error", "error_integral")
+
+
+class AgentInputs:
+    """Features of (B, 7n + 2) observations, and their normalisation.
+
+    Parameters
+    ----------
+    n : int
+        Joints of the arm.
+    features : str
+        One of :data:`FEATURES`.
+    dt : float
+        The control period (s), for the integral.
+    mean, var : array_like, optional
+        Normalisation statistics of the features (SB3's ``VecNormalize.obs_rms``); None: no normalisation.
+    clip, epsilon : float
+        As ``VecNormalize``: ``clip((x − mean) / sqrt(var + epsilon), −clip, clip)``.
+    """
+
+    def __init__(self, n: int, features: str = "raw", dt: float = 0.005, mean=None, var=None,
+                 clip: float = 10.0, epsilon: float = 1e-8):
+        if features not in FEATURES:
+            raise ValueError(f"features must be one of {', '.join(FEATURES)}, found {features!r}")
+        if not (np.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be a positive number, found {dt!r}")
+        self.n, self.features, self.dt = int(n), features, float(dt)
+        self.clip, self.epsilon = float(clip), float(epsilon)
+        self.mean = None if mean is None else np.asarray(mean, float)
+        self.var = None if var is None else np.asarray(var, float)
+        for name, v in (("mean", self.mean), ("var", self.var)):
+            if v is not None and v.shape != (self.size,):
+                raise ValueError(f"inputs {name}: expected ({self.size},) but found {v.shape}")
+        self._integral = None
+
+    @property
+    def size(self) -> int:
+        return 7 * self.n + 2 + {"raw": 0, "error": 2 * self.n, "error_integral": 3 * self.n}[self.features]
+
+    @property
+    def stateful(self) -> bool:
+        return self.features == "error_integral"
+
+    def errors(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        n = self.n
+        ctrl = obs[:, 5 * n:6 * n] > 0.5
+        return np.where(ctrl, obs[:, :n] - obs[:, 2 * n:3 * n], 0.0), np.where(ctrl, obs[:, n:2 * n] - obs[:, 3 * n:4 * n], 0.0)
+
+    def transform(self, obs, rows=None) -> np.ndarray:
+        """Features of ``obs`` (B, 7n + 2), or of the instances ``rows`` (indices into the integral's
+        batch) when ``obs`` holds only those; advances the integral of those instances."""
+        obs = np.asarray(obs, float)
+        single = obs.ndim == 1
+        obs = obs[None] if single else obs
+        if obs.ndim != 2 or obs.shape[1] != 7 * self.n + 2:
+            raise ValueError(f"observation: expected (B, {7 * self.n + 2}) but found {obs.shape}")
+        if self.features == "raw":
+            out = obs
+        else:
+            e, ed = self.errors(obs)
+            parts = [obs, e, ed]
+            if self.stateful:
+                parts.append(self._integrate(obs, e, rows))
+            out = np.concatenate(parts, axis=1)
+        return out[0] if single else out
+
+    def _integrate(self, obs, e, rows) -> np.ndarray:
+        n = self.n
+        if rows is None:
+            if self._integral is None or len(self._integral) != len(obs):
+                self._integral = np.zeros((len(obs), n))
+            rows = np.arange(len(obs))
+        rows = np.asarray(rows)
+        start = (obs[:, 6 * n + n] == 0) & (obs[:, 7 * n + 1] == 0)  # phase 0 at progress 0: a first observation
+        value = np.where(start[:, None], 0.0, self._integral[rows]) + e * self.dt
+        self._integral[rows] = value
+        return value
+
+    def normalize(self, x: np.ndarray) -> np.ndarray:
+        if self.mean is None:
+            return x
+        return np.clip((x - self.mean) / np.sqrt(self.var + self.epsilon), -self.clip, self.clip)
+
+    def __call__(self, obs) -> np.ndarray:
+        # float32 features, then VecNormalize's float64 arithmetic: bitwise what training fed the agent
+        return self.normalize(self.transform(obs).astype(np.float32)).astype(np.float32)
+
+    def to_dict(self) -> dict:
+        d = {"features": self.features, "n": self.n, "dt": self.dt, "clip": self.clip, "epsilon": self.epsilon}
+        if self.mean is not None:
+            d.update(mean=self.mean.tolist(), var=self.var.tolist())
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "AgentInputs":
+        unknown = set(d) - {"features", "n", "dt", "clip", "epsilon", "mean", "var"}
+        if unknown:
+            raise ValueError(f"inputs: unknown keys {sorted(unknown)}")
+        return cls(d["n"], d.get("features", "raw"), d.get("dt", 0.005), d.get("mean"), d.get("var"),
+                   d.get("clip", 10.0), d.get("epsilon", 1e-8))
+
+
+class AgentPolicy:
+    """An SB3 model behind its :class:`AgentInputs`: ``predict`` takes the env's raw observation."""
+
+    def __init__(self, model, inputs: AgentInputs):
+        self.model, self.inputs = model, inputs
+        self.action_space = model.action_space
+        if tuple(model.observation_space.shape) != (inputs.size,):
+            raise ValueError(f"model's observation shape {tuple(model.observation_space.shape)} does not fit its "
+                             f"inputs ({inputs.features!r} features of {inputs.n} joints: ({inputs.size},))")
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        x = self.inputs(observation)
+        if not np.all(np.isfinite(x)):
+            raise ValueError("predict: the observation holds NaN or inf entries; a learned agent cannot act on them")
+        return self.model.predict(x, deterministic=deterministic)

@@ -1,0 +1,124 @@
+"""What a learned agent sees (features, normalisation) and the training reward: the same in training
+and evaluation, and each quantity equal to its definition."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import robustarms  # noqa: F401
+from robustarms.baselines.agent_inputs import AgentInputs, AgentPolicy
+from robustarms.envs.batched import BatchedArmEnv
+
+pytest.importorskip("stable_baselines3")
+
+from robustarms.train.shaping import TrainingReward, check_reward  # noqa: E402
+
+AAA = "robustarms/UArmII-AAA-v1"
+PAP = "robustarms/UArmII-PAP-v1"
+
+
+def _obs_after(env_id, steps, seed=3, torque=0.05):
+    env = BatchedArmEnv(env_id, 2)
+    obs, _ = env.reset(seed=[seed, seed + 1])
+    out = [obs]
+    for _ in range(steps):
+        obs, *_ = env.step(np.full(env.action_space.shape, torque, np.float32))
+        out.append(obs)
+    return env, out
+
+
+def test_error_features_are_the_controlled_joints_errors():
+    env, seq = _obs_after(PAP, 30)  # PAP's first phase controls joints 1 and 3 only
+    obs = seq[-1]
+    x = AgentInputs(3, "error").transform(obs)
+    n = 3
+    ctrl = obs[:, 5 * n:6 * n] > 0.5
+    assert not ctrl.all() and ctrl.any()
+    np.testing.assert_array_equal(x[:, :7 * n + 2], obs)
+    np.testing.assert_allclose(x[:, 7 * n + 2:8 * n + 2], np.where(ctrl, obs[:, :n] - obs[:, 2 * n:3 * n], 0), rtol=0, atol=0)
+    np.testing.assert_allclose(x[:, 8 * n + 2:], np.where(ctrl, obs[:, n:2 * n] - obs[:, 3 * n:4 * n], 0), rtol=0, atol=0)
+
+
+def test_the_error_integral_sums_e_dt_and_restarts_at_an_episodes_first_observation():
+    env, seq = _obs_after(AAA, 40)
+    inputs = AgentInputs(3, "error_integral", dt=env.dt)
+    for obs in seq:
+        x = inputs.transform(obs)
+    errors = [AgentInputs(3, "error").errors(o)[0] for o in seq]
+    np.testing.assert_allclose(x[:, 9 * 3 + 2:], np.sum(errors, axis=0) * env.dt, rtol=1e-12)
+    assert np.abs(x[:, 9 * 3 + 2:]).max() > 0
+    first = inputs.transform(seq[0])  # a first observation again: the integral restarts
+    np.testing.assert_allclose(first[:, 9 * 3 + 2:], errors[0] * env.dt, rtol=1e-12)
+
+
+def test_normalisation_is_vecnormalize_s_formula_and_shapes_are_checked():
+    inputs = AgentInputs(2, "raw", mean=np.arange(16.0), var=np.full(16, 4.0), clip=3.0)
+    x = np.full((1, 16), 7.0)
+    np.testing.assert_allclose(inputs.normalize(x)[0], np.clip((7.0 - np.arange(16.0)) / np.sqrt(4.0 + 1e-8), -3, 3))
+    with pytest.raises(ValueError, match=r"inputs mean: expected \(16,\) but found \(3,\)"):
+        AgentInputs(2, "raw", mean=np.zeros(3), var=np.ones(3))
+    with pytest.raises(ValueError, match="features must be one of raw, error, error_integral, found 'errors'"):
+        AgentInputs(2, "errors")
+    with pytest.raises(ValueError, match=r"observation: expected \(B, 16\) but found \(1, 23\)"):
+        AgentInputs(2, "error").transform(np.zeros((1, 23)))
+
+
+def test_training_reward_terms_equal_their_definition():
+    n = 3
+    obs = np.zeros((1, 7 * n + 2))
+    obs[0, 5 * n:6 * n] = [1, 1, 0]  # joints 1, 2 controlled
+    obs[0, :n] = np.radians([1.0, -2.0, 30.0])  # q; q_ref = 0; the uncontrolled joint's 30° counts for nothing
+    spec = check_reward({"bonus_weight": 0.5, "abs_weight": 0.01, "bonus_width_deg": 2.0})
+    extra = TrainingReward.extra(type("R", (), {"spec": spec, "inputs": AgentInputs(n, "error")})(), obs)
+    np.testing.assert_allclose(extra, 0.5 * (np.exp(-0.25) + np.exp(-1.0)) - 0.01 * 3.0, rtol=1e-12)
+    for bad, msg in (({"bonus": 1}, r"reward: unknown keys \['bonus'\]"), ({"abs_weight": -1}, "abs_weight must be a finite"),
+                     ({"bonus_width_deg": 0}, "bonus_width_deg must be > 0"), ([1], "reward must be a mapping")):
+        with pytest.raises(ValueError, match=msg):
+            check_reward(bad)
+
+
+def test_an_agent_with_features_and_normalised_observations_acts_alike_in_training_and_through_load_policy(tmp_path):
+    """The model acts on VecNormalize(FeatureVecEnv(...)) observations in training; load_policy must
+    rebuild the same inputs from the run folder and give the same action on the raw observation."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from robustarms.baselines.residual import compose
+    from robustarms.eval.load_policy import load_policy
+    from robustarms.train.train import make_train_env, train
+
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, n_envs: 2, n_steps: 64, batch_size: 64, n_epochs: 1, action_scale: 0.1,\n"
+                  "  normalize_reward: true, normalize_obs: true, features: error_integral, reward: {bonus_weight: 0.1}}\n")
+    run = train("ppo", AAA, timesteps=256, out=str(tmp_path / "runs"), hyperparams=str(hp), progress=False, eval_freq=0,
+                eval_episodes=1)
+    loaded = load_policy(str(run), gym.make(AAA))
+    assert isinstance(loaded.policy.model, AgentPolicy) and loaded.policy.model.inputs.mean is not None
+    venv = make_train_env(AAA, 2, 7, None, 0.1, True, 0.99, {}, features="error_integral", normalize_obs=True,
+                          reward={"bonus_weight": 0.1})
+    venv = VecNormalize.load(str(run / "vecnormalize.pkl"), venv.venv)
+    venv.training = False
+    model = loaded.policy.model.model
+    seen = venv.reset()
+    raw_env = venv.venv  # VecNormalize → FeatureVecEnv → TrainingReward → VecMonitor → BatchedVecEnv
+    while not hasattr(raw_env, "_obs"):
+        raw_env = raw_env.venv
+    for _ in range(20):
+        raw = raw_env._obs.copy()
+        a_train = compose(None, raw, model.predict(seen, deterministic=True)[0], 0.1)
+        a_eval, _ = loaded.predict(raw)
+        np.testing.assert_array_equal(a_eval, a_train)
+        seen, *_ = venv.step(model.predict(seen, deterministic=True)[0])
+
+
+def test_predict_refuses_a_nan_observation():
+    class Model:
+        action_space = gym.spaces.Box(-1, 1, (3,))
+        observation_space = gym.spaces.Box(-np.inf, np.inf, (29,))
+
+        def predict(self, x, deterministic=True):
+            return np.zeros((len(x), 3)), None
+
+    obs = np.zeros((1, 23))
+    obs[0, 4] = np.nan
+    with pytest.raises(ValueError, match="NaN or inf"):
+        AgentPolicy(Model(), AgentInputs(3, "error")).predict(obs)

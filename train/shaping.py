@@ -1,0 +1,102 @@
+"""Training-only choices of the hyperparameter files: the agent's input features and the training reward.
+
+Both are SB3 ``VecEnvWrapper``\\ s over the training VecEnv (the batched adapter or a ``DummyVecEnv``),
+inside ``VecNormalize``:
+
+- :class:`FeatureVecEnv` turns the raw observation into the features of
+  :class:`robustarms.baselines.agent_inputs.AgentInputs` (``features:`` in the file); evaluation applies
+  the same object (saved as ``inputs.json``) through ``load_policy``.
+- :class:`TrainingReward` adds precision terms to the environment's reward (``reward:`` in the file).
+  The environment's own reward, −w·Σe² in rad², has almost no slope below a few degrees (1° of error
+  costs 3e-3 per step at the default weight), so an agent gains little for the last degree. The terms,
+  on the controlled joints, from the observation after the step (e in degrees):
+
+  ==================  ===================================================================
+  ``abs_weight`` c    −c · Σ|e| / 1°: a constant slope at every error
+  ``bonus_weight`` b  +b · Σ exp(−(e / w)²), ``bonus_width_deg`` w (default 1°): a reward for
+                      being inside the success band
+  ==================  ===================================================================
+
+The environment's reward (and so ``VecMonitor``'s episode returns) is unchanged; evaluation scores
+metrics, never a reward.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+from stable_baselines3.common.vec_env import VecEnvWrapper
+
+from robustarms.baselines.agent_inputs import FEATURES, AgentInputs
+
+REWARD_KEYS = {"abs_weight": 0.0, "bonus_weight": 0.0, "bonus_width_deg": 1.0}
+
+
+def check_reward(spec) -> dict:
+    """The ``reward:`` entry of a hyperparameter file, with defaults; errors name the key."""
+    spec = {} if spec is None else spec
+    if not isinstance(spec, dict):
+        raise ValueError(f"reward must be a mapping of {', '.join(REWARD_KEYS)}, found {spec!r}")
+    unknown = sorted(set(spec) - set(REWARD_KEYS))
+    if unknown:
+        raise ValueError(f"reward: unknown keys {unknown}; valid: {', '.join(REWARD_KEYS)}")
+    out = dict(REWARD_KEYS)
+    for k, v in spec.items():
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
+            raise ValueError(f"reward: {k} must be a finite number >= 0, found {v!r}")
+        out[k] = float(v)
+    if out["bonus_width_deg"] <= 0:
+        raise ValueError(f"reward: bonus_width_deg must be > 0, found {out['bonus_width_deg']!r}")
+    return out
+
+
+def check_features(value) -> str:
+    if value not in FEATURES:
+        raise ValueError(f"features must be one of {', '.join(FEATURES)}, found {value!r}")
+    return value
+
+
+class TrainingReward(VecEnvWrapper):
+    """The environment's reward plus the precision terms of ``spec`` (see the module docstring)."""
+
+    def __init__(self, venv, n: int, spec: dict):
+        super().__init__(venv)
+        self.spec, self.inputs = check_reward(spec), AgentInputs(n, "error")
+
+    def extra(self, obs: np.ndarray) -> np.ndarray:
+        e = np.degrees(np.abs(self.inputs.errors(np.asarray(obs, float))[0]))
+        ctrl = np.asarray(obs)[:, 5 * self.inputs.n:6 * self.inputs.n] > 0.5
+        s = self.spec
+        bonus = np.where(ctrl, np.exp(-(e / s["bonus_width_deg"]) ** 2), 0.0).sum(axis=1)
+        return s["bonus_weight"] * bonus - s["abs_weight"] * e.sum(axis=1)
+
+    def reset(self):
+        return self.venv.reset()
+
+    def step_wait(self):
+        obs, rewards, dones, infos = self.venv.step_wait()
+        after = np.array(obs, float)
+        for i in np.flatnonzero(dones):  # the step's own last observation, not the next episode's first
+            after[i] = infos[i]["terminal_observation"]
+        return obs, (rewards + self.extra(after)).astype(np.float32), dones, infos
+
+
+class FeatureVecEnv(VecEnvWrapper):
+    """Observations as :class:`AgentInputs` features (``terminal_observation`` too)."""
+
+    def __init__(self, venv, inputs: AgentInputs):
+        self.inputs = inputs
+        box = spaces.Box(-np.inf, np.inf, (inputs.size,), np.float32)
+        super().__init__(venv, observation_space=box)
+
+    def reset(self):
+        return self.inputs.transform(self.venv.reset(), None).astype(np.float32)
+
+    def step_wait(self):
+        obs, rewards, dones, infos = self.venv.step_wait()
+        done = np.flatnonzero(dones)
+        if len(done):
+            last = np.stack([infos[i]["terminal_observation"] for i in done])
+            for i, f in zip(done, self.inputs.transform(last, done)):
+                infos[i]["terminal_observation"] = f.astype(np.float32)
+        return self.inputs.transform(obs).astype(np.float32), rewards, dones, infos
