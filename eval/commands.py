@@ -18,7 +18,12 @@ from robustarms.baselines import policy_names
 
 from . import results
 
-HELP = argparse.ArgumentDefaultsHelpFormatter
+class HELP(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
+    """Defaults shown after every option (unless its help states its own); descriptions keep their line breaks."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        return text if "default" in text else super()._get_help_string(action)
 
 
 def env_kwarg(text: str) -> tuple[str, object]:
@@ -166,8 +171,8 @@ def force_option(p) -> None:
 
 
 def common(p, episodes: int) -> None:
-    p.add_argument("--episodes", type=positive_int, default=episodes)
-    p.add_argument("--seed", type=seed, default=0)
+    p.add_argument("--episodes", type=positive_int, default=episodes, help="episodes per policy")
+    p.add_argument("--seed", type=seed, default=0, help="seed of the first episode (episode i uses seed + i)")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
@@ -183,10 +188,11 @@ def add_commands(sub) -> None:
     names = ", ".join(policy_names())
     p = sub.add_parser("compare", help="several policies on one environment: table, compare.csv, figures",
                        formatter_class=HELP)
-    p.add_argument("--env", default=DEFAULT_ENV)
+    p.add_argument("--env", default=DEFAULT_ENV, help="environment id")
     p.add_argument("--policies", default=",".join(policy_names(default=True)),
                    help=f"comma-separated names ({names}, a shipped agent's) or model paths")
-    p.add_argument("--out", default="compare", help="output folder")
+    p.add_argument("--out", default="compare",
+                   help="output folder; the results go into a subfolder named after the environment")
     p.add_argument("--full", action="store_true", help="add the worst-case L2 gain and the robustness suite")
     force_option(p)
     kwarg_option(p)
@@ -194,19 +200,19 @@ def add_commands(sub) -> None:
     p.set_defaults(func=cmd_compare)
 
     p = sub.add_parser("eval", help="every metric of one (environment, policy) pair", formatter_class=HELP)
-    p.add_argument("--env", required=True)
+    p.add_argument("--env", required=True, help="environment id (e.g. robustarms/UArmII-AAA-v1)")
     p.add_argument("--policy", required=True, help=f"{names}, a shipped agent's name or the path of a saved SB3 model")
     p.add_argument("--json", help="write the metrics to this JSON file")
     p.add_argument("--repetitions", type=positive_int, default=2, help="robustness runs per level")
-    p.add_argument("--no-worst-case", action="store_true")
-    p.add_argument("--no-robustness", action="store_true")
+    p.add_argument("--no-worst-case", action="store_true", help="skip the worst-case disturbance search")
+    p.add_argument("--no-robustness", action="store_true", help="skip the robustness suite")
     force_option(p)
     kwarg_option(p)
     common(p, 10)
     p.set_defaults(func=cmd_eval)
 
     p = sub.add_parser("leaderboard", help="every environment × every policy into a CSV", formatter_class=HELP)
-    p.add_argument("--out", default="leaderboard.csv")
+    p.add_argument("--out", default="leaderboard.csv", help="the CSV (rows of the same key are replaced)")
     p.add_argument("--markdown", default=None, help="also write the Markdown table here")
     p.add_argument("--readme", default=None, help="put the Markdown table between the README's leaderboard markers")
     p.add_argument("--envs", default=None, help="comma-separated ids (default: all)")
@@ -217,18 +223,18 @@ def add_commands(sub) -> None:
     p.add_argument("--backend", default="local", choices=("local", "ray"),
                    help="local: a process pool; ray: Ray tasks (a cluster at --address, or a local instance)")
     p.add_argument("--address", default=None, help="Ray cluster address (with --backend ray)")
-    p.add_argument("--repetitions", type=positive_int, default=2)
-    p.add_argument("--population", type=population, default=8)
-    p.add_argument("--iterations", type=positive_int, default=3)
+    p.add_argument("--repetitions", type=positive_int, default=2, help="robustness runs per level")
+    p.add_argument("--population", type=population, default=8, help="worst-case search: candidates per iteration")
+    p.add_argument("--iterations", type=positive_int, default=3, help="worst-case search: iterations")
     common(p, 10)
     p.set_defaults(func=cmd_leaderboard)
 
     p = sub.add_parser("bench", help="speed against Gymnasium and raw MuJoCo, written to bench.json",
                        formatter_class=HELP)
-    p.add_argument("--out", default="bench.json")
+    p.add_argument("--out", default="bench.json", help="where the figures are written (JSON)")
     p.add_argument("--tiny", action="store_true", help="token budget (for tests and smoke runs)")
     p.add_argument("--leaderboard-meta", default="leaderboard.csv.meta.json",
                    help="where the leaderboard command recorded its wall time")
     p.add_argument("--run-leaderboard", action="store_true", help="time a full leaderboard run (minutes)")
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_bench)

@@ -146,19 +146,84 @@ def test_tiny_sweep_agrees_on_both_backends(tmp_path):
     assert local[(AAA, "sac-seed0")]["rms_error_deg"] != local[(AAA, "sac-seed1")]["rms_error_deg"]
 
 
-def test_bad_sweep_files(tmp_path):
+BAD_SWEEPS = [
+    ("algos: [dqn]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\n", "unknown algorithm 'dqn'"),
+    ("algos: [sac]\nenvs: [robustarms/Nope-v0]\nseeds: [0]\n", "unknown environment 'robustarms/Nope-v0'; valid"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\nextra: 1\n", r"unknown keys \['extra'\]"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: []\n", "'seeds' must be a non-empty list, found \\[\\]"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: [abc]\n", "seeds must be integers >= 0, found 'abc'"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: [-1]\n", "seeds must be integers >= 0, found -1"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\ntimesteps: 0\n", "timesteps must be integers >= 1, found 0"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\ntimesteps: lots\n", "timesteps must be integers >= 1"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\nresidual: sac\n", "residual must be null or one of hinf"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\neval: {episode: 3}\n", "unknown eval key 'episode'; valid"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\neval: {episodes: x}\n", "eval episodes must be integers >= 1, found 'x'"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\neval: {robustness: 1}\n", "eval robustness must be a bool"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\neval: [1]\n", "'eval' must be a mapping"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\nrefresh: yes please\n", "refresh must be true or false"),
+    ("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\nout: 3\n", "out must be a path, found 3"),
+    ("algos: [sac\nenvs: [x]\n", "is not valid YAML"),
+    ("- a\n- b\n", "a sweep file is a mapping"),
+]
+
+
+@pytest.mark.parametrize("text, message", BAD_SWEEPS)
+def test_bad_sweep_files(tmp_path, text, message):
     from robustarms.train.sweep import load_sweep
 
     f = tmp_path / "s.yml"
-    f.write_text("algos: [dqn]\nenvs: [robustarms/SCARA-v0]\nseeds: [0]\n")
-    with pytest.raises(ValueError, match="unknown algorithm 'dqn'"):
+    f.write_text(text)
+    with pytest.raises(ValueError, match=message):
         load_sweep(str(f))
-    f.write_text("algos: [sac]\nenvs: [robustarms/Nope-v0]\nseeds: [0]\n")
-    with pytest.raises(ValueError, match="unknown environment 'robustarms/Nope-v0'; valid"):
-        load_sweep(str(f))
-    f.write_text("algos: [sac]\nenvs: [robustarms/SCARA-v0]\nseeds: []\nextra: 1\n")
-    with pytest.raises(ValueError, match="unknown keys"):
-        load_sweep(str(f))
+
+
+def test_a_missing_sweep_file_and_bad_hyperparameters_are_refused_before_any_run_folder(tmp_path):
+    from robustarms.train.sweep import load_sweep, sweep
+
+    with pytest.raises(ValueError, match="sweep file '.*nope.yml' does not exist"):
+        load_sweep(str(tmp_path / "nope.yml"))
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, learning_rate: fast}\n")
+    spec = tmp_path / "s.yml"
+    spec.write_text(f"algos: [ppo]\nenvs: [{AAA}]\nseeds: [0]\ntimesteps: 64\nhyperparams: {hp}\nout: {tmp_path / 'out'}\n")
+    with pytest.raises(ValueError, match="ppo cannot be built|learning_rate"):
+        sweep(str(spec), progress=False)
+    assert not (tmp_path / "out" / "ppo").exists()
+
+
+def test_the_example_sweep_file_is_valid():
+    from pathlib import Path
+
+    from robustarms.train.sweep import jobs, load_sweep
+
+    spec = load_sweep(str(Path(__file__).parents[1] / "examples" / "sweep.yml"))
+    assert len(jobs(spec)) == len(spec["algos"]) * len(spec["envs"]) * len(spec["seeds"]) == 4
+
+
+def test_a_local_sweep_reuses_same_configuration_runs_and_refuses_changed_ones(tmp_path):
+    """The local backend alone (no ray): a second run reuses both runs and gives identical rows; a
+    changed budget is refused (naming the key) unless refresh, which retrains."""
+    from robustarms.train.sweep import sweep
+
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, n_steps: 32, batch_size: 32, n_epochs: 1, policy_kwargs: {net_arch: [8]}}\n")
+    spec = tmp_path / "s.yml"
+    body = f"algos: [ppo]\nenvs: [{AAA}]\nseeds: [0, 1]\nhyperparams: {hp}\nout: {tmp_path / 'out'}\n" \
+           f"eval: {{episodes: 1, worst_case: false, robustness: false}}\n"
+    spec.write_text(body + "timesteps: 64\n")
+    first = sweep(str(spec), "local", workers=2, progress=False)
+    again = sweep(str(spec), "local", workers=2, progress=False)
+    assert [r["reused"] for r in first] == [False, False] and [r["reused"] for r in again] == [True, True]
+    for a, b in zip(sorted(first, key=lambda r: r["policy"]), sorted(again, key=lambda r: r["policy"]), strict=True):
+        for m in ("rms_error_deg", "final_error_deg", "l2_gain"):
+            assert a[m] == b[m], m
+    assert first[0]["rms_error_deg"] != first[1]["rms_error_deg"]  # two seeds, two agents
+    spec.write_text(body + "timesteps: 96\n")
+    with pytest.raises(ValueError, match=r"trained with another configuration: .*UArmII-AAA-v0_0 \(timesteps\)"):
+        sweep(str(spec), "local", workers=2, progress=False)
+    rows = sweep(str(spec), "local", workers=2, progress=False, refresh=True)
+    assert [r["reused"] for r in rows] == [False, False]
+    assert json.loads((tmp_path / "out" / "ppo" / "UArmII-AAA-v0_0" / "train.json").read_text())["steps"] == 96
 
 
 def test_training_wrapper_and_evaluated_residual_policy_act_identically():

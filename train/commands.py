@@ -20,10 +20,10 @@ def cmd_train(args) -> int:
 def cmd_sweep(args) -> int:
     from .sweep import sweep
 
-    rows = sweep(args.file, args.backend, args.workers, args.address, progress=not args.quiet)
+    rows = sweep(args.file, args.backend, args.workers, args.address, progress=not args.quiet, refresh=args.refresh)
     for r in rows:
-        print(f"{r['env_id']:<28} {r['policy']:<22} rms {r['rms_error_deg']:.3g}° final {r['final_error_deg']:.3g}° "
-              f"success {r['success_rate']:.2f}")
+        print(f"{r['env_id']:<28} {r['policy']:<22} {'reused ' if r.get('reused') else 'trained'} "
+              f"rms {r['rms_error_deg']:.3g}° final {r['final_error_deg']:.3g}° success {r['success_rate']:.2f}")
     return 0
 
 
@@ -48,30 +48,35 @@ def add_commands(sub) -> None:
     p = sub.add_parser("train", help="train a stable-baselines3 agent (PPO, SAC, TD3; residual over an analytic law)",
                        formatter_class=HELP)
     p.add_argument("--algo", required=True, help=", ".join(ALGOS))
-    p.add_argument("--env", required=True)
+    p.add_argument("--env", required=True, help="environment id (e.g. robustarms/UArmII-AAA-v1)")
     p.add_argument("--timesteps", type=positive_int, default=None, help="default: the hyperparameter file's n_timesteps")
-    p.add_argument("--seed", type=seed, default=0)
+    p.add_argument("--seed", type=seed, default=0, help="seed of the agent and of the training episodes")
     p.add_argument("--residual", default=None,
                    help=f"learn a bounded residual over this registered policy ({', '.join(policy_names(residual_base=True))})")
     p.add_argument("--scale", type=float, default=None,
                    help="bound of the learned action, a fraction of the torque limits (default: the hyperparameter "
                         "file's residual_scale, else 0.2, with --residual; its action_scale, else 1, without)")
-    p.add_argument("--device", default="auto")
-    p.add_argument("--out", default="runs")
+    p.add_argument("--device", default="auto", help="torch device: auto, cpu, cuda, cuda:N")
+    p.add_argument("--out", default="runs", help="run folders go to OUT/<name>/<env>_<seed>/")
     p.add_argument("--resume", action="store_true", help="continue from the last checkpoint to the same total steps")
-    p.add_argument("--checkpoint-freq", type=positive_int, default=10000)
+    p.add_argument("--checkpoint-freq", type=positive_int, default=10000, help="env steps between checkpoints")
     p.add_argument("--eval-freq", type=int, default=50000,
                    help="steps between learning-curve points (learning_curve.csv/.png in the run folder; 0: only the end)")
     p.add_argument("--eval-episodes", type=positive_int, default=3, help="fixed-seed episodes per learning-curve point")
     p.add_argument("--hyperparams", default=None, help="a YAML file instead of train/hyperparams/<algo>.yml")
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_train)
 
+    from .sweep import __doc__ as sweep_doc
+
     p = sub.add_parser("sweep", help="a grid of train-and-evaluate jobs from a YAML file, locally or on Ray",
-                       formatter_class=HELP)
-    p.add_argument("file")
+                       formatter_class=HELP, description="A grid of train-and-evaluate jobs. The sweep file's format "
+                       "(example: examples/sweep.yml):\n\n" + sweep_doc.split("::", 1)[1].split('"""')[0].rstrip())
+    p.add_argument("file", help="the sweep file (YAML)")
     p.add_argument("--backend", default="local", help="local (process pool) or ray")
     p.add_argument("--address", default=None, help="Ray cluster address (default: start a local instance)")
-    p.add_argument("--workers", type=positive_int, default=None)
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--workers", type=positive_int, default=None, help="parallel jobs (default: the CPU count)")
+    p.add_argument("--refresh", action="store_true",
+                   help="retrain finished runs whose stored configuration differs (else they are refused)")
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
     p.set_defaults(func=cmd_sweep)

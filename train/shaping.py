@@ -97,6 +97,6 @@ class FeatureVecEnv(VecEnvWrapper):
         done = np.flatnonzero(dones)
         if len(done):
             last = np.stack([infos[i]["terminal_observation"] for i in done])
-            for i, f in zip(done, self.inputs.transform(last, done)):
+            for i, f in zip(done, self.inputs.transform(last, done), strict=True):
                 infos[i]["terminal_observation"] = f.astype(np.float32)
         return self.inputs.transform(obs).astype(np.float32), rewards, dones, infos

@@ -6,31 +6,77 @@ are merged into the sweep's leaderboard CSV. ``local`` runs the jobs on a proces
 the same function as Ray tasks (``--address`` for an existing cluster, else a local instance). Jobs
 pin torch to one thread, so a job's result does not depend on the backend.
 
-A sweep file (YAML, read with ``yaml.safe_load``)::
+A job whose run folder already holds a finished model trained with the same configuration (the whole
+``config.yml`` but the device) is *reused*: evaluated, not retrained. One whose stored configuration
+differs is refused before any work, naming the keys that differ, unless ``--refresh`` (``refresh:
+true``), which retrains it from scratch. Everything — keys, types, algorithms, ids, hyperparameter
+files, ``eval`` keywords, the leaderboard file — is checked before the first job starts.
 
-    algos: [sac, ppo]
-    envs: [robustarms/UArmII-AAA-v1]
-    seeds: [0, 1]
-    residual: null           # or hinf
-    timesteps: 20000         # optional: else each hyperparameter file's n_timesteps
-    out: runs/sweep
+A sweep file (YAML, read with ``yaml.safe_load``; ``examples/sweep.yml`` is one)::
+
+    algos: [sac, ppo]                  # required, from ppo, sac, td3
+    envs: [robustarms/UArmII-AAA-v1]   # required, registered ids
+    seeds: [0, 1]                      # required, integers >= 0
+    residual: null                     # or a registered base policy: hinf, lin-brandt, pd
+    timesteps: 20000                   # optional: else each hyperparameter file's n_timesteps
+    hyperparams: null                  # optional: a YAML file instead of train/hyperparams/<algo>.yml
+    out: runs/sweep                    # run folders
     leaderboard: runs/sweep/leaderboard.csv
-    eval: {episodes: 5, worst_case: true, robustness: true}
+    eval: {episodes: 5, worst_case: true, robustness: true}   # keywords of robustarms.eval.evaluate
+    refresh: false                     # retrain runs whose stored configuration differs
 """
 
 from __future__ import annotations
 
+import inspect
 import itertools
 import os
+import shutil
 
 import yaml
 
-KEYS = {"algos", "envs", "seeds", "residual", "timesteps", "out", "leaderboard", "eval", "hyperparams"}
+KEYS = {"algos", "envs", "seeds", "residual", "timesteps", "out", "leaderboard", "eval", "hyperparams", "refresh"}
+EVAL_KEYS = {"episodes": int, "seed": int, "worst_case": bool, "robustness": bool, "population": int,
+             "iterations": int, "repetitions": int, "env_kwargs": dict}
+
+
+def _read_yaml(path: str):
+    if not os.path.isfile(path):
+        raise ValueError(f"sweep file {path!r} does not exist")
+    try:
+        with open(path, encoding="utf-8") as f:
+            return yaml.safe_load(f) or {}
+    except (yaml.YAMLError, UnicodeDecodeError) as e:
+        raise ValueError(f"sweep file {path!r} is not valid YAML: {' '.join(str(e).split())}") from None
+
+
+def _int(path, key, v, low):
+    if isinstance(v, bool) or not isinstance(v, int) or v < low:
+        raise ValueError(f"{path}: {key} must be integers >= {low}, found {v!r}")
+    return v
+
+
+def _check_eval(path: str, spec: dict) -> dict:
+    from robustarms.eval.evaluate import evaluate
+
+    ev = spec.get("eval") or {}
+    if not isinstance(ev, dict):
+        raise ValueError(f"{path}: 'eval' must be a mapping of {', '.join(EVAL_KEYS)}, found {ev!r}")
+    assert set(EVAL_KEYS) <= set(inspect.signature(evaluate).parameters)
+    for k, v in ev.items():
+        if k not in EVAL_KEYS:
+            raise ValueError(f"{path}: unknown eval key {k!r}; valid: {', '.join(EVAL_KEYS)}")
+        kind = EVAL_KEYS[k]
+        if kind is int:
+            _int(path, f"eval {k}", v, 0 if k == "seed" else 2 if k == "population" else 1)
+        elif not isinstance(v, kind):
+            raise ValueError(f"{path}: eval {k} must be a {kind.__name__}, found {v!r}")
+    return dict(ev)
 
 
 def load_sweep(path: str) -> dict:
-    with open(path, encoding="utf-8") as f:
-        spec = yaml.safe_load(f) or {}
+    """The sweep file, every key and value checked (errors name the file, the key and the value)."""
+    spec = _read_yaml(path)
     if not isinstance(spec, dict):
         raise ValueError(f"{path}: a sweep file is a mapping with the keys {sorted(KEYS)}")
     unknown = set(spec) - KEYS
@@ -38,7 +84,8 @@ def load_sweep(path: str) -> dict:
         raise ValueError(f"{path}: unknown keys {sorted(unknown)}; allowed: {sorted(KEYS)}")
     for key in ("algos", "envs", "seeds"):
         if not isinstance(spec.get(key), list) or not spec[key]:
-            raise ValueError(f"{path}: '{key}' must be a non-empty list")
+            raise ValueError(f"{path}: '{key}' must be a non-empty list, found {spec.get(key)!r}")
+    from robustarms.baselines import policy_names
     from robustarms.envs import check_id
 
     from .train import ALGOS
@@ -51,9 +98,21 @@ def load_sweep(path: str) -> dict:
             check_id(e)
         except ValueError as err:
             raise ValueError(f"{path}: {err}") from None
+    for s in spec["seeds"]:
+        _int(path, "seeds", s, 0)
+    if spec.get("timesteps") is not None:
+        _int(path, "timesteps", spec["timesteps"], 1)
+    bases = policy_names(residual_base=True)
+    if spec.get("residual") is not None and spec["residual"] not in bases:
+        raise ValueError(f"{path}: residual must be null or one of {', '.join(bases)}, found {spec['residual']!r}")
+    if not isinstance(spec.get("refresh", False), bool):
+        raise ValueError(f"{path}: refresh must be true or false, found {spec['refresh']!r}")
+    for key in ("out", "leaderboard", "hyperparams"):
+        if spec.get(key) is not None and not isinstance(spec[key], str):
+            raise ValueError(f"{path}: {key} must be a path, found {spec[key]!r}")
     spec.setdefault("out", "runs/sweep")
     spec.setdefault("leaderboard", os.path.join(spec["out"], "leaderboard.csv"))
-    spec.setdefault("eval", {})
+    spec["eval"] = _check_eval(path, spec)
     return spec
 
 
@@ -61,6 +120,41 @@ def jobs(spec: dict) -> list[dict]:
     return [{"algo": a, "env_id": e, "seed": int(s), "residual": spec.get("residual"), "timesteps": spec.get("timesteps"),
              "out": spec["out"], "hyperparams": spec.get("hyperparams"), "eval": dict(spec["eval"])}
             for a, e, s in itertools.product(spec["algos"], spec["envs"], spec["seeds"])]
+
+
+def _differences(stored: dict, planned: dict) -> list[str]:
+    keys = (set(stored) | set(planned)) - {"device"}
+    return sorted(k for k in keys if stored.get(k) != planned.get(k))
+
+
+def prepare(spec: dict, refresh: bool = False) -> list[dict]:
+    """The jobs, each planned (hyperparameters resolved and checked) and marked ``reuse`` when its run
+    folder holds a finished model of the same configuration. A finished run of another configuration
+    is refused unless ``refresh`` (then its folder is removed, only after every job has been checked)."""
+    from .train import plan, run_folder
+
+    todo, stale = jobs(spec), []
+    for job in todo:
+        planned = plan(job["algo"], job["env_id"], job["timesteps"], job["seed"], job["residual"],
+                       hyperparams=job["hyperparams"])
+        run = run_folder(job["out"], job["algo"], job["env_id"], job["seed"], job["residual"])
+        job["reuse"] = False
+        if (run / "model.zip").exists():
+            try:
+                stored = yaml.safe_load((run / "config.yml").read_text(encoding="utf-8")) or {}
+            except (OSError, yaml.YAMLError):
+                stored = {}
+            diff = _differences(stored, planned)
+            job["reuse"] = not diff
+            if diff:
+                stale.append((run, diff))
+    if stale and not refresh:
+        listed = "; ".join(f"{run} ({', '.join(diff)})" for run, diff in stale)
+        raise ValueError(f"finished runs were trained with another configuration: {listed}; pass --refresh "
+                         f"(refresh: true) to retrain them, or change 'out'")
+    for run, _ in stale:
+        shutil.rmtree(run)
+    return todo
 
 
 def run_job(job: dict) -> dict:
@@ -73,20 +167,23 @@ def run_job(job: dict) -> dict:
     from .train import policy_name, run_folder, train
 
     run = run_folder(job["out"], job["algo"], job["env_id"], job["seed"], job["residual"])
-    if not (run / "model.zip").exists():
+    if not job.get("reuse"):
         train(job["algo"], job["env_id"], job["timesteps"], job["seed"], job["residual"], out=job["out"],
               hyperparams=job["hyperparams"], progress=False)
     row = evaluate(job["env_id"], str(run / "model.zip"), progress=False, **job["eval"])
     row["policy"] = f"{policy_name(job['algo'], job['residual'])}-seed{job['seed']}"
+    row["reused"] = bool(job.get("reuse"))
     return row
 
 
 def sweep(path: str, backend: str = "local", workers: int | None = None, address: str | None = None,
-          progress: bool = True) -> list[dict]:
-    """Run every job of the sweep file on ``backend``; returns the rows written to its leaderboard."""
+          progress: bool = True, refresh: bool = False) -> list[dict]:
+    """Run every job of the sweep file on ``backend``; returns the rows written to its leaderboard (each
+    with ``reused``: evaluated from an existing run of the same configuration)."""
     from tqdm.auto import tqdm
 
     from robustarms.eval import results as lb
+    from robustarms.eval.commands import check_writable
     from robustarms.eval.parallel import BACKENDS, check_ray, run_jobs
 
     if backend not in BACKENDS:
@@ -95,7 +192,9 @@ def sweep(path: str, backend: str = "local", workers: int | None = None, address
         check_ray()
     spec = load_sweep(path)
     lb.read(spec["leaderboard"])  # a malformed file is refused before any work
-    todo = jobs(spec)
+    check_writable(spec["leaderboard"], "sweep leaderboard")
+    check_writable(spec["out"], "sweep out", folder=True)
+    todo = prepare(spec, refresh or spec.get("refresh", False))
     rows = []
     bar = tqdm(total=len(todo), desc=f"sweep ({backend})", unit="job", disable=not progress)
     for row in run_jobs(run_job, todo, backend, workers, address):

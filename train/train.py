@@ -25,7 +25,6 @@ import yaml
 
 import robustarms.envs as E
 from robustarms.baselines import policy_names
-
 from robustarms.baselines.agent_inputs import AgentInputs
 
 from .residual import DEFAULT_SCALE, check_scale
@@ -36,17 +35,85 @@ HYPERPARAMS = Path(__file__).with_name("hyperparams")
 
 
 def load_hyperparams(algo: str, env_id: str, path: str | os.PathLike | None = None) -> dict:
-    """The env's entry of ``<algo>.yml`` over its ``default`` entry (a shallow merge)."""
+    """The env's entry of ``<algo>.yml`` over its ``default`` entry (a shallow merge); a missing,
+    unreadable or malformed file is refused with its name."""
     if algo not in ALGOS:
         raise ValueError(f"unknown algorithm {algo!r}; valid: {', '.join(ALGOS)}")
     path = Path(path) if path is not None else HYPERPARAMS / f"{algo}.yml"
-    with open(path, encoding="utf-8") as f:
-        table = yaml.safe_load(f) or {}
-    if not isinstance(table, dict) or (env_id not in table and "default" not in table):
+    if not path.is_file():
+        raise ValueError(f"hyperparameter file {str(path)!r} does not exist")
+    try:
+        with open(path, encoding="utf-8") as f:
+            table = yaml.safe_load(f) or {}
+    except (yaml.YAMLError, UnicodeDecodeError) as e:
+        raise ValueError(f"hyperparameter file {str(path)!r} is not valid YAML: {' '.join(str(e).split())}") from None
+    if not isinstance(table, dict):
+        raise ValueError(f"hyperparameter file {str(path)!r}: expected a mapping of env ids (and 'default') to "
+                         f"hyperparameters, found a {type(table).__name__}")
+    if env_id not in table and "default" not in table:
         raise ValueError(f"{path}: no entry for {env_id!r} and no 'default' entry")
+    for key in ("default", env_id):
+        if table.get(key) is not None and not isinstance(table[key], dict):
+            raise ValueError(f"{path}: the entry {key!r} must be a mapping of hyperparameters, found {table[key]!r}")
     hp = dict(table.get("default") or {})
     hp.update(table.get(env_id) or {})
     return hp
+
+
+def _typed(hp: dict, key: str, default, kind: str):
+    """``hp[key]`` (popped) checked as ``kind`` (bool, positive int, number >= 0, mapping)."""
+    v = hp.pop(key, default)
+    ok = {"bool": isinstance(v, bool),
+          "positive int": isinstance(v, int) and not isinstance(v, bool) and v >= 1,
+          "number": v is None or (isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) and v >= 0),
+          "mapping": v is None or isinstance(v, dict)}[kind]
+    if not ok:
+        raise ValueError(f"hyperparameter {key} must be a {'number >= 0' if kind == 'number' else kind}, found {v!r}")
+    return v
+
+
+def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, residual: str | None = None,
+         scale: float | None = None, device: str = "auto", hyperparams: str | None = None,
+         stored: dict | None = None) -> dict:
+    """The whole configuration of a run (``config.yml``), resolved and checked before anything is built:
+    the hyperparameter file's entry split into the environment, action, input and reward choices and the
+    algorithm's own arguments. ``stored`` (a resumed run's config) gives the total when ``timesteps`` is None."""
+    E.check_id(env_id)
+    bases = policy_names(residual_base=True)
+    if residual is not None and residual not in bases:
+        raise ValueError(f"--residual must name a registered policy ({', '.join(bases)}), found {residual!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be an integer >= 0, found {seed!r}")
+    hp = load_hyperparams(algo, env_id, hyperparams)
+    n_timesteps = _typed(hp, "n_timesteps", 100000, "positive int")
+    # a resumed run keeps its own total unless --timesteps extends it (not the hyperparameter file's)
+    total = timesteps if timesteps is not None else stored["timesteps"] if stored else n_timesteps
+    if isinstance(total, bool) or not isinstance(total, (int, np.integer)) or total < 1:
+        raise ValueError(f"timesteps must be an integer >= 1, found {total!r}")
+    config = {"algo": algo, "env_id": env_id, "seed": int(seed), "timesteps": int(total), "residual": residual,
+              "device": device,
+              "n_envs": _typed(hp, "n_envs", 1, "positive int"),
+              "action_noise_std": _typed(hp, "action_noise_std", None, "number"),
+              "normalize_reward": _typed(hp, "normalize_reward", False, "bool"),
+              "normalize_obs": _typed(hp, "normalize_obs", False, "bool"),
+              "features": check_features(hp.pop("features", "raw")),
+              "reward": check_reward(hp.pop("reward", None)),
+              # reward weights etc. for training only (evaluation scores metrics, not the reward)
+              "env_kwargs": dict(_typed(hp, "env_kwargs", None, "mapping") or {})}
+    # the learned action's bound as a fraction of the torque limits: of the residual, or of a plain agent
+    hp_scale = _typed(hp, "residual_scale", None, "number")
+    action_scale = _typed(hp, "action_scale", 1.0, "number")
+    if not residual:
+        scale = action_scale if scale is None else scale
+    elif scale is None:
+        scale = hp_scale if hp_scale is not None else DEFAULT_SCALE
+    config["scale"] = check_scale(scale)
+    try:  # the env keywords are the env's to check (unknown or bad values name themselves)
+        gym.make(env_id, **config["env_kwargs"]).close()
+    except TypeError as e:
+        raise ValueError(f"hyperparameter env_kwargs for {env_id}: {e}") from None
+    config["hyperparameters"] = hp
+    return config
 
 
 def policy_name(algo: str, residual: str | None) -> str:
@@ -191,107 +258,119 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
           eval_freq: int = 50000, eval_episodes: int = 3) -> Path:
     """Train (or resume) one agent; returns its run folder. Every ``eval_freq`` steps (0: only at the
     end) the agent is scored on ``eval_episodes`` fixed seeds into the run's learning curve
-    (:mod:`.curves`)."""
-    import stable_baselines3 as sb3
-    from stable_baselines3.common.callbacks import CallbackList
-    from stable_baselines3.common.noise import NormalActionNoise
+    (:mod:`.curves`). Everything is checked before a run folder is made; Ctrl-C saves the model as it
+    is (``model.zip``, a resumable end state) and then stops."""
+    for name, v, low in (("eval_freq", eval_freq, 0), ("eval_episodes", eval_episodes, 1),
+                         ("checkpoint_freq", checkpoint_freq, 1)):
+        if isinstance(v, bool) or not isinstance(v, int) or v < low:
+            raise ValueError(f"{name} must be an integer >= {low}, found {v!r}")
+    run = run_folder(out, algo, env_id, seed, residual) if algo in ALGOS else None
+    stored = _stored_config(run) if resume and run is not None else None
+    config = plan(algo, env_id, timesteps, seed, residual, scale, device, hyperparams, stored)
+    latest = _check_resumable(run, config["timesteps"], resume)
+    hp = dict(config["hyperparameters"])
+    if algo in ("sac", "td3") and config["timesteps"] <= int(hp.get("learning_starts", 100)):
+        warnings.warn(f"{algo}: {config['timesteps']} timesteps do not exceed learning_starts="
+                      f"{hp.get('learning_starts', 100)}; the run will make no gradient step", stacklevel=2)
+    import torch
 
-    E.check_id(env_id)
-    bases = policy_names(residual_base=True)
-    if residual is not None and residual not in bases:
-        raise ValueError(f"--residual must name a registered policy ({', '.join(bases)}), found {residual!r}")
-    hp = load_hyperparams(algo, env_id, hyperparams)
-    run = run_folder(out, algo, env_id, seed, residual)
-    stored = _stored_config(run) if resume else None
-    # a resumed run keeps its own total unless --timesteps extends it (not the hyperparameter file's)
-    total = int(timesteps if timesteps is not None else stored["timesteps"] if stored else hp.pop("n_timesteps", 100000))
-    hp.pop("n_timesteps", None)
-    if total < 1:
-        raise ValueError(f"timesteps must be >= 1, found {total}")
-    for name, v in (("eval_freq", eval_freq), ("eval_episodes", eval_episodes)):
-        if isinstance(v, bool) or not isinstance(v, int) or v < (0 if name == "eval_freq" else 1):
-            raise ValueError(f"{name} must be an integer >= {0 if name == 'eval_freq' else 1}, found {v!r}")
-    n_envs = int(hp.pop("n_envs", 1))
-    noise_std = hp.pop("action_noise_std", None)
-    normalize_reward = bool(hp.pop("normalize_reward", False))
-    normalize_obs = bool(hp.pop("normalize_obs", False))
-    features = check_features(hp.pop("features", "raw"))
-    reward = check_reward(hp.pop("reward", None))
-    normalizing = normalize_reward or normalize_obs
-    # reward weights etc. for training only (evaluation scores metrics, not the reward)
-    env_kwargs = dict(hp.pop("env_kwargs", None) or {})
-    # the learned action's bound as a fraction of the torque limits: of the residual, or of a plain agent
-    hp_scale, action_scale = hp.pop("residual_scale", None), float(hp.pop("action_scale", 1.0))
-    if not residual:
-        scale = action_scale if scale is None else float(scale)
-    elif scale is None:
-        scale = float(hp_scale) if hp_scale is not None else DEFAULT_SCALE
-    check_scale(scale)  # refused here, before anything is built or written
-    ckpts = run / "checkpoints"
+    torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
+    venv = make_train_env(env_id, config["n_envs"], seed, residual, config["scale"], config["normalize_reward"],
+                          hp.get("gamma", 0.99), config["env_kwargs"], features=config["features"],
+                          reward=config["reward"], normalize_obs=config["normalize_obs"])
+    normalizing = config["normalize_reward"] or config["normalize_obs"]
+    if latest is not None and normalizing and latest[2] is not None:  # the statistics saved with that state
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        venv = VecNormalize.load(str(latest[2]), venv.venv)
+    model = _load_model(algo, latest[1], venv, device, run) if latest else _new_model(algo, config, venv, run)
+    run.mkdir(parents=True, exist_ok=True)
+    _write_config(run, config, resume)
+    done, start = int(model.num_timesteps), time.perf_counter()
+    inputs = None if config["features"] == "raw" and not config["normalize_obs"] else (
+        lambda: agent_inputs(model.get_env(), env_id, config["env_kwargs"], config["features"], config["normalize_obs"]))
+    callbacks = _callbacks(config, run, checkpoint_freq, hasattr(model, "replay_buffer"), normalizing, progress,
+                           done, eval_freq, eval_episodes, inputs)
+    try:
+        if config["timesteps"] > done:
+            model.learn(total_timesteps=config["timesteps"] - done, reset_num_timesteps=False, callback=callbacks,
+                        tb_log_name="tb")
+    except KeyboardInterrupt:  # keep what was learned: the saved state resumes from here
+        _finish(run, model, venv, config, normalizing, inputs, done, start, resume)
+        raise
+    _finish(run, model, venv, config, normalizing, inputs, done, start, resume)
+    return run
+
+
+def _check_resumable(run: Path, total: int, resume: bool):
+    """The state to resume from (see :func:`_resume_point`), or None for a new run; refuses what cannot
+    be resumed or would be overwritten."""
     latest = _resume_point(run) if resume else None
     if resume and latest is None:
-        raise ValueError(f"--resume: no checkpoint in {ckpts} and no finished model.zip in {run}")
+        raise ValueError(f"--resume: no checkpoint in {run / 'checkpoints'} and no finished model.zip in {run}")
     if resume and total < latest[0]:
         raise ValueError(f"--timesteps {total} is below the {latest[0]} steps {run} has done already; "
                          f"resume to at least {latest[0]}")
     if not resume and (run / "model.zip").exists():
         raise ValueError(f"{run} already holds a trained model; pass --resume, another --seed or another --out")
-    if algo in ("sac", "td3") and total <= int(hp.get("learning_starts", 100)):
-        warnings.warn(f"{algo}: {total} timesteps do not exceed learning_starts={hp.get('learning_starts', 100)}; "
-                      f"the run will make no gradient step", stacklevel=2)
-    import torch
+    return latest
 
-    torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
-    venv = make_train_env(env_id, n_envs, seed, residual, scale, normalize_reward, hp.get("gamma", 0.99), env_kwargs,
-                          features=features, reward=reward, normalize_obs=normalize_obs)
-    if resume and normalizing and latest[2] is not None:  # the normalisation statistics saved with that state
-        from stable_baselines3.common.vec_env import VecNormalize
 
-        venv = VecNormalize.load(str(latest[2]), venv.venv)
-    cls = getattr(sb3, algo.upper())
-    if resume:
-        steps_done, path, _ = latest
-        try:
-            model = cls.load(path, env=venv, device=device, tensorboard_log=str(run / "tb"))
-        except Exception as e:  # noqa: BLE001 - any failure to read it means it is not usable
-            raise ValueError(f"checkpoint {path} is corrupted or unreadable ({type(e).__name__}: {e}); "
-                             f"not retraining over it") from e
-        buffer = path.with_name(path.stem.replace("model_", "model_replay_buffer_") + ".pkl")
-        if hasattr(model, "load_replay_buffer") and buffer.exists():
-            model.load_replay_buffer(buffer)
-    else:
-        extra = {}
-        if noise_std is not None:
-            n = venv.action_space.shape[0]
-            extra["action_noise"] = NormalActionNoise(np.zeros(n), float(noise_std) * np.ones(n))
-        try:  # bad hyperparameters, types or device fail here, before a run folder exists
-            model = cls(env=venv, seed=seed, device=device, tensorboard_log=str(run / "tb"), verbose=0, **hp, **extra)
-        except (TypeError, ValueError, RuntimeError, AssertionError) as e:
-            given = ", ".join(f"{k}={v!r}" for k, v in hp.items())
-            raise ValueError(f"{algo} cannot be built with these hyperparameters ({given}, device={device!r}): "
-                             f"{type(e).__name__}: {e}") from None
-    run.mkdir(parents=True, exist_ok=True)
-    config = {"algo": algo, "env_id": env_id, "seed": seed, "timesteps": total, "residual": residual, "scale": scale,
-              "device": device, "env_kwargs": env_kwargs, "features": features, "normalize_obs": normalize_obs,
-              "reward": reward, "hyperparameters": hp}
+def _load_model(algo: str, path: Path, venv, device: str, run: Path):
+    import stable_baselines3 as sb3
+
+    try:
+        model = getattr(sb3, algo.upper()).load(path, env=venv, device=device, tensorboard_log=str(run / "tb"))
+    except Exception as e:  # noqa: BLE001 - any failure to read it means it is not usable
+        raise ValueError(f"checkpoint {path} is corrupted or unreadable ({type(e).__name__}: {e}); "
+                         f"not retraining over it") from e
+    buffer = path.with_name(path.stem.replace("model_", "model_replay_buffer_") + ".pkl")
+    if hasattr(model, "load_replay_buffer") and buffer.exists():
+        model.load_replay_buffer(buffer)
+    return model
+
+
+def _new_model(algo: str, config: dict, venv, run: Path):
+    import stable_baselines3 as sb3
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    hp, extra = config["hyperparameters"], {}
+    if config["action_noise_std"] is not None:
+        n = venv.action_space.shape[0]
+        extra["action_noise"] = NormalActionNoise(np.zeros(n), float(config["action_noise_std"]) * np.ones(n))
+    try:  # bad hyperparameters, types or device fail here, before a run folder exists
+        return getattr(sb3, algo.upper())(env=venv, seed=config["seed"], device=config["device"],
+                                          tensorboard_log=str(run / "tb"), verbose=0, **hp, **extra)
+    except (TypeError, ValueError, RuntimeError, AssertionError) as e:
+        given = ", ".join(f"{k}={v!r}" for k, v in hp.items())
+        raise ValueError(f"{algo} cannot be built with these hyperparameters ({given}, device={config['device']!r}): "
+                         f"{type(e).__name__}: {e}") from None
+
+
+def _write_config(run: Path, config: dict, resume: bool) -> None:
     _atomic(run / "config.yml", yaml.safe_dump(config, sort_keys=False))
     command = (" ".join(shlex.quote(a) for a in ["robustarms"] + sys.argv[1:])
                if os.path.basename(sys.argv[0]).startswith("robustarms") else f"train({config})")
     history = (run / "command.txt").read_text(encoding="utf-8") if resume and (run / "command.txt").exists() else ""
     _atomic(run / "command.txt", history + command + "\n")  # every command that trained this run, in order
 
-    done = int(model.num_timesteps)
-    start = time.perf_counter()
+
+def _callbacks(config: dict, run: Path, checkpoint_freq: int, buffers: bool, normalizing: bool, progress: bool,
+               done: int, eval_freq: int, eval_episodes: int, inputs):
+    from stable_baselines3.common.callbacks import CallbackList
+
     from .curves import learning_curve_callback
 
-    inputs = None if features == "raw" and not normalize_obs else (
-        lambda: agent_inputs(model.get_env(), env_id, env_kwargs, features, normalize_obs))
-    curve = learning_curve_callback(env_id, env_kwargs, residual, scale, eval_freq if eval_freq > 0 else 2**62,
-                                    eval_episodes, run, f"{policy_name(algo, residual)} on {env_id}, seed {seed}", inputs)
-    callbacks = CallbackList([_checkpoints(max(1, checkpoint_freq // n_envs), ckpts, hasattr(model, "replay_buffer"),
-                                           normalizing), _Progress(total, done, progress), curve])
-    if total > done:
-        model.learn(total_timesteps=total - done, reset_num_timesteps=False, callback=callbacks, tb_log_name="tb")
+    name = policy_name(config["algo"], config["residual"])
+    curve = learning_curve_callback(config["env_id"], config["env_kwargs"], config["residual"], config["scale"],
+                                    eval_freq if eval_freq > 0 else 2**62, eval_episodes, run,
+                                    f"{name} on {config['env_id']}, seed {config['seed']}", inputs)
+    return CallbackList([_checkpoints(max(1, checkpoint_freq // config["n_envs"]), run / "checkpoints", buffers,
+                                      normalizing), _Progress(config["timesteps"], done, progress), curve])
+
+
+def _finish(run: Path, model, venv, config: dict, normalizing: bool, inputs, done: int, start: float, resume: bool) -> None:
+    """The run folder's end state: model, statistics, inputs, how to load it, and the wall time."""
     tmp = run / ".model.tmp.zip"
     model.save(tmp)
     os.replace(tmp, run / "model.zip")
@@ -299,8 +378,9 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
         venv.save(str(run / "vecnormalize.pkl"))
     if inputs is not None:  # what the agent sees, for load_policy
         _atomic(run / "inputs.json", json.dumps(inputs().to_dict()) + "\n")
-    for name, text in (("algo.txt", algo), ("kind.txt", "residual" if residual else "rl"),
-                       ("name.txt", policy_name(algo, residual))):
+    residual, scale = config["residual"], config["scale"]
+    for name, text in (("algo.txt", config["algo"]), ("kind.txt", "residual" if residual else "rl"),
+                       ("name.txt", policy_name(config["algo"], residual))):
         _atomic(run / name, text + "\n")
     if residual or scale != 1.0:
         _atomic(run / "residual.json", json.dumps({"base": residual, "scale": scale}) + "\n")
@@ -308,7 +388,6 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     wall = time.perf_counter() - start + float(prev.get("wall_s", 0.0))
     _atomic(run / "train.json", json.dumps({"steps": int(model.num_timesteps), "wall_s": wall, "resumed_from": done,
                                             "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}, indent=2))
-    return run
 
 
 def _atomic(path: Path, text: str) -> None:
