@@ -18,6 +18,7 @@ from robustarms.baselines import policy_names
 
 from . import results
 
+
 class HELP(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
     """Defaults shown after every option (unless its help states its own); descriptions keep their line breaks."""
 
