@@ -89,7 +89,12 @@ class PhasePolicy:
         return self._kernel.torques(obs)
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
-        """SB3's signature: normalized actions of the active joints, clipped to [-1, 1]."""
+        """SB3's signature: normalized actions of the active joints, clipped to [-1, 1]. A NaN or inf in
+        the observation is refused (a law's torques would be NaN, and NaN survives the clip)."""
+        if not np.isfinite(observation).all():
+            bad = np.argwhere(~np.isfinite(np.asarray(observation, float)))[0].tolist()
+            raise ValueError(f"predict: the observation holds a non-finite value at index {bad}; "
+                             f"the {type(self).__name__} cannot act on it")
         tau = self._single(observation)
         if tau is None:
             tau = self.torques(observation)

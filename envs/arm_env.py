@@ -35,6 +35,10 @@ OBS_FIELDS = ("q", "qd", "q_ref", "qd_ref", "qdd_ref", "controlled", "locked", "
 RESET_OPTIONS = ("load", "q0", "disturbance")
 
 
+MAX_FRAME_SKIP = 1000  # physics steps per control step (1 µs at the UArm II's 5 ms period)
+MAX_EPISODE_STEPS = 1_000_000  # control steps per episode (83 min at 5 ms); episodes are held whole
+
+
 @dataclass(frozen=True)
 class ObsLayout:
     """Where each quantity sits in the flat observation vector of an n-joint arm.
@@ -137,11 +141,14 @@ class ArmEnv(gym.Env):
         self.max_speed = _number("max_speed", max_speed, strict=True)
         self.reset_noise_scale = _number("reset_noise_scale", reset_noise_scale)
 
-        self.physics = self.make_physics(self.plant_params, timestep)
-        self.dt = self.physics.timestep * self.frame_skip
         self.plan_table = PlanTable(self.plan, self.setpoint, n)
         self.duration = float(self.plan_table.end[-1] + hold_time)
-        self.episode_steps = int(math.ceil(self.duration / self.dt - 1e-9))
+        self.episode_steps = int(math.ceil(self.duration / (timestep * self.frame_skip) - 1e-9))
+        if self.episode_steps > MAX_EPISODE_STEPS:  # the batched env and the metrics hold whole episodes
+            raise ValueError(f"hold_time={hold_time:g} s and the plan make an episode of {self.duration:g} s, "
+                             f"{self.episode_steps} control steps; at most {MAX_EPISODE_STEPS} are allowed")
+        self.physics = self.make_physics(self.plant_params, timestep)
+        self.dt = self.physics.timestep * self.frame_skip
         self.layout = ObsLayout(n)
         self.obs_slices = self.layout.slices
         self.action_space = spaces.Box(-1.0, 1.0, (int(self.active.sum()),), dtype=np.float32)
@@ -164,8 +171,8 @@ class ArmEnv(gym.Env):
         ``frame_skip × physics_timestep``; what is not given follows from the robot's control period
         (one physics step per control period when neither is given)."""
         if frame_skip is not None and not (isinstance(frame_skip, (int, np.integer)) and not isinstance(frame_skip, bool)
-                                           and frame_skip >= 1):
-            raise ValueError(f"frame_skip must be an integer >= 1 or None, found {frame_skip!r}")
+                                           and 1 <= frame_skip <= MAX_FRAME_SKIP):
+            raise ValueError(f"frame_skip must be an integer in [1, {MAX_FRAME_SKIP}] or None, found {frame_skip!r}")
         period = self.robot.control_period
         if physics_timestep is None:
             return period / (frame_skip or 1), int(frame_skip or 1)
@@ -174,7 +181,10 @@ class ArmEnv(gym.Env):
             raise ValueError(f"physics_timestep must be a number > 0 (s) or None, found {physics_timestep!r}")
         if frame_skip is not None:
             return float(ts), int(frame_skip)
-        steps = int(round(period / ts))
+        steps = int(round(period / ts)) if period / ts < 2 * MAX_FRAME_SKIP else 2 * MAX_FRAME_SKIP
+        if steps > MAX_FRAME_SKIP:
+            raise ValueError(f"physics_timestep={ts!r} would take more than {MAX_FRAME_SKIP} physics steps per "
+                             f"control period of {period} s; at least {period / MAX_FRAME_SKIP:g} s")
         if steps < 1 or abs(steps * ts - period) > 1e-9 * period:
             raise ValueError(f"physics_timestep={ts!r} does not divide the control period of {period} s; "
                              f"pass frame_skip too, or a divisor such as {period / 5:g}")
@@ -258,6 +268,8 @@ class ArmEnv(gym.Env):
     # --- Gymnasium API ---------------------------------------------------------------------------
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
+        if options is not None and not isinstance(options, dict):
+            raise ValueError(f"reset options must be a dict of {', '.join(RESET_OPTIONS)}, found {options!r}")
         options = dict(options or {})
         unknown = set(options) - set(RESET_OPTIONS)
         if unknown:
@@ -277,7 +289,10 @@ class ArmEnv(gym.Env):
     def step(self, action):
         if np.iscomplexobj(action):
             raise ValueError(f"action must be real, found {action!r}")
-        a = np.asarray(action, dtype=float)
+        try:
+            a = np.asarray(action, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"action must be an array of real numbers, found {action!r}") from None
         if a.shape != self.action_space.shape:
             raise ValueError(f"Action dimension mismatch: expected shape {self.action_space.shape} but found {a.shape}")
         if not np.all(np.isfinite(a)):

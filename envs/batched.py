@@ -148,6 +148,8 @@ class BatchedArmEnv(VectorEnv):
 
     # --- reset -----------------------------------------------------------------------------------
     def reset(self, *, seed=None, options=None):
+        if options is not None and not isinstance(options, dict):
+            raise ValueError(f"reset options must be a dict of {', '.join(RESET_OPTIONS)}, reset_mask, found {options!r}")
         options = dict(options or {})
         mask = np.asarray(options.pop("reset_mask", np.ones(self.num_envs, bool)), bool)
         unknown = set(options) - set(RESET_OPTIONS)
@@ -193,7 +195,12 @@ class BatchedArmEnv(VectorEnv):
 
     # --- step ------------------------------------------------------------------------------------
     def step(self, actions):
-        a = np.asarray(actions, float)
+        if np.iscomplexobj(actions):
+            raise ValueError(f"actions must be real, found {actions!r}")
+        try:
+            a = np.asarray(actions, float)
+        except (TypeError, ValueError):
+            raise ValueError(f"actions must be an array of real numbers, found {actions!r}") from None
         if a.shape != self.action_space.shape:
             raise ValueError(f"actions: expected shape {self.action_space.shape} but found {a.shape}")
         if not np.all(np.isfinite(a)):

@@ -205,7 +205,8 @@ def make_disturbance(spec, n: int, amplitude: float | None, paper_amplitude: flo
         return spec
     if callable(spec):
         return CallableDisturbance(n, spec)
-    if amplitude is not None and not (np.isfinite(amplitude) and amplitude >= 0):
+    number = isinstance(amplitude, (int, float, np.integer, np.floating)) and not isinstance(amplitude, bool)
+    if amplitude is not None and not (number and np.isfinite(amplitude) and amplitude >= 0):
         raise ValueError(f"disturbance_amplitude must be a finite number >= 0, found {amplitude!r}")
     if spec == "none" or spec is None:
         return NoDisturbance(n)

@@ -17,7 +17,12 @@ GRAVITY = 9.81
 
 
 def _vec(name: str, value, n: int) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
+    try:
+        arr = np.asarray(value, dtype=float) if not isinstance(value, bool) else None
+    except (TypeError, ValueError):
+        arr = None
+    if arr is None:
+        raise ValueError(f"{name}: expected finite non-negative numbers (a scalar or {n} values), found {value!r}")
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     if arr.shape != (n,):

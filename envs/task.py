@@ -38,12 +38,14 @@ def joint_vector(name: str, value, n: int) -> np.ndarray:
 
 
 def load_range(load) -> tuple[float, float]:
-    """``(low, high)`` of a load given as a number or a pair, with ``0 <= low <= high``."""
+    """``(low, high)`` of a load given as a number or a pair, with ``0 <= low <= high <= 1``: ε is the
+    payload as a fraction of the robot's rated one (``LoadModel``: m_L = ε·mass_max), and above 1 it
+    would extrapolate the payload model past what the papers' robots carry."""
     lo, hi = (load, load) if np.ndim(load) == 0 else tuple(load) if len(load) == 2 else (None, None)
     if lo is None or not all(isinstance(v, (int, float, np.floating, np.integer)) for v in (lo, hi)):
         raise ValueError(f"load must be a number or a (low, high) pair, found {load!r}")
-    if not (np.isfinite(lo) and np.isfinite(hi)) or lo < 0 or hi < lo:
-        raise ValueError(f"load must satisfy 0 <= low <= high (finite), found {load!r}")
+    if not (np.isfinite(lo) and np.isfinite(hi)) or lo < 0 or hi < lo or hi > 1:
+        raise ValueError(f"load must satisfy 0 <= low <= high <= 1 (ε, a fraction of the rated payload), found {load!r}")
     return float(lo), float(hi)
 
 

@@ -224,8 +224,21 @@ def register_ids() -> None:
     for version, ids in IDS.items():
         for config, env_id in zip(CONFIGS, ids, strict=True):
             if env_id not in registry:
-                register(id=env_id, entry_point="robustarms.envs.uarm2:UArmIIEnv",
-                         kwargs={"config": config, **VERSIONS[version]})
+                register(id=env_id, entry_point="robustarms.envs.uarm2:make_registered",
+                         kwargs={"id_config": config, **VERSIONS[version]})
+
+
+def make_registered(id_config: str, config: str | None = None, **kwargs) -> "UArmIIEnv":
+    """The registered ids' entry point: the id fixes the configuration, so a ``config`` keyword that
+    contradicts it (``gym.make("robustarms/UArmII-AAA-v1", config="PAP")``, which would run PAP under
+    the AAA id) is refused."""
+    if config is not None and config not in CONFIGS:
+        return UArmIIEnv(config, **kwargs)  # refused there, with the valid configurations
+    if config is not None and config != id_config:
+        raise ValueError(f"config={config!r} contradicts the id, whose configuration is {id_config}; "
+                         f"make robustarms/UArmII-{config}-v{LATEST} instead" if config in CONFIGS else
+                         f"config={config!r} contradicts the id, whose configuration is {id_config}")
+    return UArmIIEnv(id_config, **kwargs)
 
 
 LATEST_IDS = IDS[LATEST]

@@ -73,8 +73,20 @@ def check_writable(path: str | None, what: str, folder: bool = False) -> None:
     parent = os.path.dirname(os.path.abspath(path))
     while not os.path.exists(parent):
         parent = os.path.dirname(parent)
-    if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
+    if not os.path.isdir(parent) or not _can_create_in(parent):
         raise ValueError(f"{what} {path!r} cannot be created: {parent!r} is not a writable folder")
+
+
+def _can_create_in(folder: str) -> bool:
+    """Whether a file can be made in ``folder`` (tried, not inferred from permissions: root passes
+    ``os.access`` on read-only mounts and on /proc)."""
+    import tempfile
+
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".robustarms-probe-"):
+            return True
+    except OSError:
+        return False
 
 
 def population(text: str) -> int:
@@ -95,7 +107,8 @@ def cmd_compare(args) -> int:
     check_writable(args.out, "--out", folder=True)
     res = compare(args.env, [p.strip() for p in args.policies.split(",") if p.strip()], args.episodes, args.seed,
                   args.out, dict(args.env_kwarg), full=args.full, progress=not args.quiet, force=args.force)
-    print(f"{args.env}: {args.episodes} episodes per policy, seeds {args.seed}..{args.seed + args.episodes - 1}")
+    n = args.episodes
+    print(f"{args.env}: {n} episode{'s' if n != 1 else ''} per policy, seeds {args.seed}..{args.seed + n - 1}")
     print(format_table(res["rows"]))
     print("wrote " + ", ".join(res["files"]))
     return 0
@@ -123,7 +136,7 @@ def cmd_leaderboard(args) -> int:
 
     for path, what in ((args.out, "--out"), (args.markdown, "--markdown"), (args.readme, "--readme")):
         check_writable(path, what)
-    res = run_leaderboard(args.out, args.envs.split(",") if args.envs else None,
+    res = run_leaderboard(args.out, args.envs.split(",") if args.envs is not None else None,
                           args.policies.split(",") if args.policies is not None else None, args.episodes, args.seed,
                           args.repetitions, args.population, args.iterations, args.workers, args.markdown, args.readme,
                           command=command_line(), progress=not args.quiet, backend=args.backend, address=args.address)

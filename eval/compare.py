@@ -29,11 +29,13 @@ TABLE = ("rms_error_deg", "max_error_deg", "final_error_deg", "settle_time_s", "
 def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: int = 0,
             out: str = "compare", env_kwargs: dict | None = None, full: bool = False, progress: bool = True,
             force: bool = False) -> dict:
-    """Run every policy on episodes with seeds ``seed, …, seed + episodes − 1``; write ``out/compare.csv``,
-    ``out/<policy>.png`` (episode ``seed``: positions and references, velocities, torques, disturbances,
-    phases marked) and ``out/errors.png`` (the tracking errors overlaid). ``full`` adds the worst-case
-    L2 gain and the robustness suite. ``policies`` default: the registry's default policies.
-    Returns ``{"rows": [...], "files": [...]}``."""
+    """Run every policy on episodes with seeds ``seed, …, seed + episodes − 1``; write, into
+    ``out/<env>/`` (``compare/UArmII-AAA-v1/``), ``compare.csv``, ``<policy>.png`` (episode ``seed``:
+    positions and references, velocities, torques, disturbances, phases marked) and ``errors.png`` (the
+    tracking errors overlaid). The files of an earlier comparison in that folder (``files.txt``) are
+    removed first, so no figure of a policy that is not in this comparison is left beside them.
+    ``full`` adds the worst-case L2 gain and the robustness suite. ``policies`` default: the
+    registry's default policies. Returns ``{"rows": [...], "files": [...]}``."""
     check_env_id(env_id)
     policies = policy_names(default=True) if policies is None else policies
     episodes = check_episodes(episodes)
@@ -42,25 +44,18 @@ def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: i
     loaded = [load_policy(p, probe, force) for p in policies]  # every name/path is checked before any work
     if not loaded:
         raise ValueError("compare needs at least one policy")
-    rows, records, files = [], {}, []
+    out = os.path.join(out, env_id.split("/")[-1])
+    records, files = {}, []
     seen = {}
     for pol in loaded:  # two models with one name (two "ppo" runs) get distinct rows and figures
         seen[pol.name] = seen.get(pol.name, 0) + 1
         if seen[pol.name] > 1:
             pol.name = f"{pol.name}-{seen[pol.name]}"
-    for pol in tqdm(loaded, desc="policies", unit="policy", disable=not progress):
-        venv, seeds = BatchedArmEnv(env_id, episodes, **env_kwargs), [seed + i for i in range(episodes)]
-        rec = rollout_batched(venv, pol, seeds)
-        row = {"env_id": env_id, "policy": pol.name, "kind": pol.kind, "seed": seed, **aggregate(episode_metrics(rec))}
-        row["l2_gain"] = l2_gain_nominal(venv, pol, seeds)
-        worst = worst_case_gain(env_id, pol, env_kwargs, seed=seed)["gain"] if full else math.nan
-        row["l2_gain_worst"] = max(worst, row["l2_gain"]) if full else math.nan
-        rob = robustness_suite(env_id, pol, env_kwargs, seed=seed) if full else {}
-        for c in ("robustness_score",) + CATEGORY_COLUMNS + ("robustness_error_deg",):
-            row[c] = rob.get(c, math.nan)
-        row.update(version=version(), created_at=utc_now())
-        rows.append(row)
-        records[pol.name] = rec
+    rows = [_row(env_id, pol, episodes, seed, env_kwargs, full, records) for pol in
+            tqdm(loaded, desc="policies", unit="policy", disable=not progress)]
+    _remove_earlier(out)
+    for pol in loaded:
+        rec = records[pol.name]
         short = env_id.split("/")[-1]
         files.append(episode_figure(rec, 0, f"{short}, {pol.name}, seed {seed}, load ε = {rec['load'][0]:.2f}",
                                     os.path.join(out, f"{_safe(pol.name)}.png"), plan=probe.unwrapped.plan))
@@ -69,7 +64,38 @@ def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: i
     csv_path = os.path.join(out, "compare.csv")
     results.atomic_write(csv_path, results.to_csv(rows))
     files.insert(0, csv_path)
+    results.atomic_write(os.path.join(out, "files.txt"), "".join(os.path.basename(f) + "\n" for f in files))
     return {"rows": rows, "files": files}
+
+
+def _remove_earlier(out: str) -> None:
+    """Remove the files an earlier comparison listed in ``out/files.txt`` (and nothing else)."""
+    listing = os.path.join(out, "files.txt")
+    if not os.path.exists(listing):
+        return
+    with open(listing, encoding="utf-8") as f:
+        names = [line.strip() for line in f if line.strip()]
+    for name in names:
+        path = os.path.join(out, os.path.basename(name))
+        if os.path.isfile(path):
+            os.remove(path)
+    os.remove(listing)
+
+
+def _row(env_id: str, pol, episodes: int, seed: int, env_kwargs: dict, full: bool, records: dict) -> dict:
+    """One policy's compare row (its episodes' record kept in ``records`` for the figures)."""
+    venv, seeds = BatchedArmEnv(env_id, episodes, **env_kwargs), [seed + i for i in range(episodes)]
+    rec = rollout_batched(venv, pol, seeds)
+    row = {"env_id": env_id, "policy": pol.name, "kind": pol.kind, "seed": seed, **aggregate(episode_metrics(rec))}
+    row["l2_gain"] = l2_gain_nominal(venv, pol, seeds)
+    worst = worst_case_gain(env_id, pol, env_kwargs, seed=seed)["gain"] if full else math.nan
+    row["l2_gain_worst"] = max(worst, row["l2_gain"]) if full else math.nan
+    rob = robustness_suite(env_id, pol, env_kwargs, seed=seed) if full else {}
+    for c in ("robustness_score",) + CATEGORY_COLUMNS + ("robustness_error_deg",):
+        row[c] = rob.get(c, math.nan)
+    row.update(version=version(), created_at=utc_now())
+    records[pol.name] = rec
+    return row
 
 
 def _safe(name: str) -> str:

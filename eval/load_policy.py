@@ -23,6 +23,10 @@ class LoadedPolicy:
         self.policy, self.name, self.kind = policy, name, kind
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        if not np.isfinite(observation).all():  # a network would act on NaN (or torch fail obscurely)
+            bad = np.argwhere(~np.isfinite(np.asarray(observation, float)))[0].tolist()
+            raise ValueError(f"predict: the observation holds a non-finite value at index {bad}; "
+                             f"policy {self.name!r} cannot act on it")
         return self.policy.predict(observation, state=state, episode_start=episode_start, deterministic=deterministic)
 
     def __getattr__(self, item):  # design_signals, designs, … of the analytic policies
@@ -96,6 +100,9 @@ def load_policy(name_or_path: str, env, force: bool = False) -> LoadedPolicy:
     kind = _read(folder, "kind.txt") or "rl"
     given = _read(folder, "name.txt")
     name = given if shipped else (f"{given}@{os.path.basename(folder)}" if given else os.path.basename(folder) or algo.lower())
+    if not name.isprintable() or "," in name:  # it names CSV rows and figure files
+        raise ValueError(f"model {path!r}: its name {name!r} (from name.txt or its folder) holds a comma or a "
+                         f"control character; rename the folder or name.txt")
     residual = _read(folder, "residual.json")
     if residual:
         spec = json.loads(residual)  # base None: a plain agent acting on a fraction of the torque range

@@ -40,8 +40,14 @@ def read(path: str) -> list[dict]:
     """Rows of an existing leaderboard ([] if the file does not exist)."""
     if not os.path.exists(path):
         return []
-    with open(path, newline="", encoding="utf-8") as f:
-        rows = list(csv.reader(f))
+    if os.path.isdir(path):
+        raise LeaderboardError(f"{path}: a folder, not a leaderboard CSV")
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            rows = list(csv.reader(f))
+    except (UnicodeDecodeError, csv.Error) as e:
+        raise LeaderboardError(f"{path}: not a text CSV ({type(e).__name__}: {e}); not a leaderboard, not "
+                               f"overwriting it") from None
     if not rows:
         raise LeaderboardError(f"{path}: empty file, not a leaderboard (expected the header {','.join(COLUMNS)})")
     header = tuple(RENAMED.get(c, c) for c in rows[0])
@@ -122,7 +128,11 @@ def to_csv(rows: list[dict]) -> str:
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(header)
     for r in rows:
-        w.writerow([_fmt(r.get(c)) for c in header])
+        cells = [_fmt(r.get(c)) for c in header]
+        bad = [(c, v) for c, v in zip(header, cells, strict=True) if isinstance(v, str) and not v.isprintable()]
+        if bad:  # a \r or \n in a cell writes a CSV that reading refuses
+            raise ValueError(f"CSV cell {bad[0][0]}={bad[0][1]!r} holds a control character; nothing written")
+        w.writerow(cells)
     return buf.getvalue()
 
 

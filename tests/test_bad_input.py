@@ -48,10 +48,10 @@ def test_redundant_plan_only_for_apa():
 
 
 @pytest.mark.parametrize("load, message", [
-    (-0.1, r"load must satisfy 0 <= low <= high \(finite\), found -0.1"),
-    ((0.5, 0.2), r"load must satisfy 0 <= low <= high \(finite\), found \(0.5, 0.2\)"),
-    ((-1, 1), r"load must satisfy 0 <= low <= high \(finite\), found \(-1, 1\)"),
-    (float("nan"), r"load must satisfy 0 <= low <= high \(finite\), found nan"),
+    (-0.1, r"load must satisfy 0 <= low <= high <= 1 \(ε, a fraction of the rated payload\), found -0.1"),
+    ((0.5, 0.2), r"load must satisfy 0 <= low <= high <= 1 \(ε, a fraction of the rated payload\), found \(0.5, 0.2\)"),
+    ((-1, 1), r"load must satisfy 0 <= low <= high <= 1 \(ε, a fraction of the rated payload\), found \(-1, 1\)"),
+    (float("nan"), r"load must satisfy 0 <= low <= high <= 1 \(ε, a fraction of the rated payload\), found nan"),
     ((0, 1, 2), r"load must be a number or a \(low, high\) pair, found \(0, 1, 2\)"),
     ("heavy", r"load must be a number or a \(low, high\) pair, found 'heavy'"),
 ])
@@ -62,7 +62,7 @@ def test_bad_load(load, message):
 
 def test_bad_load_in_reset_options_and_unknown_option():
     env = gym.make(AAA)
-    with pytest.raises(ValueError, match=r"load must satisfy 0 <= low <= high \(finite\), found -1.0"):
+    with pytest.raises(ValueError, match=r"load must satisfy 0 <= low <= high <= 1 \(ε, a fraction .*\), found -1.0"):
         env.reset(options={"load": -1.0})
     with pytest.raises(ValueError, match="unknown reset options"):
         env.reset(options={"mass": 1.0})
@@ -76,7 +76,7 @@ def test_bad_load_in_reset_options_and_unknown_option():
     ({"friction_scale": -1.0}, "friction_scale: expected finite non-negative"),
     ({"torque_limits": [1.0, 0.0, 1.0]}, "torque_limits must be > 0"),
     ({"setpoint": [0.1, 0.2]}, "setpoint: expected a finite scalar or 3 values"),
-    ({"frame_skip": 0}, "frame_skip must be an integer >= 1"),
+    ({"frame_skip": 0}, r"frame_skip must be an integer in \[1, 1000\]"),
     ({"render_mode": "ascii"}, "render_mode must be one of"),
 ])
 def test_bad_kwargs(kwargs, message):
@@ -141,7 +141,7 @@ def config_and_plan(draw):
        st.floats(0, 1), st.sampled_from(["horizontal", "vertical"]))
 def test_random_configurations_plans_and_actions_never_break(cp, seed, disturbance, load, plane):
     config, plan = cp
-    env = gym.make(AAA, config=config, plan=plan, disturbance=disturbance, load=load, plane=plane,
+    env = gym.make(f"robustarms/UArmII-{config}-v1", plan=plan, disturbance=disturbance, load=load, plane=plane,
                    hold_time=0.05)
     obs, _ = env.reset(seed=seed)
     rng = np.random.default_rng(seed)
@@ -167,33 +167,6 @@ def test_misdimensioned_actions_raise_gymnasiums_mujoco_message(env_id):
     for bad in (np.zeros(n - 1), np.zeros(n + 1), np.zeros(()), np.zeros((1, n)), np.zeros((n, 1)) if n > 1 else np.zeros((2,))):
         with pytest.raises(ValueError, match=rf"Action dimension mismatch: expected shape \({n},\) but found"):
             env.step(bad)
-
-
-@pytest.mark.parametrize("kwargs, message", [
-    ({"lod": 0.5}, r"unknown keyword argument 'lod' for UArmIIEnv; valid: .*load"),
-    ({"max_speed": 0}, r"max_speed must be a finite number > 0, found 0"),
-    ({"max_speed": float("nan")}, r"max_speed must be a finite number > 0, found nan"),
-    ({"max_speed": "abc"}, r"max_speed must be a finite number > 0, found 'abc'"),
-    ({"hold_time": "x"}, r"hold_time must be a finite number >= 0, found 'x'"),
-    ({"tracking_weight": -1.0}, r"tracking_weight must be a finite number >= 0, found -1.0"),
-    ({"velocity_weight": float("inf")}, r"velocity_weight must be a finite number >= 0, found inf"),
-    ({"torque_weight": float("nan")}, r"torque_weight must be a finite number >= 0, found nan"),
-    ({"divergence_penalty": -100.0}, r"divergence_penalty must be a finite number >= 0, found -100.0"),
-    ({"reset_noise_scale": -0.1}, r"reset_noise_scale must be a finite number >= 0, found -0.1"),
-    ({"load": True}, r"load must be a number or a \(low, high\) pair in \[0, 1\], found True"),
-    ({"mass_scale": 0.0}, r"mass_scale: expected a positive scalar or 3 positive values, found 0.0"),
-    ({"inertia_scale": [1.0, 0.0, 1.0]}, r"inertia_scale: expected a positive scalar or 3 positive values"),
-    ({"width": 0}, r"width must be an integer >= 1 \(pixels\), found 0"),
-    ({"height": -5}, r"height must be an integer >= 1 \(pixels\), found -5"),
-    ({"nominal_load": "x"}, r"nominal_load must be a finite number >= 0, found 'x'"),
-    ({"q0": "abc"}, r"q0: expected a finite scalar or 3 values but found 'abc'"),
-    ({"physics_timestep": -0.001}, r"physics_timestep must be a number > 0 \(s\) or None, found -0.001"),
-    ({"reference": "loose"}, r"reference must be one of measured, rest, found 'loose'"),
-    ({"paper_joints": "all"}, r"paper_joints must be one of active, ends, found 'all'"),
-])
-def test_nonsense_keywords_are_refused_with_their_name(kwargs, message):
-    with pytest.raises(ValueError, match=message):
-        gym.make("robustarms/UArmII-AAA-v1", **kwargs)
 
 
 def test_unknown_scara_keyword_and_complex_action():

@@ -2,6 +2,7 @@
 
 import csv
 import json
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -44,16 +45,37 @@ def test_eval_writes_json_keyed_by_metric_names(tmp_path):
     assert m["gamma"] == 3.0 and 0 < m["l2_gain"] < 10
 
 
-def test_compare_writes_table_csv_and_figures(tmp_path, capsys):
+def test_compare_writes_table_csv_and_figures_into_the_env_s_folder(tmp_path, capsys):
     assert main(["compare", "--env", AAA, "--policies", "hinf,pd", "--out", str(tmp_path), "--episodes", "2",
                  "--quiet"]) == 0
     text = capsys.readouterr().out
-    assert "hinf" in text and "rms_error_deg" in text
-    with open(tmp_path / "compare.csv", newline="") as f:
+    assert "hinf" in text and "rms_error_deg" in text and "2 episodes per policy" in text
+    folder = tmp_path / AAA.split("/")[-1]
+    with open(folder / "compare.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     assert [r["policy"] for r in rows] == ["hinf", "pd"] and all(r["episodes"] == "2" for r in rows)
+    assert all(r["created_at"].startswith("20") and r["created_at"].endswith("+00:00") for r in rows)
     for name in ("hinf.png", "pd.png", "errors.png"):
-        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert (folder / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    (folder / "notes.txt").write_text("mine")  # not compare's: it stays
+    assert main(["compare", "--env", AAA, "--policies", "pd", "--out", str(tmp_path), "--episodes", "1", "--quiet"]) == 0
+    assert "1 episode per policy" in capsys.readouterr().out
+    assert sorted(p.name for p in folder.iterdir()) == ["compare.csv", "errors.png", "files.txt", "notes.txt", "pd.png"]
+
+
+def test_a_model_whose_name_holds_a_control_character_or_comma_is_refused(tmp_path):
+    import shutil
+
+    from robustarms.eval.load_policy import models_folder
+
+    src = Path(models_folder()) / "UArmII-AAA-v1" / "ppo"
+    for bad in ("a,b", "x\ry"):
+        run = tmp_path / bad
+        shutil.copytree(src, run)
+        with pytest.raises(ValueError, match="holds a comma or a control character"):
+            load_policy(str(run), gym.make("robustarms/UArmII-AAA-v1"))
+    with pytest.raises(ValueError, match=r"CSV cell policy='x\\ry' holds a control character; nothing written"):
+        lb.to_csv([{"env_id": AAA, "policy": "x\ry"}])
 
 
 @pytest.mark.parametrize("argv, message", [
