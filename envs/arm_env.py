@@ -8,6 +8,7 @@ simulation is :mod:`.physics`.
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 
@@ -264,6 +265,18 @@ class ArmEnv(gym.Env):
     def final_targets(self) -> np.ndarray:
         """Where each joint should be at the end of the plan (its last phase target)."""
         return self.plan_table.final_targets(self.q0)
+
+    def __deepcopy__(self, memo):
+        """A copy that continues the episode exactly as the original would: the simulation state
+        (MjData), the task (step count, phase, hold values), the disturbance table and the random
+        generator are copied (a renderer is not: the copy opens its own). Pickling instead makes a
+        fresh env from the constructor arguments, as Gymnasium's ``EzPickle`` does."""
+        cls = type(self)
+        new = cls.__new__(cls)
+        memo[id(self)] = new
+        for k, v in self.__dict__.items():
+            new.__dict__[k] = None if k == "_renderer" else copy.deepcopy(v, memo)
+        return new
 
     # --- Gymnasium API ---------------------------------------------------------------------------
     def reset(self, *, seed=None, options=None):

@@ -300,3 +300,25 @@ def test_rgb_array_frame():
     assert frame.shape == (120, 160, 3) and frame.dtype == np.uint8
     assert frame.std() > 5.0 and len(np.unique(frame.reshape(-1, 3), axis=0)) > 20
     env.close()
+
+
+@pytest.mark.parametrize("env_id", ["robustarms/UArmII-PAP-v1", "robustarms/SCARA-v1"])
+def test_a_deep_copy_mid_episode_continues_exactly_as_the_original(env_id):
+    """Simulation state, phase, step count, disturbance and random generator are copied: the copy and
+    the original give bitwise the same steps, and the same next episode (from their generators)."""
+    import copy
+
+    env = gym.make(env_id)
+    env.reset(seed=3)
+    n = env.action_space.shape
+    for _ in range(120):  # into PAP's second phase
+        env.step(np.full(n, 0.2))
+    twin = copy.deepcopy(env)
+    assert twin.unwrapped.physics.data is not env.unwrapped.physics.data
+    for k in range(200):
+        a = np.full(n, 0.1 * np.sin(k))
+        s, t = env.step(a), twin.step(a)
+        np.testing.assert_array_equal(s[0], t[0])
+        assert s[1] == t[1] and s[4]["phase"] == t[4]["phase"]
+    np.testing.assert_array_equal(env.reset()[0], twin.reset()[0])
+    assert env.unwrapped.load == twin.unwrapped.load
