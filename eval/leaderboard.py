@@ -105,7 +105,8 @@ def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None,
 
 def _readme_parts(path: str) -> tuple[str, str]:
     """The text before the begin marker and after the end marker of ``path``."""
-    text = open(path, encoding="utf-8").read()
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
     if README_BEGIN not in text or README_END not in text:
         raise ValueError(f"{path}: no {README_BEGIN} … {README_END} markers to put the table between")
     head, rest = text.split(README_BEGIN, 1)

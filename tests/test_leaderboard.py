@@ -151,3 +151,63 @@ def test_unknown_backend_is_refused_before_any_work(tmp_path):
     with pytest.raises(ValueError, match="unknown backend 'dask'; valid: local, ray"):
         run_leaderboard(str(tmp_path / "lb.csv"), backend="dask")
     assert not (tmp_path / "lb.csv").exists()
+
+
+def test_extra_columns_are_kept_and_a_replaced_row_is_replaced_whole(tmp_path):
+    """A user's own column after the documented ones survives every update; a replaced row takes the new
+    row's values in every column (no cell of the old row lingers, the extra one included)."""
+    path = tmp_path / "lb.csv"
+    old = [dict(_row(policy="pd", rms=1.0), notes="tuned by hand"), dict(_row(policy="hinf", rms=2.0), notes="paper")]
+    path.write_text(lb.to_csv(old))
+    new = _row(policy="pd", rms=9.0)
+    new["l2_gain"] = 7.0
+    lb.update(str(path), [new])
+    rows = {r["policy"]: r for r in lb.read(str(path))}
+    header = path.read_text().splitlines()[0].split(",")
+    assert header[-1] == "notes" and header[: len(lb.COLUMNS)] == list(lb.COLUMNS)
+    assert rows["hinf"]["notes"] == "paper" and rows["hinf"]["rms_error_deg"] == "2"
+    assert rows["pd"]["rms_error_deg"] == "9" and rows["pd"]["l2_gain"] == "7" and rows["pd"]["notes"] == ""
+
+
+def test_readme_table_goes_between_the_markers_and_nothing_else_changes(tmp_path):
+    from robustarms.eval.leaderboard import README_BEGIN, README_END, write_readme_table
+
+    readme = tmp_path / "README.md"
+    head, tail = "# Title\n\nbefore ✓\n", "\nafter\n## More\n"
+    readme.write_text(f"{head}{README_BEGIN}\nold table\n{README_END}{tail}")
+    write_readme_table(str(readme), "| a |\n|---|\n| 1 |\n")
+    write_readme_table(str(readme), "| b |\n|---|\n| 2 |\n")  # a second run replaces, never appends
+    assert readme.read_text() == f"{head}{README_BEGIN}\n| b |\n|---|\n| 2 |\n{README_END}{tail}"
+
+
+def test_a_readme_without_markers_is_refused_before_any_pair_runs(tmp_path):
+    from robustarms.eval.leaderboard import run_leaderboard
+
+    readme = tmp_path / "README.md"
+    readme.write_text("# no markers here\n")
+    with pytest.raises(ValueError, match="no <!-- leaderboard:begin --> … <!-- leaderboard:end --> markers|no .* markers"):
+        run_leaderboard(str(tmp_path / "lb.csv"), envs=["robustarms/UArmII-AAA-v1"], policies=["pd"], readme=str(readme))
+    assert not (tmp_path / "lb.csv").exists() and readme.read_text() == "# no markers here\n"
+
+
+@pytest.mark.parametrize("envs, policies, whole", [(None, None, True), (["robustarms/SCARA-v1"], None, False),
+                                                   (None, ["pd"], False)])
+def test_the_meta_file_is_written_only_for_a_whole_run(tmp_path, monkeypatch, envs, policies, whole):
+    """The meta file says how long the whole leaderboard takes, so a partial run must not write it
+    (the pairs themselves are stubbed: what is tested is the bookkeeping)."""
+    import json
+
+    from robustarms.eval import leaderboard
+
+    def fake_jobs(fn, todo, backend, workers, address):
+        for env_id, policy, _ in todo:
+            yield dict(_row(env=env_id, policy=policy), kind="baseline")
+
+    monkeypatch.setattr(leaderboard, "run_jobs", fake_jobs)
+    out = tmp_path / "lb.csv"
+    res = leaderboard.run_leaderboard(str(out), envs=envs, policies=policies, progress=False)
+    meta = tmp_path / "lb.csv.meta.json"
+    assert meta.exists() == whole
+    if whole:
+        m = json.loads(meta.read_text())
+        assert m["pairs"] == res["pairs"] == len(lb.read(str(out))) and m["wall_s"] >= 0
