@@ -146,6 +146,19 @@ class BatchedArmEnv(VectorEnv):
         accepts), e.g. the robustness suite's torque pulses."""
         self._disturbances[i] = self._protos[i].make_disturbance(disturbance)
 
+    def instance_np_random(self, i: int) -> np.random.Generator:
+        """Instance ``i``'s generator (made unseeded if it has none yet, as Gymnasium's ``np_random``);
+        its episodes draw from it, and so do the robustness wrappers' unseeded streams."""
+        if self._rngs[i] is None:
+            self._rngs[i], _ = seeding.np_random(None)
+        return self._rngs[i]
+
+    def set_instance_np_random(self, i: int, generator: np.random.Generator) -> None:
+        """Give instance ``i`` this generator (as assigning Gymnasium's ``env.np_random``)."""
+        if not isinstance(generator, np.random.Generator):
+            raise ValueError(f"generator must be a numpy Generator, found {generator!r}")
+        self._rngs[i] = generator
+
     # --- reset -----------------------------------------------------------------------------------
     def reset(self, *, seed=None, options=None):
         if options is not None and not isinstance(options, dict):

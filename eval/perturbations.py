@@ -230,6 +230,18 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
         for i in self._pulsed:  # every reset of these instances, autoresets included, adds pulses
             venv.set_disturbance(i, TorquePulses(venv.disturbance(i), self.levels["pulses"][i]))
 
+    def _derive_streams(self, idx, seeds) -> None:
+        """Streams of an instance's first unseeded reset, derived from its own generator as the single
+        wrappers derive theirs from the env's (``_Seeded``): one draw each, outermost wrapper first, so
+        an instance whose generator is in the state of a single env's gives that env's streams."""
+        base = self.env.unwrapped
+        for i in idx:
+            if seeds[i] is not None:
+                continue
+            for k in reversed(PERTURBATIONS):  # perturb() nests in WRAPPERS order: the last is outermost
+                if k in _TAGS and self.levels[k][i] > 0 and self._rngs[k][i] is None:
+                    self._rngs[k][i] = np.random.default_rng(int(base.instance_np_random(i).integers(2**31)) + _TAGS[k])
+
     def _start(self, idx, seeds, obs) -> np.ndarray:
         """New episodes of instances ``idx``: streams, noise tables, lag and delay state; returns
         ``obs`` with those rows noised."""
@@ -238,8 +250,6 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
                 tag = _TAGS[k]
                 if seeds[i] is not None:
                     self._rngs[k][i] = np.random.default_rng([int(seeds[i]), tag])
-                elif self._rngs[k][i] is None:
-                    self._rngs[k][i] = np.random.default_rng()
                 if self.levels[k][i] > 0:
                     self._noise[k][i] = self._rngs[k][i].standard_normal((self._T + 1, self._width[k]))
         self._k[idx], self._a[idx] = 0, 0.0
@@ -265,9 +275,10 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
         seeds = [None] * self.num_envs if seed is None else (
             [seed + i for i in range(self.num_envs)] if np.ndim(seed) == 0 else list(seed))
         idx = np.flatnonzero(mask)
+        self._derive_streams(idx, seeds)
         for i in self._pulsed:  # the pulses' own stream, seeded like RandomTorquePulses'
-            if mask[i] and (seeds[i] is not None or self._rngs["pulses"][i] is None):
-                self._rngs["pulses"][i] = np.random.default_rng(None if seeds[i] is None else [int(seeds[i]), 3])
+            if mask[i] and seeds[i] is not None:
+                self._rngs["pulses"][i] = np.random.default_rng([int(seeds[i]), _TAGS["pulses"]])
             self.env.disturbance(i).pulse_rng = self._rngs["pulses"][i]
         obs, info = self.env.reset(seed=seed, options=options)
         self._autoreset[idx] = False

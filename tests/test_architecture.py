@@ -54,7 +54,7 @@ def test_a_controller_added_through_the_registry_alone_reaches_every_command(toy
     # compare --policies, and compare's defaults
     assert main(["compare", "--env", AAA, "--policies", "toy,pd", "--episodes", "1", "--out", str(tmp_path / "c"),
                  "--quiet"]) == 0
-    assert (tmp_path / "c" / "toy.png").exists() and "toy" in capsys.readouterr().out
+    assert (tmp_path / "c" / AAA.split("/")[-1] / "toy.png").exists() and "toy" in capsys.readouterr().out
     compare = build_parser().parse_args(["compare"])
     assert "toy" in compare.policies.split(",")
     # the leaderboard's policy list

@@ -158,3 +158,29 @@ def test_unknown_perturbation_is_refused():
     allowed = "pulses, lag_tau, velocity_std, torque_std, delay"
     with pytest.raises(ValueError, match=rf"unknown perturbations \['noise'\]; allowed: {allowed}"):
         perturb(_quiet(), {"noise": 0.1})
+
+
+def test_unseeded_resets_derive_the_batched_streams_from_the_envs_generator_as_the_single_wrappers_do():
+    """reset(seed=None): the single wrappers derive their streams from the env's generator; the batched
+    wrapper derives each instance's from that instance's generator, by the same rule. With the env's
+    generators in the same state, the streams and so the whole perturbed episode agree."""
+    spec = {"velocity_std": 0.03, "torque_std": 0.05, "pulses": 0.3}
+    from gymnasium.utils import seeding
+
+    single = perturb(gym.make(AAA, disturbance="none"), spec)
+    single.unwrapped.np_random = seeding.np_random(21)[0]  # the env's generator, not the wrappers'
+    batched = BatchedPerturbations(BatchedArmEnv(AAA, 1, disturbance="none"), [spec])
+    batched.env.set_instance_np_random(0, seeding.np_random(21)[0])
+    policy = make_policy("pd", gym.make(AAA))
+    os_, _ = single.reset()
+    ob, _ = batched.reset()
+    np.testing.assert_allclose(ob[0], os_, rtol=0, atol=1e-12)
+    for _ in range(400):
+        a, _ = policy.predict(os_)
+        os_, _, _, _, info_s = single.step(a)
+        ob, _, _, _, info_b = batched.step(a[None])
+        np.testing.assert_allclose(ob[0], os_, rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(info_b["disturbance"][0], info_s["disturbance"], rtol=0, atol=1e-12)
+    other = BatchedPerturbations(BatchedArmEnv(AAA, 2, disturbance="none"), [spec, spec])
+    o2, _ = other.reset()  # fresh generators: two instances, two streams
+    assert not np.array_equal(o2[0, 3:6] - o2[0, 3:6].mean(), o2[1, 3:6] - o2[1, 3:6].mean())
