@@ -153,3 +153,26 @@ def test_evaluate_is_deterministic_and_its_l2_gain_is_the_episodes_own_ratio():
                              np.where(cc, calm["qd"][i][v] - calm["qd_ref"][i][v], 0)], 1)
         gains.append(np.sqrt(np.sum((x - x0) ** 2) / np.sum(rec["disturbance"][i][v] ** 2)))
     assert a["l2_gain"] == pytest.approx(max(gains), rel=1e-9) and a["l2_gain"] > 0.1
+
+
+def test_the_scara_l2_path_starts_on_its_targets_and_the_worst_case_is_at_least_the_nominal_gain(monkeypatch):
+    """The SCARA's step reference starts away from the arm, so its L2 episodes start at rest on the
+    targets (x̃(0) = 0) and hold them; l2_gain_worst is max(search, l2_gain), whichever is larger."""
+    from robustarms.envs.batched import BatchedArmEnv
+    from robustarms.eval import evaluate as ev
+    from robustarms.eval.rollout import rollout_batched
+    from robustarms.eval.worst_case import on_reference_start
+
+    env_id, short = "robustarms/SCARA-v1", {"duration": 2.0}  # 200 control steps instead of 8000
+    venv = BatchedArmEnv(env_id, 1, **short)
+    start = on_reference_start(venv.proto)
+    np.testing.assert_array_equal(start["q0"], venv.proto.final_targets)
+    assert not np.allclose(venv.proto.q0, venv.proto.final_targets)  # the tracking episodes start elsewhere
+    rec = rollout_batched(venv, HInfPolicy.from_env(gym.make(env_id, **short)), [0], {**start, "disturbance": "none"})
+    np.testing.assert_allclose(rec["q_ref"][0], np.broadcast_to(venv.proto.final_targets, rec["q_ref"][0].shape))
+    assert np.abs(rec["q"][0] - rec["q_ref"][0]).max() < 1e-9  # without w nothing moves it off the targets
+    kw = dict(episodes=1, env_kwargs=short, robustness=False, population=2, iterations=1, progress=False)
+    for found in (0.0, 99.0):
+        monkeypatch.setattr(ev, "worst_case_gain", lambda *a, g=found, **k: {"gain": g})
+        row = ev.evaluate(env_id, "hinf", **kw)
+        assert row["l2_gain_worst"] == max(found, row["l2_gain"]) and row["l2_gain"] > 0

@@ -99,14 +99,28 @@ def test_bad_wrapper_levels_are_refused():
         ObservationDelay(_quiet(), delay=float("nan"))
 
 
-def test_suite_scores_are_fractions_and_pd_fails_under_large_torque_noise():
+def test_the_suite_s_batch_gives_what_single_perturbed_envs_give_setting_by_setting():
+    """Every setting of every category, run as its own single env under perturb() with the suite's
+    seed and base keywords: the same success, and the same median final error, as the one batch."""
+    from robustarms.eval.robustness import CATEGORIES
+    from helpers import run_episode, tracking_summary
+
     env = gym.make(AAA)
-    r = robustness_suite(AAA, make_policy("pd", env), repetitions=1, seed=0)
-    assert set(r) >= set(CATEGORY_COLUMNS) | {"robustness_score"}
-    assert all(0.0 <= r[c] <= 1.0 for c in CATEGORY_COLUMNS)
+    policy = make_policy("pd", env)
+    r = robustness_suite(AAA, policy, repetitions=1, seed=3)
+    base = {"load": env.unwrapped.nominal_load, "disturbance": "none"}
+    finals, mixed = [], set()
+    for cat in CATEGORIES:
+        for kw, spec, label in cat.settings(env.unwrapped.robot):
+            single = perturb(gym.make(AAA, **{**base, **kw}), spec)
+            s = tracking_summary(run_episode(single, policy, seed=3))
+            ok = s["final_error_deg"] <= 1.0 and not s["diverged"]
+            assert r["robustness_detail"][cat.name][label] == float(ok), (cat.name, label, s)
+            finals.append(np.inf if s["diverged"] else s["final_error_deg"])
+            mixed.add(ok)
+    assert mixed == {True, False}  # the check sees both outcomes (PD fails 0.1 of the limit of torque noise)
+    assert r["robustness_error_deg"] == pytest.approx(float(np.median(finals)), rel=1e-6)
     assert r["robustness_score"] == pytest.approx(np.mean([r[c] for c in CATEGORY_COLUMNS]))
-    assert r["robustness_detail"]["model"]["load=1.0"] == 1.0  # measured: PD holds 1° at full load
-    assert r["robustness_detail"]["torque_noise"]["std=0.1 of limit"] == 0.0  # 0.6 N·m of noise on joint 1
 
 
 def _perturbed_lockstep(env_id, specs, steps, seed=5, instance_kwargs=None, **kwargs):
@@ -184,3 +198,17 @@ def test_unseeded_resets_derive_the_batched_streams_from_the_envs_generator_as_t
     other = BatchedPerturbations(BatchedArmEnv(AAA, 2, disturbance="none"), [spec, spec])
     o2, _ = other.reset()  # fresh generators: two instances, two streams
     assert not np.array_equal(o2[0, 3:6] - o2[0, 3:6].mean(), o2[1, 3:6] - o2[1, 3:6].mean())
+
+
+def test_torque_pulses_add_to_a_non_zero_base_disturbance_without_changing_it():
+    """On the paper's disturbance, the pulsed episode's w minus the plain episode's w (same seed) is
+    pulses only: values in {0, ±a, ±2a}, some of them non-zero; the base signal is untouched."""
+    kw = dict(load=0.0, disturbance="paper")
+    actions = np.zeros((600, 3), np.float32)
+    _, plain = _run(gym.make(AAA, **kw), actions, seed=4)
+    _, pulsed = _run(RandomTorquePulses(gym.make(AAA, **kw), amplitude=0.3, rate=4.0), actions, seed=4)
+    base = np.array([i["disturbance"] for i in plain])
+    extra = np.array([i["disturbance"] for i in pulsed]) - base
+    assert np.abs(base).max() > 0.1  # a real base signal
+    assert np.all(np.isin(np.round(np.abs(extra), 9), [0.0, 0.3, 0.6])) and np.count_nonzero(extra) > 0
+    assert np.count_nonzero(extra) < extra.size / 2  # pulses, not a shift of the whole signal
