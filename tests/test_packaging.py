@@ -37,7 +37,8 @@ def installed(tmp_path_factory):
 
 def test_the_installed_wheel_loads_a_shipped_agent_by_name_from_any_folder(installed):
     tmp, python = installed
-    code = ("import gymnasium as gym, numpy as np, robustarms; from robustarms.eval.load_policy import load_policy, models_folder\n"
+    code = ("import gymnasium as gym, numpy as np, robustarms\n"
+            "from robustarms.eval.load_policy import load_policy, models_folder\n"
             "env = gym.make('robustarms/UArmII-AAA-v1'); obs, _ = env.reset(seed=0)\n"
             "p = load_policy('ppo', env); a, _ = p.predict(obs[None])\n"
             "print(robustarms.__file__); print(models_folder()); print(p.name, p.kind, a.shape)")

@@ -102,8 +102,9 @@ def test_bad_wrapper_levels_are_refused():
 def test_the_suite_s_batch_gives_what_single_perturbed_envs_give_setting_by_setting():
     """Every setting of every category, run as its own single env under perturb() with the suite's
     seed and base keywords: the same success, and the same median final error, as the one batch."""
-    from robustarms.eval.robustness import CATEGORIES
     from helpers import run_episode, tracking_summary
+
+    from robustarms.eval.robustness import CATEGORIES
 
     env = gym.make(AAA)
     policy = make_policy("pd", env)

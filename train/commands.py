@@ -12,7 +12,7 @@ def cmd_train(args) -> int:
 
     run = train(args.algo, args.env, args.timesteps, args.seed, args.residual, args.scale, args.device, args.out,
                 args.resume, args.checkpoint_freq, args.hyperparams, progress=not args.quiet, eval_freq=args.eval_freq,
-                eval_episodes=args.eval_episodes)
+                eval_episodes=args.eval_episodes, robust=args.robust)
     print(f"trained {args.algo}{' residual over ' + args.residual if args.residual else ''} on {args.env}: {run}")
     return 0
 
@@ -58,6 +58,9 @@ def add_commands(sub) -> None:
                         "file's residual_scale, else 0.2, with --residual; its action_scale, else 1, without)")
     p.add_argument("--device", default="auto", help="torch device: auto, cpu, cuda, cuda:N")
     p.add_argument("--out", default="runs", help="run folders go to OUT/<name>/<env>_<seed>/")
+    p.add_argument("--robust", action="store_true",
+                   help="the robust kind (robust-<algo>): train under randomized plant and perturbations and against "
+                        "the worst-case disturbance search (the hyperparameter file's robust: entry)")
     p.add_argument("--resume", action="store_true", help="continue from the last checkpoint to the same total steps")
     p.add_argument("--checkpoint-freq", type=positive_int, default=10000, help="env steps between checkpoints")
     p.add_argument("--eval-freq", type=int, default=50000,

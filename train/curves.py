@@ -83,10 +83,13 @@ def learning_curve_callback(env_id: str, env_kwargs: dict, residual: str | None,
             self.venv = BatchedArmEnv(env_id, episodes, **env_kwargs)
             self.base = make_policy(residual, gym.make(env_id, **env_kwargs)) if residual else None
 
-        def _record(self) -> None:
+        def policy(self):
+            """The model in training as it is evaluated: its inputs, then the residual composition."""
             model = AgentPolicy(self.model, inputs()) if inputs is not None else self.model
-            policy = ResidualPolicy(model, self.base, scale) if (self.base is not None or scale != 1.0) else model
-            row = score(self.venv, policy, self.num_timesteps)
+            return ResidualPolicy(model, self.base, scale) if (self.base is not None or scale != 1.0) else model
+
+        def _record(self) -> None:
+            row = score(self.venv, self.policy(), self.num_timesteps)
             self.rows = [r for r in self.rows if r["steps"] < row["steps"]] + [row]
             write_curve(folder, self.rows, title)
 

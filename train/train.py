@@ -28,6 +28,7 @@ from robustarms.baselines import policy_names
 from robustarms.baselines.agent_inputs import AgentInputs
 
 from .residual import DEFAULT_SCALE, check_scale
+from .robust import check_robust
 from .shaping import FeatureVecEnv, TrainingReward, check_features, check_reward
 
 ALGOS = ("ppo", "sac", "td3")
@@ -74,7 +75,7 @@ def _typed(hp: dict, key: str, default, kind: str):
 
 def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, residual: str | None = None,
          scale: float | None = None, device: str = "auto", hyperparams: str | None = None,
-         stored: dict | None = None) -> dict:
+         stored: dict | None = None, robust: bool = False) -> dict:
     """The whole configuration of a run (``config.yml``), resolved and checked before anything is built:
     the hyperparameter file's entry split into the environment, action, input and reward choices and the
     algorithm's own arguments. ``stored`` (a resumed run's config) gives the total when ``timesteps`` is None."""
@@ -98,6 +99,7 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
               "normalize_obs": _typed(hp, "normalize_obs", False, "bool"),
               "features": check_features(hp.pop("features", "raw")),
               "reward": check_reward(hp.pop("reward", None)),
+              "robust": check_robust(hp.pop("robust", None)) if robust else None,
               # reward weights etc. for training only (evaluation scores metrics, not the reward)
               "env_kwargs": dict(_typed(hp, "env_kwargs", None, "mapping") or {})}
     # the learned action's bound as a fraction of the torque limits: of the residual, or of a plain agent
@@ -116,12 +118,12 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
     return config
 
 
-def policy_name(algo: str, residual: str | None) -> str:
-    return f"residual-{algo}" if residual else algo
+def policy_name(algo: str, residual: str | None, robust: bool = False) -> str:
+    return ("robust-" if robust else "") + (f"residual-{algo}" if residual else algo)
 
 
-def run_folder(out: str, algo: str, env_id: str, seed: int, residual: str | None = None) -> Path:
-    return Path(out) / policy_name(algo, residual) / f"{env_id.split('/')[-1]}_{seed}"
+def run_folder(out: str, algo: str, env_id: str, seed: int, residual: str | None = None, robust: bool = False) -> Path:
+    return Path(out) / policy_name(algo, residual, robust) / f"{env_id.split('/')[-1]}_{seed}"
 
 
 def latest_checkpoint(folder: Path) -> Path | None:
@@ -133,14 +135,16 @@ def latest_checkpoint(folder: Path) -> Path | None:
 def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, scale: float,
                    normalize_reward: bool = False, gamma: float = 0.99, env_kwargs: dict | None = None,
                    vec_env: str = "auto", features: str = "raw", reward: dict | None = None,
-                   normalize_obs: bool = False):
+                   normalize_obs: bool = False, robust: dict | None = None):
     """The training VecEnv: with ``n_envs > 1`` (``vec_env="auto"``) the batched env
     (:class:`~robustarms.train.vec_env.BatchedVecEnv` under ``VecMonitor``, the N instances in one
     physics call), else a ``DummyVecEnv`` of monitored single envs (``vec_env="dummy"`` forces it; they
     give the same transitions). ``normalize_reward`` wraps it in VecNormalize on rewards only (the
     tracking reward reaches −1e6 per episode early on). ``reward`` adds the precision terms of
     :class:`~robustarms.train.shaping.TrainingReward`; ``features`` and ``normalize_obs`` make what the
-    agent sees (:mod:`robustarms.baselines.agent_inputs`; VecNormalize on observations)."""
+    agent sees (:mod:`robustarms.baselines.agent_inputs`; VecNormalize on observations). ``robust``
+    (the robust kind's settings) trains on :class:`~robustarms.train.robust.RandomizedEnv` instances, always
+    single envs (each episode may rebuild its plant)."""
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor, VecNormalize
 
@@ -151,7 +155,17 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
 
     if vec_env not in ("auto", "dummy", "batched"):
         raise ValueError(f"vec_env must be auto, dummy or batched, found {vec_env!r}")
-    if vec_env == "batched" or (vec_env == "auto" and n_envs > 1):
+    if robust is not None:
+        from .robust import RandomizedEnv
+
+        def make():
+            env = RandomizedEnv(env_id, env_kwargs, robust["probability"], robust["adversary_fraction"])
+            if residual or scale != 1.0:
+                env = ResidualWrapper(env, make_policy(residual, env.env) if residual else None, scale)
+            return Monitor(env)
+
+        venv = DummyVecEnv([make] * n_envs)
+    elif vec_env == "batched" or (vec_env == "auto" and n_envs > 1):
         base = make_policy(residual, gym.make(env_id, **(env_kwargs or {}))) if residual else None
         venv = VecMonitor(BatchedVecEnv(env_id, n_envs, base, scale, env_kwargs))
     else:
@@ -255,7 +269,7 @@ class _Progress:
 def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, residual: str | None = None,
           scale: float | None = None, device: str = "auto", out: str = "runs", resume: bool = False,
           checkpoint_freq: int = 10000, hyperparams: str | None = None, progress: bool = True,
-          eval_freq: int = 50000, eval_episodes: int = 3) -> Path:
+          eval_freq: int = 50000, eval_episodes: int = 3, robust: bool = False) -> Path:
     """Train (or resume) one agent; returns its run folder. Every ``eval_freq`` steps (0: only at the
     end) the agent is scored on ``eval_episodes`` fixed seeds into the run's learning curve
     (:mod:`.curves`). Everything is checked before a run folder is made; Ctrl-C saves the model as it
@@ -264,9 +278,9 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
                          ("checkpoint_freq", checkpoint_freq, 1)):
         if isinstance(v, bool) or not isinstance(v, int) or v < low:
             raise ValueError(f"{name} must be an integer >= {low}, found {v!r}")
-    run = run_folder(out, algo, env_id, seed, residual) if algo in ALGOS else None
+    run = run_folder(out, algo, env_id, seed, residual, robust) if algo in ALGOS else None
     stored = _stored_config(run) if resume and run is not None else None
-    config = plan(algo, env_id, timesteps, seed, residual, scale, device, hyperparams, stored)
+    config = plan(algo, env_id, timesteps, seed, residual, scale, device, hyperparams, stored, robust)
     latest = _check_resumable(run, config["timesteps"], resume)
     hp = dict(config["hyperparameters"])
     if algo in ("sac", "td3") and config["timesteps"] <= int(hp.get("learning_starts", 100)):
@@ -277,7 +291,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
     venv = make_train_env(env_id, config["n_envs"], seed, residual, config["scale"], config["normalize_reward"],
                           hp.get("gamma", 0.99), config["env_kwargs"], features=config["features"],
-                          reward=config["reward"], normalize_obs=config["normalize_obs"])
+                          reward=config["reward"], normalize_obs=config["normalize_obs"], robust=config["robust"])
     normalizing = config["normalize_reward"] or config["normalize_obs"]
     if latest is not None and normalizing and latest[2] is not None:  # the statistics saved with that state
         from stable_baselines3.common.vec_env import VecNormalize
@@ -361,12 +375,20 @@ def _callbacks(config: dict, run: Path, checkpoint_freq: int, buffers: bool, nor
 
     from .curves import learning_curve_callback
 
-    name = policy_name(config["algo"], config["residual"])
+    name = policy_name(config["algo"], config["residual"], config["robust"] is not None)
     curve = learning_curve_callback(config["env_id"], config["env_kwargs"], config["residual"], config["scale"],
                                     eval_freq if eval_freq > 0 else 2**62, eval_episodes, run,
                                     f"{name} on {config['env_id']}, seed {config['seed']}", inputs)
-    return CallbackList([_checkpoints(max(1, checkpoint_freq // config["n_envs"]), run / "checkpoints", buffers,
-                                      normalizing), _Progress(config["timesteps"], done, progress), curve])
+    callbacks = [_checkpoints(max(1, checkpoint_freq // config["n_envs"]), run / "checkpoints", buffers, normalizing),
+                 _Progress(config["timesteps"], done, progress), curve]
+    rb = config["robust"]
+    if rb is not None and rb["adversary_every"] > 0 and rb["adversary_fraction"] > 0:
+        from .robust import adversary_callback
+
+        callbacks.append(adversary_callback(config["env_id"], config["env_kwargs"], rb["adversary_every"],
+                                            rb["population"], rb["iterations"], lambda: curve.policy(), config["seed"],
+                                            run))
+    return CallbackList(callbacks)
 
 
 def _finish(run: Path, model, venv, config: dict, normalizing: bool, inputs, done: int, start: float, resume: bool) -> None:
@@ -378,9 +400,10 @@ def _finish(run: Path, model, venv, config: dict, normalizing: bool, inputs, don
         venv.save(str(run / "vecnormalize.pkl"))
     if inputs is not None:  # what the agent sees, for load_policy
         _atomic(run / "inputs.json", json.dumps(inputs().to_dict()) + "\n")
-    residual, scale = config["residual"], config["scale"]
-    for name, text in (("algo.txt", config["algo"]), ("kind.txt", "residual" if residual else "rl"),
-                       ("name.txt", policy_name(config["algo"], residual))):
+    residual, scale, robust = config["residual"], config["scale"], config["robust"] is not None
+    kind = "robust" if robust else "residual" if residual else "rl"
+    for name, text in (("algo.txt", config["algo"]), ("kind.txt", kind),
+                       ("name.txt", policy_name(config["algo"], residual, robust))):
         _atomic(run / name, text + "\n")
     if residual or scale != 1.0:
         _atomic(run / "residual.json", json.dumps({"base": residual, "scale": scale}) + "\n")
