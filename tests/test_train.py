@@ -95,9 +95,13 @@ def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_p
         train("sac", AAA, timesteps=600, resume=True, **kw)
 
 
-# Each shipped agent's episode with seed 0 (rms, final error in degrees), measured when they were
-# re-evaluated this round: a loading or composition change that alters an agent shows here.
+# Each shipped agent's tracking episode with seed 0 (rms, final error in degrees; the SCARA's on a 10 s
+# episode instead of 80 s: the same check in an eighth of the time), pinned when measured: a loading,
+# input or composition change that alters an agent shows here. A newly shipped agent needs its line.
+SCARA_SHORT = {"duration": 10.0}
 SHIPPED_SEED0 = {
+    ("UArmII-AAA-v1", "ppo"): (0.725072, 1.15301), ("UArmII-APA-v1", "ppo"): (1.10123, 4.11275),
+    ("UArmII-PAP-v1", "ppo"): (3.25246, 9.43828),
     ("UArmII-AAA-v0", "ppo"): (0.787556, 1.79806), ("UArmII-AAA-v0", "residual-sac"): (1.69224, 0.526787),
     ("UArmII-AAA-v0", "sac"): (1.85572, 3.93131), ("UArmII-AAP-v0", "ppo"): (2.83492, 16.6784),
     ("UArmII-AAP-v0", "sac"): (4.07457, 16.5934), ("UArmII-APA-v0", "ppo"): (1.14905, 3.14571),
@@ -106,20 +110,31 @@ SHIPPED_SEED0 = {
     ("UArmII-APP-v0", "ppo"): (4.45286, 14.031), ("UArmII-APP-v0", "sac"): (4.64662, 13.524),
     ("UArmII-PAP-v0", "ppo"): (4.45685, 18.4628), ("UArmII-PAP-v0", "residual-sac"): (7.05845, 4.53324),
     ("UArmII-PAP-v0", "sac"): (3.9824, 18.1206), ("UArmII-PPA-v0", "ppo"): (4.23316, 8.75008),
-    ("UArmII-PPA-v0", "sac"): (5.26017, 19.5206), ("SCARA-v0", "ppo"): (17611.1, 50536.3),
-    ("SCARA-v0", "residual-sac"): (5.21834, 2.43663), ("SCARA-v0", "sac"): (1896.26, 7879.46),
+    ("UArmII-PPA-v0", "sac"): (5.26017, 19.5206), ("SCARA-v0", "ppo"): (407.302, 1101.79),
+    ("SCARA-v0", "residual-sac"): (13.9881, 2.13483), ("SCARA-v0", "sac"): (43.6284, 118.518),
 }
 
 
-@pytest.mark.parametrize("env_id", E.V0_IDS)  # the shipped agents were trained on the v0 ids
-def test_every_environment_ships_agents_that_reproduce_their_numbers(env_id):
-    names = shipped_agents(env_id)
-    assert names, f"no shipped agent for {env_id}"
-    for name in names:
-        m = evaluate(env_id, name, episodes=1, worst_case=False, robustness=False, progress=False)
-        assert m["kind"] in ("rl", "residual") and m["policy"] == name
+def test_every_shipped_agent_has_pinned_numbers_and_every_pin_a_shipped_agent():
+    shipped = {(e.split("/")[1], name) for e in E.ALL_IDS for name in shipped_agents(e)}
+    assert shipped == set(SHIPPED_SEED0)
+    assert {e.split("/")[1] for e in E.V0_IDS} <= {e for e, _ in shipped}  # every v0 id ships agents
+
+
+@pytest.mark.parametrize("env_id", [e for e in E.ALL_IDS if shipped_agents(e)])
+def test_shipped_agents_reproduce_their_pinned_numbers(env_id):
+    from robustarms.envs.batched import BatchedArmEnv
+    from robustarms.eval.metrics import episode_metrics
+    from robustarms.eval.rollout import rollout_batched
+
+    kw = SCARA_SHORT if "SCARA" in env_id else {}
+    for name in shipped_agents(env_id):
+        policy = load_policy(name, gym.make(env_id, **kw))
+        assert policy.kind in ("rl", "residual", "robust") and policy.name == name
+        m = episode_metrics(rollout_batched(BatchedArmEnv(env_id, 1, **kw), policy, [0]))
         rms, final = SHIPPED_SEED0[(env_id.split("/")[1], name)]
-        assert (m["rms_error_deg"], m["final_error_deg"]) == (pytest.approx(rms, rel=1e-5), pytest.approx(final, rel=1e-5))
+        got = (float(m["rms_error_deg"][0]), float(m["final_error_deg"][0]))
+        assert got == (pytest.approx(rms, rel=1e-5), pytest.approx(final, rel=1e-5)), name
 
 
 def _tiny_sweep(tmp_path, backend):
@@ -138,7 +153,7 @@ def _tiny_sweep(tmp_path, backend):
 
 def test_tiny_sweep_agrees_on_both_backends(tmp_path):
     pytest.importorskip("ray")
-    local, remote = _tiny_sweep(tmp_path, "local"), _tiny_sweep(tmp_path, "ray")
+    local, remote = _tiny_sweep(tmp_path, "local"), _tiny_sweep(tmp_path, "ray")  # local: a pool of 2
     assert set(local) == set(remote) == {(AAA, "sac-seed0"), (AAA, "sac-seed1")}
     for key in local:  # same seeds, one torch thread per job: the same agents, the same metrics
         for m in ("rms_error_deg", "final_error_deg", "torque_rms"):
@@ -213,7 +228,7 @@ def test_a_local_sweep_reuses_same_configuration_runs_and_refuses_changed_ones(t
            f"eval: {{episodes: 1, worst_case: false, robustness: false}}\n"
     spec.write_text(body + "timesteps: 64\n")
     first = sweep(str(spec), "local", workers=2, progress=False)
-    again = sweep(str(spec), "local", workers=2, progress=False)
+    again = sweep(str(spec), "local", workers=1, progress=False)  # in this process: reuse needs no pool
     assert [r["reused"] for r in first] == [False, False] and [r["reused"] for r in again] == [True, True]
     for a, b in zip(sorted(first, key=lambda r: r["policy"]), sorted(again, key=lambda r: r["policy"]), strict=True):
         for m in ("rms_error_deg", "final_error_deg", "l2_gain"):
@@ -221,8 +236,8 @@ def test_a_local_sweep_reuses_same_configuration_runs_and_refuses_changed_ones(t
     assert first[0]["rms_error_deg"] != first[1]["rms_error_deg"]  # two seeds, two agents
     spec.write_text(body + "timesteps: 96\n")
     with pytest.raises(ValueError, match=r"trained with another configuration: .*UArmII-AAA-v0_0 \(timesteps\)"):
-        sweep(str(spec), "local", workers=2, progress=False)
-    rows = sweep(str(spec), "local", workers=2, progress=False, refresh=True)
+        sweep(str(spec), "local", workers=1, progress=False)
+    rows = sweep(str(spec), "local", workers=1, progress=False, refresh=True)
     assert [r["reused"] for r in rows] == [False, False]
     assert json.loads((tmp_path / "out" / "ppo" / "UArmII-AAA-v0_0" / "train.json").read_text())["steps"] == 96
 
