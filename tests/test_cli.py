@@ -37,10 +37,10 @@ def test_leaderboard_end_to_end_writes_the_design_columns_and_replaces_rows(tmp_
 
 def test_eval_writes_json_keyed_by_metric_names(tmp_path):
     out = tmp_path / "m.json"
-    assert main(["eval", "--env", AAA, "--policy", "hinf", "--json", str(out), "--no-worst-case",
+    assert main(["eval", "--env", AAA, "--policy", "hinf", "--json", str(out), "--no-worst-case", "--no-robustness",
                  "--env-kwarg", "load=0.0", "--env-kwarg", "disturbance=paper", *TINY]) == 0
     m = json.loads(out.read_text())
-    assert set(lb.COLUMNS) <= set(m)
+    assert set(lb.COLUMNS) <= set(m) and m["robustness_score"] is None  # skipped parts are null, not invented
     assert m["success_rate"] == 1.0 and m["final_error_deg"] < 0.5 and m["l2_gain_worst"] is None  # measured 0.17°
     assert m["gamma"] == 3.0 and 0 < m["l2_gain"] < 10
 

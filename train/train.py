@@ -99,7 +99,8 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
               "normalize_obs": _typed(hp, "normalize_obs", False, "bool"),
               "features": check_features(hp.pop("features", "raw")),
               "reward": check_reward(hp.pop("reward", None)),
-              "robust": check_robust(hp.pop("robust", None)) if robust else None,
+              # the robust kind's settings, used with --robust only (checked either way)
+              "robust": (lambda spec: spec if robust else None)(check_robust(hp.pop("robust", None))),
               # reward weights etc. for training only (evaluation scores metrics, not the reward)
               "env_kwargs": dict(_typed(hp, "env_kwargs", None, "mapping") or {})}
     # the learned action's bound as a fraction of the torque limits: of the residual, or of a plain agent

@@ -22,6 +22,16 @@ default:
   policy_kwargs:
     net_arch: [64, 64]
     log_std_init: -1.0
+  # the robust kind (robustarms train --robust): randomized plant and perturbations in half the draws,
+  # the worst-case search as an adversary every 200k steps for a quarter of the episodes
+  robust: {probability: 0.5, adversary_every: 200000, adversary_fraction: 0.25, population: 8, iterations: 2}
+# Precision A/B (experiments/precision_ab, 500k steps, seed 0, 10 seeded episodes; README "Training"):
+# on AAA-v1 the error features with observation normalisation raised the success rate under the env's
+# randomization from 0.6 to 0.9 (final 1.25° → 0.75°; RMS 1.17° → 1.56°); on PAP-v1 nothing helped
+# (final 14–22° for every candidate). The reward terms (abs, bonus) did not help either.
+robustarms/UArmII-AAA-v1:
+  features: error
+  normalize_obs: true
 robustarms/SCARA-v0: &scara
   gamma: 0.995
   action_scale: 0.02   # see sac.yml
