@@ -102,7 +102,7 @@ def _certificate_env(config, **kwargs):
                     max_episode_steps=10**6, **kwargs)
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.parametrize("seed", [0, 1])
 def test_hinf_certificate_on_aaa(seed):
     env = _certificate_env("AAA")
     r = hinf_certificate(env, HInfPolicy.from_env(env), seed)

@@ -8,7 +8,6 @@ from helpers import make_envs, rollout
 import robustarms.envs  # noqa: F401
 from robustarms.baselines import HInfPolicy
 from robustarms.eval import metrics as M
-from robustarms.eval.certificate import hinf_certificate
 from robustarms.eval.metrics import aggregate, episode_metrics
 from robustarms.eval.worst_case import worst_case_gain
 
@@ -77,11 +76,8 @@ def test_hinf_l2_gain_on_nominal_aaa_and_its_certificate():
     envs = _paper_aaa()
     policy = HInfPolicy.from_env(envs[0])
     gain = episode_metrics(rollout(envs, policy, [0]))["l2_gain"][0]
-    assert np.isfinite(gain) and 0 < gain < 10  # measured 3.24 (x̃ in rad and rad/s, w in N·m)
-    # the certificate's weighted gain sqrt(∫x̃ᵀQx̃ + uᵀRu / ∫dᵀd) is bounded by the design's γ = 3
-    env = _paper_aaa(frame_skip=1, max_episode_steps=10**6)[0]
-    cert = hinf_certificate(env, HInfPolicy.from_env(env), seed=0)
-    assert cert["ratio"] <= cert["gamma"] == 3.0  # measured 1.85
+    assert gain == pytest.approx(3.24, rel=0.02)  # measured 3.24 (x̃ in rad and rad/s, w in N·m)
+    # (the certificate's weighted gain against the design's γ: test_hinf.py)
 
 
 def test_worst_case_search_beats_the_paper_disturbance_improves_and_replays():

@@ -14,12 +14,32 @@ def test_policy_runs_on_every_environment(env_id, policy_name):
     env = gym.make(env_id)
     policy = make_policy(policy_name, env)
     obs, _ = env.reset(seed=0)
+    actions = []
     for _ in range(20):
         action, state = policy.predict(obs, state=None, episode_start=None, deterministic=True)
-        assert state is None and action.shape == env.action_space.shape and env.action_space.contains(action)
+        assert state is None and action.shape == env.action_space.shape and action.dtype == np.float32
+        actions.append(action)
         obs, *_ = env.step(action)
+    assert np.abs(actions).max() > 1e-6  # it acts
     batch = np.stack([obs, obs])
-    assert policy.predict(batch)[0].shape == (2,) + env.action_space.shape
+    np.testing.assert_array_equal(policy.predict(batch)[0], np.stack([policy.predict(obs)[0]] * 2))
+
+
+def test_pd_acts_with_the_hand_computed_computed_torque_law():
+    """On the fully actuated AAA, off the reference: τ = M0(q)(q̈_ref − Kd ė − Kp e) + C0(q, q̇)q̇ + F0(q̇)
+    (+ G0, zero in the horizontal plane), divided by the limits and clipped."""
+    env = gym.make("robustarms/UArmII-AAA-v1", disturbance="none")
+    obs, _ = env.reset(seed=2)
+    for _ in range(40):
+        obs, *_ = env.step(np.array([0.02, -0.03, 0.01], np.float32))  # pushed off the reference
+    u, sl = env.unwrapped, env.unwrapped.obs_slices
+    q, qd, q_ref, qd_ref, qdd_ref = (obs[sl[k]] for k in ("q", "qd", "q_ref", "qd_ref", "qdd_ref"))
+    e, ed = q - q_ref, qd - qd_ref
+    assert np.abs(e).max() > 1e-3
+    M, C, F, G = u.nominal.M(q[None])[0], u.nominal.C(q[None], qd[None])[0], u.nominal.F(qd[None])[0], u.nominal.G(q[None])[0]
+    tau = M @ (qdd_ref - 20.0 * ed - 100.0 * e) + C @ qd + F + G
+    expected = np.clip(tau / u.torque_limits, -1, 1)
+    np.testing.assert_allclose(make_policy("pd", env).predict(obs)[0], expected, rtol=1e-5, atol=1e-7)
 
 
 @pytest.mark.parametrize("policy_name", policy_names())

@@ -11,7 +11,6 @@ import robustarms.envs as E
 pytest.importorskip("stable_baselines3")
 
 from robustarms.eval import load_policy  # noqa: E402
-from robustarms.eval.evaluate import evaluate  # noqa: E402
 from robustarms.eval.load_policy import shipped_agents  # noqa: E402
 from robustarms.train.train import load_hyperparams, train  # noqa: E402
 
@@ -49,8 +48,18 @@ def test_smoke_training_writes_a_loadable_run(tmp_path, algo, residual):
     assert (run / "vecnormalize.pkl").exists() == bool(residual)
     policy = load_policy(str(run / "model.zip"), gym.make(AAA))
     assert policy.kind == ("residual" if residual else "rl")
-    a, _ = policy.predict(np.zeros((3, gym.make(AAA).observation_space.shape[0])))
-    assert a.shape == (3, 3) and np.all(np.abs(a) <= 1)
+    # the loaded policy is the saved network composed as trained: clip(base + scale · learned)
+    import stable_baselines3 as sb3
+
+    from robustarms.baselines import make_policy
+
+    env = gym.make(AAA)
+    obs = np.stack([env.reset(seed=s)[0] for s in range(3)])
+    learned, _ = getattr(sb3, algo.upper()).load(run / "model.zip", device="cpu").predict(obs, deterministic=True)
+    scale = json.loads((run / "residual.json").read_text())["scale"] if (run / "residual.json").exists() else 1.0
+    base = make_policy(residual, env).predict(obs)[0] if residual else 0.0
+    np.testing.assert_array_equal(policy.predict(obs)[0],
+                                  np.clip(base + scale * np.asarray(learned, float), -1, 1).astype(np.float32))
 
 
 def test_action_and_residual_scales_from_the_hyperparameters_bound_the_learned_action(tmp_path):
