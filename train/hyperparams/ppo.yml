@@ -38,5 +38,17 @@ robustarms/SCARA-v0: &scara
   residual_scale: 0.005
   env_kwargs:   # training only: ending the episode by spinning up past max_speed must cost more
     divergence_penalty: 100000.0   # than tracking badly for the rest of it (8000 steps of e² up to ~10)
-# the v1 ids take their v0 entries (the agents shipped so far were trained on v0)
-robustarms/SCARA-v1: *scara
+# SCARA-v1: the v0 entry plus training episodes of 10 s (not 80 s: eight times as many episodes in a
+# budget) from start angles spread ±0.5 rad around the paper's (reset_noise_scale), and the error
+# features; evaluation runs the id's own 80 s episode from the paper's start
+robustarms/SCARA-v1:
+  <<: *scara
+  features: error
+  normalize_obs: true
+  env_kwargs:
+    divergence_penalty: 100000.0
+    duration: 10.0
+    reset_noise_scale: 0.5
+robustarms/UArmII-APA-v1:
+  features: error
+  normalize_obs: true
