@@ -86,6 +86,10 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be an integer >= 0, found {seed!r}")
     hp = load_hyperparams(algo, env_id, hyperparams)
+    # keys under residual: replace the entry's own for residual runs (a residual's inputs can differ)
+    overrides = _typed(hp, "residual", None, "mapping") or {}
+    if residual:
+        hp.update(overrides)
     n_timesteps = _typed(hp, "n_timesteps", 100000, "positive int")
     # a resumed run keeps its own total unless --timesteps extends it (not the hyperparameter file's)
     total = timesteps if timesteps is not None else stored["timesteps"] if stored else n_timesteps

@@ -22,6 +22,11 @@ default:
   policy_kwargs:
     net_arch: [64, 64]
     log_std_init: -1.0
+  # residual runs (--residual): the error integral lets the residual remove what the base law leaves
+  # (the load mismatch, the slow disturbance). AAA-v1 over PD, 300k steps, 10 randomized episodes:
+  # raw observation 0.71° RMS / 0.91° final / success 0.8; error_integral 0.10° / 0.12° / 1.0 (PD alone
+  # 1.32° / 1.41° / 0.6)
+  residual: {features: error_integral, normalize_obs: true}
   # the robust kind (robustarms train --robust): randomized plant and perturbations in half the draws,
   # the worst-case search as an adversary every 200k steps for a quarter of the episodes
   robust: {probability: 0.5, adversary_every: 200000, adversary_fraction: 0.25, population: 8, iterations: 2}
