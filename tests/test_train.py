@@ -385,3 +385,15 @@ def test_ctrl_c_during_training_saves_a_resumable_model_and_exits_130(tmp_path):
     from robustarms.train.train import _resume_point
 
     assert _resume_point(run)[0] == steps  # the interrupted model is the newest state: --resume starts there
+
+
+def test_a_residual_entry_overrides_the_hyperparameters_of_residual_runs_only(tmp_path):
+    from robustarms.train.train import plan
+
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, features: error, gamma: 0.9,\n"
+                  "  residual: {features: error_integral, normalize_obs: true}}\n")
+    plain, res = plan("ppo", AAA, hyperparams=str(hp)), plan("ppo", AAA, residual="pd", hyperparams=str(hp))
+    assert (plain["features"], plain["normalize_obs"]) == ("error", False)
+    assert (res["features"], res["normalize_obs"]) == ("error_integral", True)
+    assert plain["hyperparameters"] == res["hyperparameters"] == {"policy": "MlpPolicy", "gamma": 0.9}
