@@ -44,13 +44,9 @@ ROBUST_KEYS = {"probability": 0.5, "adversary_every": 100000, "adversary_fractio
 
 def check_robust(spec) -> dict:
     """The ``robust:`` entry of a hyperparameter file, with defaults; errors name the key."""
-    spec = {} if spec is None else spec
-    if not isinstance(spec, dict):
-        raise ValueError(f"robust must be a mapping of {', '.join(ROBUST_KEYS)}, found {spec!r}")
-    unknown = sorted(set(spec) - set(ROBUST_KEYS))
-    if unknown:
-        raise ValueError(f"robust: unknown keys {unknown}; valid: {', '.join(ROBUST_KEYS)}")
-    out = {**ROBUST_KEYS, **spec}
+    from .shaping import check_entry
+
+    out = check_entry("robust", spec, ROBUST_KEYS)
     for k in ("probability", "adversary_fraction"):
         v = out[k]
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 <= v <= 1:

@@ -32,16 +32,22 @@ from robustarms.baselines.agent_inputs import FEATURES, AgentInputs
 REWARD_KEYS = {"abs_weight": 0.0, "bonus_weight": 0.0, "bonus_width_deg": 1.0}
 
 
-def check_reward(spec) -> dict:
-    """The ``reward:`` entry of a hyperparameter file, with defaults; errors name the key."""
+def check_entry(name: str, spec, defaults: dict) -> dict:
+    """A mapping entry of a hyperparameter file (``reward:``, ``robust:``) over its ``defaults``;
+    refuses a non-mapping and unknown keys, naming the entry and the valid keys."""
     spec = {} if spec is None else spec
     if not isinstance(spec, dict):
-        raise ValueError(f"reward must be a mapping of {', '.join(REWARD_KEYS)}, found {spec!r}")
-    unknown = sorted(set(spec) - set(REWARD_KEYS))
+        raise ValueError(f"{name} must be a mapping of {', '.join(defaults)}, found {spec!r}")
+    unknown = sorted(set(spec) - set(defaults))
     if unknown:
-        raise ValueError(f"reward: unknown keys {unknown}; valid: {', '.join(REWARD_KEYS)}")
-    out = dict(REWARD_KEYS)
-    for k, v in spec.items():
+        raise ValueError(f"{name}: unknown keys {unknown}; valid: {', '.join(defaults)}")
+    return {**defaults, **spec}
+
+
+def check_reward(spec) -> dict:
+    """The ``reward:`` entry of a hyperparameter file, with defaults; errors name the key."""
+    out = check_entry("reward", spec, REWARD_KEYS)
+    for k, v in out.items():
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
             raise ValueError(f"reward: {k} must be a finite number >= 0, found {v!r}")
         out[k] = float(v)
