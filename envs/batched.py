@@ -61,8 +61,9 @@ class BatchedArmEnv(VectorEnv):
     Notes
     -----
     ``reset(seed, options)``: ``seed`` an int (instance i gets ``seed + i``) or a list; ``options``
-    may hold ``load`` (a number or one per instance), ``q0``, ``disturbance`` (one spec, or a list of
-    one per instance) and ``reset_mask`` (reset only those instances). ``infos`` hold arrays of
+    may hold ``load`` (a number or one per instance), ``q0`` (one start, or one per instance: an
+    (N, n) array or a list with None for the env's own), ``disturbance`` (one spec, or a list of one
+    per instance) and ``reset_mask`` (reset only those instances). ``infos`` hold arrays of
     ``time, phase, load, disturbance, torque, tracking_error, controlled, locked, diverged`` and the
     reward terms, as the single env's ``info`` with a leading instance axis.
     """
@@ -175,13 +176,28 @@ class BatchedArmEnv(VectorEnv):
             raise ValueError(f"seed: expected an int or {self.num_envs} seeds, found {len(seeds)}")
         per = lambda key: (options[key] if isinstance(options.get(key), (list, tuple)) and  # noqa: E731
                            len(options[key]) == self.num_envs and key != "q0" else [options.get(key)] * self.num_envs)
-        loads, dists = per("load"), per("disturbance")
+        loads, dists, starts = per("load"), per("disturbance"), self._starts(options.get("q0"))
         for i in idx:
-            self._reset_one(i, seeds[i], {"load": loads[i], "q0": options.get("q0")}, dists[i])
+            self._reset_one(i, seeds[i], {"load": loads[i], "q0": starts[i]}, dists[i])
         self._autoreset[idx] = False
         obs = self.task.observation(self.q, self.qd)
         zeros = np.zeros((self.num_envs, self.n))
         return obs, self.task.infos(zeros, zeros, np.zeros(self.num_envs, bool), None, self.task.errors(obs)[0])
+
+    def _starts(self, q0) -> list:
+        """One start per instance from the ``q0`` option: shared (None, a scalar or one (n,) vector), or
+        per instance (an (N, n) array, or a list of N entries each None — the env's own — or a vector)."""
+        N = self.num_envs
+        if isinstance(q0, (list, tuple)) and len(q0) == N and any(x is None or np.ndim(x) == 1 for x in q0):
+            return list(q0)
+        if q0 is None or np.ndim(q0) == 0:
+            return [q0] * N
+        if np.ndim(q0) == 2:
+            arr = np.asarray(q0, float)
+            if arr.shape != (N, self.n):
+                raise ValueError(f"q0: expected ({self.n},) or ({N}, {self.n}) but found {arr.shape}")
+            return list(arr)
+        return [q0] * N
 
     def _reset_one(self, i: int, seed, options: dict, disturbance) -> None:
         u = self._protos[i]

@@ -9,16 +9,14 @@ import gymnasium as gym
 from tqdm.auto import tqdm
 
 from robustarms.baselines import policy_names
-from robustarms.envs.batched import BatchedArmEnv
 
 from . import results
-from .evaluate import check_env_id, check_episodes, l2_gain_nominal
+from .evaluate import check_env_id, check_episodes, tracking_and_l2
 from .load_policy import load_policy
 from .metrics import aggregate, episode_metrics
 from .plots import episode_figure, error_figure
 from .provenance import utc_now, version
 from .robustness import CATEGORY_COLUMNS, robustness_suite
-from .rollout import rollout_batched
 from .worst_case import worst_case_gain
 
 DEFAULT_ENV = "robustarms/UArmII-APA-v1"
@@ -84,10 +82,9 @@ def _remove_earlier(out: str) -> None:
 
 def _row(env_id: str, pol, episodes: int, seed: int, env_kwargs: dict, full: bool, records: dict) -> dict:
     """One policy's compare row (its episodes' record kept in ``records`` for the figures)."""
-    venv, seeds = BatchedArmEnv(env_id, episodes, **env_kwargs), [seed + i for i in range(episodes)]
-    rec = rollout_batched(venv, pol, seeds)
+    rec, gain = tracking_and_l2(env_id, pol, [seed + i for i in range(episodes)], env_kwargs)
     row = {"env_id": env_id, "policy": pol.name, "kind": pol.kind, "seed": seed, **aggregate(episode_metrics(rec))}
-    row["l2_gain"] = l2_gain_nominal(venv, pol, seeds)
+    row["l2_gain"] = gain
     worst = worst_case_gain(env_id, pol, env_kwargs, seed=seed)["gain"] if full else math.nan
     row["l2_gain_worst"] = max(worst, row["l2_gain"]) if full else math.nan
     rob = robustness_suite(env_id, pol, env_kwargs, seed=seed) if full else {}

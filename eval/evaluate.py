@@ -37,9 +37,37 @@ def l2_gain_nominal(venv, policy, seeds) -> float:
     options = {**on_reference_start(venv.proto), "load": venv.proto.nominal_load}
     rec = rollout_batched(venv, policy, seeds, options)
     calm = rollout_batched(venv, policy, seeds, {**options, "disturbance": "none"})
-    gains = disturbance_gain(rec, calm)
+    return _largest(disturbance_gain(rec, calm))
+
+
+def _largest(gains) -> float:
     gains = gains[~np.isnan(gains)]
     return float(np.max(gains)) if len(gains) else float("nan")
+
+
+def take(rec: dict, rows: slice) -> dict:
+    """The episodes ``rows`` of a :func:`rollout_batched` record (its per-episode arrays sliced)."""
+    B = len(rec["steps"])
+    return {k: v[rows] if isinstance(v, np.ndarray) and v.ndim and len(v) == B and k != "active" else v
+            for k, v in rec.items()}
+
+
+def tracking_and_l2(env_id: str, policy, seeds, env_kwargs: dict, progress=None) -> tuple[dict, float]:
+    """The tracking episodes' record and :func:`l2_gain_nominal` from ONE batch: the tracking episodes,
+    the same seeds on the nominal load started on the reference, and those without w, side by side
+    (each instance is what it would be in a batch of its own: the same numbers as three batches, in
+    one loop)."""
+    E = len(seeds)
+    venv = BatchedArmEnv(env_id, 3 * E, **env_kwargs)
+    start = on_reference_start(venv.proto).get("q0")
+    nominal = venv.proto.nominal_load
+    options = {"load": [None] * E + [nominal] * (2 * E), "disturbance": [None] * (2 * E) + ["none"] * E}
+    if start is not None:
+        options["q0"] = [None] * E + [np.asarray(start, float)] * (2 * E)
+    rec = rollout_batched(venv, policy, list(seeds) * 3, options, progress)
+    venv.close()
+    tracking, disturbed, calm = (take(rec, slice(k * E, (k + 1) * E)) for k in range(3))
+    return tracking, _largest(disturbance_gain(disturbed, calm))
 
 
 def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kwargs: dict | None = None,
@@ -60,13 +88,13 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
     env_kwargs = dict(env_kwargs or {})
     probe = gym.make(env_id, **env_kwargs)  # bad kwargs fail here, before any work
     pol = load_policy(policy, probe, force)
-    total = episodes + (population * iterations if worst_case else 0) + (suite_size(repetitions) if robustness else 0)
+    total = 3 * episodes + (population * iterations if worst_case else 0) + (suite_size(repetitions) if robustness else 0)
     with tqdm(total=total, desc=f"{env_id.split('/')[-1]} {pol.name}", unit="ep", disable=not progress,
               leave=False) as bar:
-        venv = BatchedArmEnv(env_id, episodes, **env_kwargs)
         seeds = [seed + i for i in range(episodes)]
-        row = aggregate(episode_metrics(rollout_batched(venv, pol, seeds, progress=bar)))
-        row["l2_gain"] = l2_gain_nominal(venv, pol, seeds)
+        tracking, gain = tracking_and_l2(env_id, pol, seeds, env_kwargs, progress=bar)
+        row = aggregate(episode_metrics(tracking))
+        row["l2_gain"] = gain
         # the environment's own random draws are bounded disturbances too: the worst case is at least their gain
         row["l2_gain_worst"] = (max(worst_case_gain(env_id, pol, env_kwargs, population=population, iterations=iterations,
                                                     seed=seed, progress=bar)["gain"], row["l2_gain"])

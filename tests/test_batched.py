@@ -124,3 +124,34 @@ def test_start_noise_and_info_fields_equal_the_single_envs():
     for k in ("time", "phase", "load", "tracking_error", "controlled", "locked", "torque", "disturbance"):
         np.testing.assert_allclose(ib[k], np.stack([i[k] for i in infos]), rtol=0, atol=1e-9, err_msg=k)
     assert list(ib["phase"]) == [1, 1]
+
+
+def test_per_instance_starts_in_one_reset_equal_separate_resets():
+    """q0 may be one start or one per instance (an (N, n) array, or a list with None for the env's own)."""
+    env_id = "robustarms/SCARA-v1"
+    target = gym.make(env_id).unwrapped.final_targets
+    both = BatchedArmEnv(env_id, 2)
+    obs, _ = both.reset(seed=[3, 3], options={"q0": [None, target]})
+    own = BatchedArmEnv(env_id, 1)
+    np.testing.assert_array_equal(obs[0], own.reset(seed=[3])[0][0])
+    np.testing.assert_array_equal(obs[1], own.reset(seed=[3], options={"q0": target})[0][0])
+    obs2, _ = both.reset(seed=[3, 3], options={"q0": np.stack([target, target])})
+    np.testing.assert_array_equal(obs2[0], obs2[1])
+    with pytest.raises(ValueError, match=r"q0: expected \(2,\) or \(2, 2\) but found \(3, 2\)"):
+        both.reset(options={"q0": np.zeros((3, 2))})
+
+
+@pytest.mark.parametrize("env_id, kwargs", [("robustarms/UArmII-PAP-v1", {}), ("robustarms/SCARA-v1", {"duration": 5.0})])
+def test_tracking_and_both_l2_passes_in_one_batch_equal_three_batches(env_id, kwargs):
+    from robustarms.eval.evaluate import l2_gain_nominal, tracking_and_l2
+    from robustarms.eval.metrics import episode_metrics
+    from robustarms.eval.rollout import rollout_batched
+
+    policy = make_policy("hinf", gym.make(env_id, **kwargs))
+    seeds = [5, 6]
+    rec, gain = tracking_and_l2(env_id, policy, seeds, kwargs)
+    venv = BatchedArmEnv(env_id, 2, **kwargs)
+    alone = rollout_batched(venv, policy, seeds)
+    assert gain == l2_gain_nominal(venv, policy, seeds) and gain > 0  # bitwise: each instance is its own
+    for k, v in episode_metrics(rec).items():
+        np.testing.assert_array_equal(v, episode_metrics(alone)[k], err_msg=k)
