@@ -23,19 +23,18 @@ def train_rate(algo: str, kind: str, steps: int) -> float:
     import stable_baselines3 as sb3
     import torch
 
-    from .train import load_hyperparams, make_train_env
+    from .train import make_train_env, plan
 
     torch.set_num_threads(1)
-    hp = load_hyperparams(algo, ENV)
+    config = plan(algo, ENV)  # the shipped settings of ENV, as `robustarms train` resolves them
+    hp = dict(config["hyperparameters"])
     n_envs, over = LAYOUTS[algo][kind]
-    for k in ("n_timesteps", "n_envs", "action_noise_std", "residual_scale", "env_kwargs"):
-        hp.pop(k, None)
-    normalize, scale = bool(hp.pop("normalize_reward", False)), float(hp.pop("action_scale", 1.0))
     hp.update(over)
     if "learning_starts" in hp:
         hp["learning_starts"] = min(hp["learning_starts"], 200)
-    venv = make_train_env(ENV, n_envs, 0, None, scale, normalize, hp.get("gamma", 0.99),
-                          vec_env="batched" if kind == "batched" else "dummy")
+    venv = make_train_env(ENV, n_envs, 0, None, config["scale"], config["normalize_reward"], hp.get("gamma", 0.99),
+                          config["env_kwargs"], vec_env="batched" if kind == "batched" else "dummy",
+                          features=config["features"], reward=config["reward"], normalize_obs=config["normalize_obs"])
     model = getattr(sb3, algo.upper())(env=venv, seed=0, device="cpu", verbose=0, **hp)
     warm = n_envs * hp.get("n_steps", 1) if algo == "ppo" else 400
     model.learn(warm)
