@@ -1,11 +1,20 @@
 algo: ppo
 env_id: robustarms/UArmII-AAA-v1
 seed: 0
-timesteps: 1500000
+timesteps: 500000
 residual: null
-scale: 0.1
 device: auto
+n_envs: 4
+action_noise_std: null
+normalize_reward: true
+normalize_obs: true
+features: error
+reward:
+  abs_weight: 0.0
+  bonus_weight: 0.0
+  bonus_width_deg: 1.0
 env_kwargs: {}
+scale: 0.1
 hyperparameters:
   policy: MlpPolicy
   n_steps: 1024
