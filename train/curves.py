@@ -118,10 +118,28 @@ def curve_from_checkpoints(run: Path, every: int = 100000, episodes: int = 3) ->
     from robustarms.envs.batched import BatchedArmEnv
     from robustarms.eval.load_policy import load_policy
 
+    from robustarms.baselines.agent_inputs import AgentInputs, AgentPolicy
+
     config = yaml.safe_load((run / "config.yml").read_text(encoding="utf-8"))
     env_id, kwargs = config["env_id"], dict(config.get("env_kwargs") or {})
     final = load_policy(str(run), gym.make(env_id, **kwargs))
-    cls = type(final.policy.model if isinstance(final.policy, ResidualPolicy) else final.policy)
+    net = final.policy.model if isinstance(final.policy, ResidualPolicy) else final.policy
+    inputs = net.inputs if isinstance(net, AgentPolicy) else None
+    cls = type(net.model if isinstance(net, AgentPolicy) else net)
+
+    def at(steps, model):
+        """The checkpoint's network behind its inputs (normalised with that checkpoint's statistics)."""
+        if inputs is None:
+            return model
+        d = inputs.to_dict()
+        stats = run / "checkpoints" / f"model_vecnormalize_{steps}_steps.pkl"
+        if inputs.mean is not None and stats.exists():
+            import pickle
+
+            with open(stats, "rb") as f:
+                rms = pickle.load(f).obs_rms
+            d.update(mean=rms.mean.tolist(), var=rms.var.tolist())
+        return AgentPolicy(model, AgentInputs.from_dict(d))
     saved = (run / "checkpoints").glob("model_*_steps.zip")
     points = sorted((int(re.match(r"model_(\d+)_steps", p.stem).group(1)), p) for p in saved)
     chosen, mark = [], 0
@@ -134,7 +152,7 @@ def curve_from_checkpoints(run: Path, every: int = 100000, episodes: int = 3) ->
         if path is None:
             policy, steps = final, int(yaml.safe_load((run / "train.json").read_text())["steps"])
         else:
-            model = cls.load(path, device="cpu")
+            model = at(steps, cls.load(path, device="cpu"))
             p = final.policy
             policy = ResidualPolicy(model, p.base, p.scale) if isinstance(p, ResidualPolicy) else model
         rows.append(score(venv, policy, steps))
