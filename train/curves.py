@@ -114,11 +114,10 @@ def curve_from_checkpoints(run: Path, every: int = 100000, episodes: int = 3) ->
     import gymnasium as gym
     import yaml
 
+    from robustarms.baselines.agent_inputs import AgentInputs, AgentPolicy
     from robustarms.baselines.residual import ResidualPolicy
     from robustarms.envs.batched import BatchedArmEnv
     from robustarms.eval.load_policy import load_policy
-
-    from robustarms.baselines.agent_inputs import AgentInputs, AgentPolicy
 
     config = yaml.safe_load((run / "config.yml").read_text(encoding="utf-8"))
     env_id, kwargs = config["env_id"], dict(config.get("env_kwargs") or {})
