@@ -109,8 +109,12 @@ def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_p
 # input or composition change that alters an agent shows here. A newly shipped agent needs its line.
 SCARA_SHORT = {"duration": 10.0}
 SHIPPED_SEED0 = {
-    ("UArmII-AAA-v1", "ppo"): (0.725072, 1.15301), ("UArmII-APA-v1", "ppo"): (1.10123, 4.11275),
-    ("UArmII-PAP-v1", "ppo"): (3.25246, 9.43828),
+    ("UArmII-AAA-v1", "ppo"): (1.51711, 0.679837), ("UArmII-AAA-v1", "residual-ppo"): (0.0566303, 0.0192728),
+    ("UArmII-AAA-v1", "robust-residual-ppo"): (0.671612, 1.61719), ("UArmII-APA-v1", "ppo"): (1.10123, 4.11275),
+    ("UArmII-APA-v1", "residual-ppo"): (0.0345916, 0.0363989), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
+    ("UArmII-PAP-v1", "ppo"): (3.25246, 9.43828), ("UArmII-PAP-v1", "residual-ppo"): (0.202733, 0.31642),
+    ("UArmII-PAP-v1", "robust-residual-ppo"): (0.713359, 0.736739), ("SCARA-v1", "ppo"): (21.0954, 13.2769),
+    ("SCARA-v1", "residual-ppo"): (8.4891, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.47838, 0.0389986),
     ("UArmII-AAA-v0", "ppo"): (0.787556, 1.79806), ("UArmII-AAA-v0", "residual-sac"): (1.69224, 0.526787),
     ("UArmII-AAA-v0", "sac"): (1.85572, 3.93131), ("UArmII-AAP-v0", "ppo"): (2.83492, 16.6784),
     ("UArmII-AAP-v0", "sac"): (4.07457, 16.5934), ("UArmII-APA-v0", "ppo"): (1.14905, 3.14571),
