@@ -107,7 +107,7 @@ def load_policy(name_or_path: str, env, force: bool = False) -> LoadedPolicy:
     if residual:
         spec = json.loads(residual)  # base None: a plain agent acting on a fraction of the torque range
         model = ResidualPolicy(model, make_policy(spec["base"], env) if spec["base"] else None, spec["scale"])
-        kind = "residual" if spec["base"] else kind
+        kind = "residual" if spec["base"] and kind == "rl" else kind  # a robust residual stays robust
     return LoadedPolicy(model, name, kind)
 
 

@@ -143,7 +143,8 @@ def test_shipped_agents_reproduce_their_pinned_numbers(env_id):
     kw = SCARA_SHORT if "SCARA" in env_id else {}
     for name in shipped_agents(env_id):
         policy = load_policy(name, gym.make(env_id, **kw))
-        assert policy.kind in ("rl", "residual", "robust") and policy.name == name
+        assert policy.kind == ("robust" if name.startswith("robust-") else "residual" if "residual" in name else "rl")
+        assert policy.name == name
         m = episode_metrics(rollout_batched(BatchedArmEnv(env_id, 1, **kw), policy, [0]))
         rms, final = SHIPPED_SEED0[(env_id.split("/")[1], name)]
         got = (float(m["rms_error_deg"][0]), float(m["final_error_deg"][0]))
