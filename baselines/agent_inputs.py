@@ -137,7 +137,8 @@ class AgentPolicy:
                              f"inputs ({inputs.features!r} features of {inputs.n} joints: ({inputs.size},))")
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        from .registry import refuse_non_finite
+
+        refuse_non_finite(observation, "a learned agent")
         x = self.inputs(observation)
-        if not np.all(np.isfinite(x)):
-            raise ValueError("predict: the observation holds NaN or inf entries; a learned agent cannot act on them")
         return self.model.predict(x, deterministic=deterministic)

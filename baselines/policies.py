@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .hinf_design import hinf_design
+from .registry import refuse_non_finite
 from .single_obs_kernel import HINF, LINEAR, SingleObsKernel
 from .tuning import hinf_weights, lin_brandt_tuning
 from .underactuated import PhaseStructure, active_torques
@@ -91,10 +92,7 @@ class PhasePolicy:
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         """SB3's signature: normalized actions of the active joints, clipped to [-1, 1]. A NaN or inf in
         the observation is refused (a law's torques would be NaN, and NaN survives the clip)."""
-        if not np.isfinite(observation).all():
-            bad = np.argwhere(~np.isfinite(np.asarray(observation, float)))[0].tolist()
-            raise ValueError(f"predict: the observation holds a non-finite value at index {bad}; "
-                             f"the {type(self).__name__} cannot act on it")
+        refuse_non_finite(observation, f"the {type(self).__name__}")
         tau = self._single(observation)
         if tau is None:
             tau = self.torques(observation)

@@ -11,6 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+import numpy as np
+
 KINDS = ("analytic", "baseline")
 
 
@@ -81,3 +83,11 @@ def make_policy(name: str, env, **kwargs):
     if not hasattr(unwrapped, "plan_table"):
         raise ValueError(f"policy {name!r} needs a robustarms environment (robustarms/…), found {type(unwrapped).__name__}")
     return entry.factory.from_env(env, **kwargs)
+
+
+def refuse_non_finite(observation, who: str) -> None:
+    """Every policy's ``predict`` refuses a NaN or inf observation, naming where it is: a law's torques
+    would be NaN (NaN survives a clip) and a network acts on it silently (or torch fails obscurely)."""
+    if not np.isfinite(observation).all():
+        bad = np.argwhere(~np.isfinite(np.asarray(observation, float)))[0].tolist()
+        raise ValueError(f"predict: the observation holds a non-finite value at index {bad}; {who} cannot act on it")

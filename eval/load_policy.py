@@ -11,6 +11,7 @@ import numpy as np
 
 from robustarms.baselines import make_policy, policy_entry, policy_names
 from robustarms.baselines.agent_inputs import AgentInputs, AgentPolicy
+from robustarms.baselines.registry import refuse_non_finite
 from robustarms.baselines.residual import ResidualPolicy
 
 SB3_ALGOS = ("PPO", "SAC", "TD3")
@@ -23,10 +24,7 @@ class LoadedPolicy:
         self.policy, self.name, self.kind = policy, name, kind
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
-        if not np.isfinite(observation).all():  # a network would act on NaN (or torch fail obscurely)
-            bad = np.argwhere(~np.isfinite(np.asarray(observation, float)))[0].tolist()
-            raise ValueError(f"predict: the observation holds a non-finite value at index {bad}; "
-                             f"policy {self.name!r} cannot act on it")
+        refuse_non_finite(observation, f"policy {self.name!r}")
         return self.policy.predict(observation, state=state, episode_start=episode_start, deterministic=deterministic)
 
     def __getattr__(self, item):  # design_signals, designs, … of the analytic policies

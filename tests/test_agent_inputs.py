@@ -120,5 +120,5 @@ def test_predict_refuses_a_nan_observation():
 
     obs = np.zeros((1, 23))
     obs[0, 4] = np.nan
-    with pytest.raises(ValueError, match="NaN or inf"):
+    with pytest.raises(ValueError, match="non-finite value at index"):
         AgentPolicy(Model(), AgentInputs(3, "error")).predict(obs)
