@@ -95,6 +95,7 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
     total = timesteps if timesteps is not None else stored["timesteps"] if stored else n_timesteps
     if isinstance(total, bool) or not isinstance(total, (int, np.integer)) or total < 1:
         raise ValueError(f"timesteps must be an integer >= 1, found {total!r}")
+    robust_spec = check_robust(hp.pop("robust", None))  # the robust kind's settings: checked always, used with --robust
     config = {"algo": algo, "env_id": env_id, "seed": int(seed), "timesteps": int(total), "residual": residual,
               "device": device,
               "n_envs": _typed(hp, "n_envs", 1, "positive int"),
@@ -103,8 +104,7 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
               "normalize_obs": _typed(hp, "normalize_obs", False, "bool"),
               "features": check_features(hp.pop("features", "raw")),
               "reward": check_reward(hp.pop("reward", None)),
-              # the robust kind's settings, used with --robust only (checked either way)
-              "robust": (lambda spec: spec if robust else None)(check_robust(hp.pop("robust", None))),
+              "robust": robust_spec if robust else None,
               # reward weights etc. for training only (evaluation scores metrics, not the reward)
               "env_kwargs": dict(_typed(hp, "env_kwargs", None, "mapping") or {})}
     # the learned action's bound as a fraction of the torque limits: of the residual, or of a plain agent
