@@ -241,7 +241,7 @@ def test_a_local_sweep_reuses_same_configuration_runs_and_refuses_changed_ones(t
     body = f"algos: [ppo]\nenvs: [{AAA}]\nseeds: [0, 1]\nhyperparams: {hp}\nout: {tmp_path / 'out'}\n" \
            f"eval: {{episodes: 1, worst_case: false, robustness: false}}\n"
     spec.write_text(body + "timesteps: 64\n")
-    first = sweep(str(spec), "local", workers=2, progress=False)
+    first = sweep(str(spec), "local", workers=1, progress=False)  # the pool path: test_tiny_sweep_agrees_on_both_backends
     again = sweep(str(spec), "local", workers=1, progress=False)  # in this process: reuse needs no pool
     assert [r["reused"] for r in first] == [False, False] and [r["reused"] for r in again] == [True, True]
     for a, b in zip(sorted(first, key=lambda r: r["policy"]), sorted(again, key=lambda r: r["policy"]), strict=True):
