@@ -32,7 +32,7 @@ def _lockstep(env_id, steps, n=3, seed=11, **kwargs):
 
 
 # a SCARA episode is 80 s (8000 steps); 3 s reach its autoreset as well
-SHORT = {"robustarms/SCARA-v0": {"duration": 3.0}}
+SHORT = {"robustarms/SCARA-v0": {"duration": 3.0}, "robustarms/SCARA-v1": {"duration": 3.0}}
 
 
 @pytest.mark.parametrize("env_id", E.ENV_IDS)
