@@ -148,9 +148,9 @@ def test_tracking_and_both_l2_passes_in_one_batch_equal_three_batches(env_id, kw
     from robustarms.eval.rollout import rollout_batched
 
     policy = make_policy("hinf", gym.make(env_id, **kwargs))
-    seeds = [5, 6] if "SCARA" in env_id else [5]  # two seeds where episodes are short
+    seeds = [5, 6]
     rec, gain = tracking_and_l2(env_id, policy, seeds, kwargs)
-    venv = BatchedArmEnv(env_id, len(seeds), **kwargs)
+    venv = BatchedArmEnv(env_id, 2, **kwargs)
     alone = rollout_batched(venv, policy, seeds)
     assert gain == l2_gain_nominal(venv, policy, seeds) and gain > 0  # bitwise: each instance is its own
     for k, v in episode_metrics(rec).items():
