@@ -148,7 +148,7 @@ def test_tracking_and_both_l2_passes_in_one_batch_equal_three_batches(env_id, kw
     from robustarms.eval.rollout import rollout_batched
 
     policy = make_policy("hinf", gym.make(env_id, **kwargs))
-    seeds = [5, 6]
+    seeds = [5, 6]  # more than one: the analytic laws take the numpy path in both (one observation: the kernel, 1e-16 apart)
     rec, gain = tracking_and_l2(env_id, policy, seeds, kwargs)
     venv = BatchedArmEnv(env_id, 2, **kwargs)
     alone = rollout_batched(venv, policy, seeds)
