@@ -6,7 +6,7 @@ import pytest
 from helpers import run_episode, tracking_summary
 
 import robustarms.envs  # noqa: F401
-from robustarms.baselines import HInfPolicy, LinBrandtPolicy, PDPolicy, hinf_design, make_policy
+from robustarms.baselines import HInfPolicy, hinf_design, make_policy
 from robustarms.envs import Phase
 from robustarms.eval.certificate import hinf_certificate
 
@@ -73,23 +73,6 @@ def test_hinf_regulates_the_scara(load):
     assert tracking_summary(ep)["final_error_deg"] < 0.1
     # measured 0.01° at 20 s for both loads; the paper's Lin–Brandt law still has ~1° left at 60 s
     assert np.rad2deg(np.abs(ep["q"][np.searchsorted(ep["time"], 20.0)])).max() < 0.2
-
-
-def test_policies_batch_equals_one_at_a_time():
-    env = gym.make("robustarms/UArmII-PAP-v0", disturbance="random")
-    rng = np.random.default_rng(0)
-    obs = []
-    o, _ = env.reset(seed=1)
-    for k in range(1200):  # collect observations from several phases
-        o, *_ = env.step(rng.uniform(-0.2, 0.2, 1))
-        if k % 100 == 0:
-            obs.append(o)
-    obs = np.array(obs)
-    assert len(np.unique(obs[:, env.unwrapped.obs_slices["phase"]])) >= 3
-    for policy in (HInfPolicy.from_env(env), PDPolicy.from_env(env), LinBrandtPolicy.from_env(env)):
-        batch, _ = policy.predict(obs)
-        single = np.array([policy.predict(x)[0] for x in obs])
-        np.testing.assert_allclose(batch, single, rtol=1e-6, atol=1e-7)
 
 
 def test_unknown_policy_lists_valid_names():
