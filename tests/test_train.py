@@ -115,6 +115,8 @@ SHIPPED_SEED0 = {
     ("UArmII-PAP-v1", "ppo"): (3.25246, 9.43828), ("UArmII-PAP-v1", "residual-ppo"): (0.202733, 0.31642),
     ("UArmII-PAP-v1", "robust-residual-ppo"): (0.713359, 0.736739), ("SCARA-v1", "ppo"): (21.0954, 13.2769),
     ("SCARA-v1", "residual-ppo"): (8.4891, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.47838, 0.0389986),
+    ("UArmII-AAP-v1", "residual-ppo"): (0.153617, 0.0994326), ("UArmII-PAA-v1", "residual-ppo"): (0.0542374, 0.0491407),
+    ("UArmII-APP-v1", "residual-ppo"): (0.572221, 0.404266), ("UArmII-PPA-v1", "residual-ppo"): (0.63615, 0.523492),
     ("UArmII-AAA-v0", "ppo"): (0.787556, 1.79806), ("UArmII-AAA-v0", "residual-sac"): (1.69224, 0.526787),
     ("UArmII-AAA-v0", "sac"): (1.85572, 3.93131), ("UArmII-AAP-v0", "ppo"): (2.83492, 16.6784),
     ("UArmII-AAP-v0", "sac"): (4.07457, 16.5934), ("UArmII-APA-v0", "ppo"): (1.14905, 3.14571),
