@@ -219,3 +219,20 @@ def test_a_population_of_one_is_refused_by_the_parser(capsys):
     with pytest.raises(SystemExit) as e:
         main(["leaderboard", "--population", "1"])
     assert e.value.code == 2 and "argument --population: expected an integer >= 2" in capsys.readouterr().err
+
+
+def test_every_option_of_every_subcommand_says_what_it_is_and_its_default():
+    import argparse
+
+    from robustarms.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for name, parser in sub.choices.items():
+        text = " ".join(parser.format_help().split())
+        for action in parser._actions:
+            if isinstance(action, argparse._HelpAction):
+                continue
+            assert action.help, (name, action.dest)  # every option is explained
+            if action.option_strings and not action.required:
+                shown = " ".join(action.help.split())
+                assert "default" in shown or f"{shown} (default: " in text, (name, action.dest)
