@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from robustarms.envs.arm_env import ObsLayout
+
 FEATURES = ("raw", "error", "error_integral")
 
 
@@ -51,6 +53,7 @@ class AgentInputs:
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a positive number, found {dt!r}")
         self.n, self.features, self.dt = int(n), features, float(dt)
+        self.raw_size, self.slices = ObsLayout(self.n).size, ObsLayout(self.n).slices  # the env's observation
         self.clip, self.epsilon = float(clip), float(epsilon)
         self.mean = None if mean is None else np.asarray(mean, float)
         self.var = None if var is None else np.asarray(var, float)
@@ -61,16 +64,17 @@ class AgentInputs:
 
     @property
     def size(self) -> int:
-        return 7 * self.n + 2 + {"raw": 0, "error": 2 * self.n, "error_integral": 3 * self.n}[self.features]
+        return self.raw_size + {"raw": 0, "error": 2 * self.n, "error_integral": 3 * self.n}[self.features]
 
     @property
     def stateful(self) -> bool:
         return self.features == "error_integral"
 
     def errors(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        n = self.n
-        ctrl = obs[:, 5 * n:6 * n] > 0.5
-        return np.where(ctrl, obs[:, :n] - obs[:, 2 * n:3 * n], 0.0), np.where(ctrl, obs[:, n:2 * n] - obs[:, 3 * n:4 * n], 0.0)
+        sl = self.slices
+        ctrl = obs[:, sl["controlled"]] > 0.5
+        return (np.where(ctrl, obs[:, sl["q"]] - obs[:, sl["q_ref"]], 0.0),
+                np.where(ctrl, obs[:, sl["qd"]] - obs[:, sl["qd_ref"]], 0.0))
 
     def transform(self, obs, rows=None) -> np.ndarray:
         """Features of ``obs`` (B, 7n + 2), or of the instances ``rows`` (indices into the integral's
@@ -78,8 +82,8 @@ class AgentInputs:
         obs = np.asarray(obs, float)
         single = obs.ndim == 1
         obs = obs[None] if single else obs
-        if obs.ndim != 2 or obs.shape[1] != 7 * self.n + 2:
-            raise ValueError(f"observation: expected (B, {7 * self.n + 2}) but found {obs.shape}")
+        if obs.ndim != 2 or obs.shape[1] != self.raw_size:
+            raise ValueError(f"observation: expected (B, {self.raw_size}) but found {obs.shape}")
         if self.features == "raw":
             out = obs
         else:
@@ -91,13 +95,13 @@ class AgentInputs:
         return out[0] if single else out
 
     def _integrate(self, obs, e, rows) -> np.ndarray:
-        n = self.n
         if rows is None:
             if self._integral is None or len(self._integral) != len(obs):
-                self._integral = np.zeros((len(obs), n))
+                self._integral = np.zeros((len(obs), self.n))
             rows = np.arange(len(obs))
         rows = np.asarray(rows)
-        start = (obs[:, 6 * n + n] == 0) & (obs[:, 7 * n + 1] == 0)  # phase 0 at progress 0: a first observation
+        phase, progress = obs[:, self.slices["phase"]][:, 0], obs[:, self.slices["progress"]][:, 0]
+        start = (phase == 0) & (progress == 0)  # phase 0 at progress 0: a first observation
         value = np.where(start[:, None], 0.0, self._integral[rows]) + e * self.dt
         self._integral[rows] = value
         return value

@@ -146,7 +146,7 @@ def _load_sb3(path: str):
 
 def _check_spaces(model, env, path: str) -> None:
     # an agent behind AgentInputs reads the env's raw observation (its inputs' raw size)
-    seen = (7 * model.inputs.n + 2,) if isinstance(model, AgentPolicy) else tuple(model.observation_space.shape)
+    seen = (model.inputs.raw_size,) if isinstance(model, AgentPolicy) else tuple(model.observation_space.shape)
     for what, mine, theirs in (("action", env.action_space.shape, model.action_space.shape),
                                ("observation", env.observation_space.shape, seen)):
         if tuple(mine) != tuple(theirs):

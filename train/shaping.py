@@ -71,7 +71,7 @@ class TrainingReward(VecEnvWrapper):
 
     def extra(self, obs: np.ndarray) -> np.ndarray:
         e = np.degrees(np.abs(self.inputs.errors(np.asarray(obs, float))[0]))
-        ctrl = np.asarray(obs)[:, 5 * self.inputs.n:6 * self.inputs.n] > 0.5
+        ctrl = np.asarray(obs)[:, self.inputs.slices["controlled"]] > 0.5
         s = self.spec
         bonus = np.where(ctrl, np.exp(-(e / s["bonus_width_deg"]) ** 2), 0.0).sum(axis=1)
         return s["bonus_weight"] * bonus - s["abs_weight"] * e.sum(axis=1)
