@@ -38,6 +38,7 @@ RESET_OPTIONS = ("load", "q0", "disturbance")
 
 MAX_FRAME_SKIP = 1000  # physics steps per control step (1 µs at the UArm II's 5 ms period)
 MAX_EPISODE_STEPS = 1_000_000  # control steps per episode (83 min at 5 ms); episodes are held whole
+_RUN = np.ones(1, bool)  # the single env's one instance always runs (read-only)
 
 
 @dataclass(frozen=True)
@@ -297,46 +298,32 @@ class ArmEnv(gym.Env):
         q, qd = self.physics.q, self.physics.qd
         obs = self.task.observation(q[None], qd[None])
         zeros = np.zeros((1, self.n))
-        return obs[0], self._info(self.task.infos(zeros, zeros, [False], None, self.task.errors(obs)[0]))
+        return obs[0], self.task.info(zeros, zeros, [False], None, self.task.errors(obs)[0])
 
     def step(self, action):
         if np.iscomplexobj(action):
             raise ValueError(f"action must be real, found {action!r}")
         try:
-            a = np.asarray(action, dtype=float)
+            a = np.array(action, dtype=float)  # a copy: clipped in place below
         except (TypeError, ValueError):
             raise ValueError(f"action must be an array of real numbers, found {action!r}") from None
         if a.shape != self.action_space.shape:
             raise ValueError(f"Action dimension mismatch: expected shape {self.action_space.shape} but found {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action must be finite, found {a.tolist()}")
-        a = np.clip(a, -1.0, 1.0)[None]  # out-of-range actions are clipped, as documented
-        task = self.task
-        torque = task.torques(a)
-        w = task.disturbance_now()
+        task, a = self.task, a[None]
+        controls = task.controls(a)  # out-of-range actions are clipped, as documented
+        if controls is None:
+            raise ValueError(f"action must be finite, found {a[0].tolist()}")
+        torque, w = controls
         stable = self.physics.step(torque[0], w[0], self.frame_skip)
-        run = np.ones(1, bool)
-        if len(task.advance(run)):
+        if len(task.advance(_RUN)):
             while task.phase_due()[0]:
                 self._enter_phase(self.phase + 1)
-        q, qd = self.physics.q, self.physics.qd
-        obs, terms, diverged, truncated, e = task.outcome(q[None], qd[None], a, [stable], run)
-        reward = float(sum(terms.values())[0])
+        data = self.physics.data  # read, not kept: the observation copies the state
+        obs, reward, terms, diverged, truncated, e = task.outcome(data.qpos[None], data.qvel[None], a,
+                                                                  _RUN if stable else ~_RUN, _RUN)
         if self.render_mode == "human":
             self.render()
-        return obs[0], reward, bool(diverged[0]), bool(truncated[0]), self._info(task.infos(torque, w, diverged, terms, e))
-
-    @staticmethod
-    def _info(arrays: dict) -> dict:
-        """The single env's info: instance 0 of the task's info arrays, scalars as Python numbers."""
-        info = {k: v[0] for k, v in arrays.items()}
-        for k in ("time", "load"):
-            info[k] = float(info[k])
-        info["phase"], info["diverged"] = int(info["phase"]), bool(info["diverged"])
-        for k in arrays:
-            if k.startswith("reward_"):
-                info[k] = float(info[k])
-        return info
+        return obs[0], float(reward[0]), bool(diverged[0]), bool(truncated[0]), task.info(torque, w, diverged, terms, e)
 
     # --- rendering -------------------------------------------------------------------------------
     def render(self):

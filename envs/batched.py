@@ -237,16 +237,15 @@ class BatchedArmEnv(VectorEnv):
         done_before = self._autoreset.copy()
         for i in np.flatnonzero(done_before):  # NEXT_STEP autoreset: these instances restart and ignore their action
             self._reset_one(i, None, {}, None)
-        a = np.clip(a, -1.0, 1.0)
+        a = np.array(a)  # a copy: clipped in place
         task, run = self.task, ~done_before
-        torque = task.torques(a)
-        w = task.disturbance_now()
+        torque, w = task.controls(a)
         stable = self._physics_step(torque, w, run)
         for i in task.advance(run):  # phase changes are rare: loop over the few instances that switch
             while task.phase_due()[i]:
                 self._enter_phase(i, task.phase[i] + 1)
-        obs, terms, diverged, truncated, e = task.outcome(self.q, self.qd, a, stable, run)
-        reward = np.where(done_before, 0.0, sum(terms.values()))
+        obs, reward, terms, diverged, truncated, e = task.outcome(self.q, self.qd, a, stable, run)
+        reward = np.where(done_before, 0.0, reward)
         self._autoreset = diverged | truncated
         return obs, reward, diverged, truncated, task.infos(torque, w, diverged, terms, e)
 

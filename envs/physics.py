@@ -17,7 +17,7 @@ ASSETS = Path(__file__).with_name("assets")
 
 _BAD_STATE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
                        mujoco.mjtWarning.mjWARN_BADQACC)
-_BAD_IDX = np.array([int(w) for w in _BAD_STATE_WARNINGS])
+_BAD_IDX = tuple(int(w) for w in _BAD_STATE_WARNINGS)
 
 
 class ArmPhysics:
@@ -134,7 +134,8 @@ class ArmPhysics:
 
     # --- stepping ---------------------------------------------------------------------------
     def _bad_state_count(self) -> int:
-        return int(self.data.warning.number[_BAD_IDX].sum())
+        count = self.data.warning.number  # scalar reads: a fancy index and sum took 1.5 µs of a 10 µs step
+        return int(count[_BAD_IDX[0]]) + int(count[_BAD_IDX[1]]) + int(count[_BAD_IDX[2]])
 
     def step(self, torque: np.ndarray, disturbance: np.ndarray, nstep: int) -> bool:
         """Hold motor torques and exogenous joint torques for ``nstep`` physics steps.

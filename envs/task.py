@@ -18,8 +18,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import task_kernel as kernel
 from .plans import Phase, departure_profile, quintic_profile
 
+TERMS = ("reward_tracking", "reward_velocity", "reward_torque", "reward_divergence")  # info keys, in this order
 REFERENCES = ("measured", "rest")  # where a phase's quintic starts: the measured state, or at rest
 _PHASE_EPS = 1e-9  # s: a phase ends when the step time reaches its end within this (exact multiples of dt)
 
@@ -154,12 +156,26 @@ class Task:
         self.times = np.arange(self.episode_steps + 1) * self.dt  # when each row of a disturbance table applies
         # the current phase of each instance, gathered at phase entry (see Notes)
         self._ctrl, self._masks = np.zeros((N, n), bool), np.zeros((N, 2 * n))
-        # reference = base + span · s(τ) + velocity · T g(τ) (velocity only with measured starts)
-        self._base, self._span, self._velocity = np.zeros((N, n)), np.zeros((N, n)), np.zeros((N, n))
-        self._start, self._duration = np.zeros((N, 1)), np.ones((N, 1))
+        # reference = base + span · s(τ) + velocity · T g(τ) (velocity only with measured starts), packed
+        # as (N, 3, n) and the phase's (start, duration, step) as (N, 3) for the compiled step
+        self._ref, self._timing = np.zeros((N, 3, n)), np.zeros((N, 3))
+        self._timing[:, kernel.DURATION] = 1.0
         self._ends = np.full(N, np.inf)  # when the phase hands over to the next (inf in the last phase)
         self._has_step = bool(table.step.any())
         self._step = np.zeros((N, 1), bool)
+        self._params = np.zeros(7)
+        self._params[[kernel.W_TRACKING, kernel.W_VELOCITY, kernel.W_TORQUE]] = [
+            self.weights["tracking"], self.weights["velocity"], self.weights["torque"]]
+        self._params[[kernel.PENALTY, kernel.MAX_SPEED, kernel.MEASURED, kernel.EPISODE_STEPS]] = [
+            self.divergence_penalty, self.max_speed, float(self.measured), self.episode_steps]
+        self.compiled = kernel.AVAILABLE  # False: the numpy path (the reference the kernels are tested against)
+
+    # views of the packed reference (properties, so that a deep copy keeps them views of its own arrays)
+    _base = property(lambda self: self._ref[:, 0])
+    _span = property(lambda self: self._ref[:, 1])
+    _velocity = property(lambda self: self._ref[:, 2])
+    _start = property(lambda self: self._timing[:, kernel.START:kernel.START + 1])
+    _duration = property(lambda self: self._timing[:, kernel.DURATION:kernel.DURATION + 1])
 
     # --- episodes and phases ---------------------------------------------------------------------
     def start(self, i: int, q0: np.ndarray, load: float, w: np.ndarray) -> None:
@@ -186,11 +202,14 @@ class Task:
         self._base[i] = np.where(ctrl, q, self.hold[i])
         self._span[i] = np.where(ctrl, t.target[k] - q, 0.0)
         self._velocity[i] = np.where(ctrl, qd, 0.0) if self.measured and not t.step[k] else 0.0
-        self._start[i, 0], self._duration[i, 0], self._step[i, 0] = t.start[k], t.duration[k], t.step[k]
+        self._timing[i] = t.start[k], t.duration[k], float(t.step[k])
+        self._step[i, 0] = t.step[k]
         self._ends[i] = t.end[k] - _PHASE_EPS if k + 1 < len(t) else np.inf
 
     def advance(self, run: np.ndarray) -> np.ndarray:
         """Count a step for the instances ``run``; returns the instances whose phase ends now."""
+        if self.compiled:
+            return kernel.advance(run, self.step_count, self.time, self.dt, self._ends)
         self.step_count += run
         np.multiply(self.step_count, self.dt, out=self.time)  # exact multiples, free of floating accumulation
         return np.flatnonzero(run & self.phase_due())
@@ -200,6 +219,19 @@ class Task:
         return self.time >= self._ends
 
     # --- what a step computes --------------------------------------------------------------------
+    def controls(self, a: np.ndarray):
+        """``(torque, w)`` of float actions (N, n_active), which are clipped to [-1, 1] in place: the
+        joint torques (N, n) and each instance's disturbance over the coming control period (N, n).
+        None, with nothing changed, if an action is not finite."""
+        if not self.compiled:
+            if not np.all(np.isfinite(a)):
+                return None
+            np.clip(a, -1.0, 1.0, out=a)
+            return self.torques(a), self.disturbance_now()
+        torque, w = np.empty((self.num, self.n)), np.empty((self.num, self.n))
+        ok = kernel.controls(a, self._active_idx, self._active_limits, self.w, self.step_count, torque, w)
+        return (torque, w) if ok else None
+
     def torques(self, a: np.ndarray) -> np.ndarray:
         """Joint torques (N, n) of normalized actions (N, n_active) already clipped to [-1, 1]."""
         torque = np.zeros((len(a), self.n))
@@ -247,30 +279,52 @@ class Task:
         return ~(np.asarray(stable, bool) & finite & (np.maximum.reduce(np.abs(qd), axis=1) <= self.max_speed))
 
     def outcome(self, q: np.ndarray, qd: np.ndarray, a: np.ndarray, stable: np.ndarray, run: np.ndarray):
-        """After a physics step of the instances ``run``: ``(obs, reward terms, diverged, truncated, e)``.
+        """After a physics step of the instances ``run``: ``(obs, reward, reward terms, diverged, truncated,
+        e)``, the reward being the sum of the terms.
 
         A diverged instance's observation has its non-finite entries replaced (0, ±1e6), as the reward
-        terms are computed from it; ``diverged`` and ``truncated`` are False outside ``run``.
+        terms are computed from it; ``diverged`` and ``truncated`` are False outside ``run``. Compiled
+        (:func:`~robustarms.envs.task_kernel.outcome`) unless ``compiled`` is False.
         """
+        if not self.compiled:
+            return self.outcome_numpy(q, qd, a, stable, run)
+        N = len(q)
+        obs, terms, flags, e = np.empty((N, 7 * self.n + 2)), np.empty((5, N)), np.empty((2, N), bool), np.empty((N, self.n))
+        kernel.outcome(q, qd, a, np.asarray(stable, bool), run, self.time, self.step_count, self.phase, self._masks,
+                       self._ref, self._timing, self._params, obs, terms, flags, e)
+        return obs, terms[4], dict(zip(TERMS, terms)), flags[0], flags[1], e
+
+    def outcome_numpy(self, q: np.ndarray, qd: np.ndarray, a: np.ndarray, stable: np.ndarray, run: np.ndarray):
+        """:meth:`outcome` in numpy."""
         diverged = run & self.diverged(q, qd, stable)
         obs = self.observation(q, qd)
         if diverged.any():
             obs = np.nan_to_num(obs, nan=0.0, posinf=1e6, neginf=-1e6)
         e, ed = self.errors(obs)
         w, add = self.weights, np.add.reduce
-        terms = {"reward_tracking": -w["tracking"] * add(e**2, axis=1),
-                 "reward_velocity": -w["velocity"] * add(ed**2, axis=1),
-                 "reward_torque": -w["torque"] * add(a**2, axis=1),
-                 "reward_divergence": np.where(diverged, -self.divergence_penalty, 0.0)}
+        terms = dict(zip(TERMS, (-w["tracking"] * add(e**2, axis=1), -w["velocity"] * add(ed**2, axis=1),
+                                 -w["torque"] * add(a**2, axis=1), np.where(diverged, -self.divergence_penalty, 0.0))))
         truncated = run & ~diverged & (self.step_count >= self.episode_steps)
-        return obs, terms, diverged, truncated, e
+        return obs, sum(terms.values()), terms, diverged, truncated, e
 
     def infos(self, torque, w, diverged, terms: dict | None, e: np.ndarray) -> dict:
         """The info arrays (each with a leading instance axis) of Gymnasium's ``step``/``reset``."""
         n = self.n
+        # torque, w, diverged and e are the step's own arrays: only the task's state is copied
         info = {"time": self.time.copy(), "phase": self.phase.copy(), "load": self.load.copy(),
-                "disturbance": np.array(w, float), "torque": np.array(torque, float), "tracking_error": e,
-                "controlled": self._ctrl.copy(), "locked": self._masks[:, n:] > 0.5, "diverged": np.array(diverged, bool)}
+                "disturbance": w, "torque": torque, "tracking_error": e,
+                "controlled": self._ctrl.copy(), "locked": self._masks[:, n:] > 0.5, "diverged": np.asarray(diverged, bool)}
         if terms:
             info.update(terms)
+        return info
+
+    def info(self, torque, w, diverged, terms: dict | None, e: np.ndarray) -> dict:
+        """Instance 0's entries of :meth:`infos`, scalars as Python numbers: the single env's ``info``
+        (built directly: through ``infos`` it took 4 µs of a 30 µs step)."""
+        info = {"time": float(self.time[0]), "phase": int(self.phase[0]), "load": float(self.load[0]),
+                "disturbance": w[0], "torque": torque[0], "tracking_error": e[0], "controlled": self._ctrl[0].copy(),
+                "locked": self._masks[0, self.n:] > 0.5, "diverged": bool(diverged[0])}
+        if terms:
+            for k, v in terms.items():
+                info[k] = float(v[0])
         return info

@@ -1,0 +1,133 @@
+"""One control step of the task, compiled (numba): what :class:`~robustarms.envs.task.Task` computes
+around the physics, for N instances in one call each side.
+
+Measured on the 2-core machine (AAA, one instance): the numpy task step spent about 40 µs in numpy's
+per-call overhead (outcome 29 µs, controls 5 µs, info 6 µs) around a 7 µs RK4 physics step, so the
+single env ran at a third of Reacher-v5's rate. These kernels do the same arithmetic with scalar
+loops: :func:`controls` (finite check, clip, torques, the disturbance's row) before the physics,
+:func:`advance` (step count, time, phase ends) and :func:`outcome` (reference, observation,
+divergence, reward terms, truncation) after it. The
+reference uses the package's one quintic (:func:`~robustarms.envs.plans.quintic_profile`, compiled
+from the same source). ``Task.outcome_numpy`` is the reference implementation; tests check these
+against it to 1e-12 on every id, with and without divergence.
+
+Without numba (it is a dependency) :data:`AVAILABLE` is False and the task uses numpy.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .plans import departure_profile, quintic_profile
+
+try:
+    from numba import njit
+except ImportError:  # pragma: no cover - numba is a dependency; without it the task uses numpy
+    njit = None
+
+AVAILABLE = njit is not None
+# params of outcome(): the reward weights, the divergence bound, the reference mode, the horizon
+W_TRACKING, W_VELOCITY, W_TORQUE, PENALTY, MAX_SPEED, MEASURED, EPISODE_STEPS = range(7)
+# columns of the timing table: phase start (s), duration (s), 1.0 where the profile is a step
+START, DURATION, STEP = range(3)
+
+
+def _controls(a, active_idx, limits, w_table, step_count, torque, w_now) -> bool:
+    """Clip the actions (N, n_active) in place, write the joint torques (N, n) and each instance's
+    disturbance row (N, n); False (and nothing written) if an action is not finite."""
+    N, m = a.shape
+    for i in range(N):
+        for j in range(m):
+            if not np.isfinite(a[i, j]):
+                return False
+    n = torque.shape[1]
+    for i in range(N):
+        for j in range(n):
+            torque[i, j] = 0.0
+            w_now[i, j] = w_table[i, step_count[i], j]
+        for j in range(m):
+            x = min(max(a[i, j], -1.0), 1.0)
+            a[i, j] = x
+            torque[i, active_idx[j]] = x * limits[j]
+    return True
+
+
+def _advance(run, step_count, time, dt, ends):
+    """Count a step for the instances ``run``; returns the instances whose phase ends now."""
+    due = np.empty(len(run), np.int64)
+    k = 0
+    for i in range(len(run)):
+        if run[i]:
+            step_count[i] += 1
+        time[i] = step_count[i] * dt  # exact multiples, free of floating accumulation
+        if run[i] and time[i] >= ends[i]:
+            due[k] = i
+            k += 1
+    return due[:k]
+
+
+def _outcome(q, qd, a, stable, run, time, step_count, phase, masks, ref, timing, params, obs, terms, flags, e):
+    """After a physics step, per instance ``i``: the observation row (q, q̇, q_ref, q̇_ref, q̈_ref,
+    masks, phase, progress), ``flags[:, i] = (diverged, truncated)``, the tracking error ``e[i]`` and
+    the reward terms and their sum ``terms[:, i] = (tracking, velocity, torque, divergence, reward)``. As
+    ``Task.outcome_numpy``."""
+    N, n = q.shape
+    measured = params[MEASURED] > 0.5
+    for i in range(N):
+        T = timing[i, DURATION]
+        tau = min(max((time[i] - timing[i, START]) / T, 0.0), 1.0)
+        if timing[i, STEP] > 0.5:
+            s, ds, dds = 1.0, 0.0, 0.0
+        else:
+            s, ds, dds = _quintic(tau, T)
+        g, dg, ddg = _departure(tau, T) if measured else (0.0, 0.0, 0.0)
+        bad = not stable[i]
+        top = 0.0
+        for j in range(n):
+            if not (np.isfinite(q[i, j]) and np.isfinite(qd[i, j])):
+                bad = True
+            top = max(top, abs(qd[i, j]))
+        diverged = run[i] and (bad or not top <= params[MAX_SPEED])
+        row = obs[i]
+        for j in range(n):
+            base, span, v = ref[i, 0, j], ref[i, 1, j], ref[i, 2, j]
+            row[j], row[n + j] = q[i, j], qd[i, j]
+            row[2 * n + j], row[3 * n + j], row[4 * n + j] = base + span * s, span * ds, span * dds
+            if measured:
+                row[2 * n + j] += v * g
+                row[3 * n + j] += v * dg
+                row[4 * n + j] += v * ddg
+        for j in range(2 * n):
+            row[5 * n + j] = masks[i, j]
+        row[7 * n], row[7 * n + 1] = phase[i], tau
+        if diverged:
+            for j in range(7 * n + 2):
+                x = row[j]
+                row[j] = 0.0 if np.isnan(x) else (1e6 if x == np.inf else (-1e6 if x == -np.inf else x))
+        track = vel = 0.0
+        for j in range(n):
+            on = masks[i, j] > 0.5
+            e[i, j] = row[j] - row[2 * n + j] if on else 0.0
+            ed = row[n + j] - row[3 * n + j] if on else 0.0
+            track += e[i, j] ** 2
+            vel += ed**2
+        effort = 0.0
+        for j in range(a.shape[1]):
+            effort += a[i, j] ** 2
+        terms[0, i] = -params[W_TRACKING] * track
+        terms[1, i] = -params[W_VELOCITY] * vel
+        terms[2, i] = -params[W_TORQUE] * effort
+        terms[3, i] = -params[PENALTY] if diverged else 0.0
+        terms[4, i] = terms[0, i] + terms[1, i] + terms[2, i] + terms[3, i]  # the reward
+        flags[0, i] = diverged
+        flags[1, i] = run[i] and not diverged and step_count[i] >= params[EPISODE_STEPS]
+
+
+if AVAILABLE:
+    _quintic = njit(cache=True)(quintic_profile)
+    _departure = njit(cache=True)(departure_profile)
+    controls = njit(cache=True)(_controls)
+    advance = njit(cache=True)(_advance)
+    outcome = njit(cache=True)(_outcome)
+else:  # pragma: no cover
+    controls = advance = outcome = None
