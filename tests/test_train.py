@@ -1,6 +1,7 @@
 """Training: hyperparameter lookup, smoke runs of every algorithm and the residual, resume, shipped agents."""
 
 import json
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -117,23 +118,26 @@ SHIPPED_SEED0 = {
     ("SCARA-v1", "residual-ppo"): (8.4891, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.47838, 0.0389986),
     ("UArmII-AAP-v1", "residual-ppo"): (0.153617, 0.0994326), ("UArmII-PAA-v1", "residual-ppo"): (0.0542374, 0.0491407),
     ("UArmII-APP-v1", "residual-ppo"): (0.572221, 0.404266), ("UArmII-PPA-v1", "residual-ppo"): (0.63615, 0.523492),
-    ("UArmII-AAA-v0", "ppo"): (0.787556, 1.79806), ("UArmII-AAA-v0", "residual-sac"): (1.69224, 0.526787),
-    ("UArmII-AAA-v0", "sac"): (1.85572, 3.93131), ("UArmII-AAP-v0", "ppo"): (2.83492, 16.6784),
-    ("UArmII-AAP-v0", "sac"): (4.07457, 16.5934), ("UArmII-APA-v0", "ppo"): (1.14905, 3.14571),
-    ("UArmII-APA-v0", "residual-sac"): (1.67265, 2.74802), ("UArmII-APA-v0", "sac"): (4.01002, 11.0346),
-    ("UArmII-PAA-v0", "ppo"): (3.59194, 10.6521), ("UArmII-PAA-v0", "sac"): (3.76249, 18.2889),
-    ("UArmII-APP-v0", "ppo"): (4.45286, 14.031), ("UArmII-APP-v0", "sac"): (4.64662, 13.524),
-    ("UArmII-PAP-v0", "ppo"): (4.45685, 18.4628), ("UArmII-PAP-v0", "residual-sac"): (7.05845, 4.53324),
-    ("UArmII-PAP-v0", "sac"): (3.9824, 18.1206), ("UArmII-PPA-v0", "ppo"): (4.23316, 8.75008),
-    ("UArmII-PPA-v0", "sac"): (5.26017, 19.5206), ("SCARA-v0", "ppo"): (407.302, 1101.79),
-    ("SCARA-v0", "residual-sac"): (13.9881, 2.13483), ("SCARA-v0", "sac"): (43.6284, 118.518),
 }
 
 
 def test_every_shipped_agent_has_pinned_numbers_and_every_pin_a_shipped_agent():
     shipped = {(e.split("/")[1], name) for e in E.ALL_IDS for name in shipped_agents(e)}
     assert shipped == set(SHIPPED_SEED0)
-    assert {e.split("/")[1] for e in E.V0_IDS} <= {e for e, _ in shipped}  # every v0 id ships agents
+    assert not any(e in E.V0_IDS for e, _ in shipped)  # the v0 agents are retired (README, Training)
+
+
+def test_every_shipped_agent_folder_holds_its_run_record_and_learning_curve():
+    from robustarms.eval.load_policy import models_folder
+
+    for env_id in E.ALL_IDS:
+        for name in shipped_agents(env_id):
+            folder = Path(models_folder()) / env_id.split("/")[1] / name
+            assert (folder / "learning_curve.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", folder
+            curve = (folder / "learning_curve.csv").read_text().splitlines()
+            assert len(curve) >= 3, folder  # a header and at least two evaluations
+            for record in ("command.txt", "config.yml", "train.json"):
+                assert (folder / record).is_file(), (folder, record)
 
 
 @pytest.mark.parametrize("env_id", [e for e in E.ALL_IDS if shipped_agents(e)])
