@@ -141,8 +141,9 @@ class AgentPolicy:
                              f"inputs ({inputs.features!r} features of {inputs.n} joints: ({inputs.size},))")
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        from . import sb3_predict
         from .registry import refuse_non_finite
 
         refuse_non_finite(observation, "a learned agent")
         x = self.inputs(observation)
-        return self.model.predict(x, deterministic=deterministic)
+        return sb3_predict.predict(self.model, x, deterministic)

@@ -75,25 +75,26 @@ class PhasePolicy:
         the law has no compiled form (then one observation takes the numpy path too)."""
         return None
 
-    def _single(self, observation):
-        """Torques of one observation through the compiled kernel, or None where it does not apply."""
-        if np.ndim(observation) != 1 or not SingleObsKernel.available:
+    def _compiled(self, observation):
+        """Torques of one observation or a batch through the compiled kernel, or None where it does not
+        apply (then :meth:`torques`, the numpy path, gives them)."""
+        if np.ndim(observation) not in (1, 2) or not SingleObsKernel.available:
             return None
         if self._kernel is None:
             law = self.kernel_law()
             if law is None:
                 return None
             self._kernel = SingleObsKernel(self, *law)
-        obs = np.asarray(observation, float)
-        if obs.shape != (self.layout.size,):
+        obs = np.ascontiguousarray(observation, float)
+        if obs.shape[-1:] != (self.layout.size,) or len(obs) == 0:
             return None  # the numpy path raises the shape error
-        return self._kernel.torques(obs)
+        return self._kernel.torques(obs) if obs.ndim == 1 else self._kernel.torques_batch(obs)
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         """SB3's signature: normalized actions of the active joints, clipped to [-1, 1]. A NaN or inf in
         the observation is refused (a law's torques would be NaN, and NaN survives the clip)."""
         refuse_non_finite(observation, f"the {type(self).__name__}")
-        tau = self._single(observation)
+        tau = self._compiled(observation)
         if tau is None:
             tau = self.torques(observation)
         action = np.clip(tau[..., self.active] / self.torque_limits[self.active], -1.0, 1.0)

@@ -1,4 +1,4 @@
-"""One observation → torques of a phase policy, compiled (numba): the ``predict`` path of a single env.
+"""Observations → torques of a phase policy, compiled (numba): the ``predict`` path of the analytic laws.
 
 The batched numpy path (:meth:`PhasePolicy.torques`) spends most of a single observation's time in
 numpy's per-call overhead (about a hundred small array calls). This kernel computes the same
@@ -152,9 +152,30 @@ def _linear_torques(q, qd, q_ref, qd_ref, qdd_ref, model, structure, damping, Gp
     return _torques_from(len(q), Mf, bf, structure, ref - Gp @ e - Gd @ ed, qd, damping)
 
 
+def _hinf_rows(obs, n, model, structure, damping, T11, T12, T11_inv, R_inv, T11_inv_T12):
+    """:func:`_hinf_torques` of every row of ``obs`` (B, obs_dim; q, q̇, q_ref, q̇_ref, q̈_ref first)."""
+    out = np.empty((obs.shape[0], n))
+    for b in range(obs.shape[0]):
+        x = obs[b]
+        out[b] = _hinf_torques(x[:n], x[n:2 * n], x[2 * n:3 * n], x[3 * n:4 * n], x[4 * n:5 * n], model, structure,
+                               damping, T11, T12, T11_inv, R_inv, T11_inv_T12)
+    return out
+
+
+def _linear_rows(obs, n, model, structure, damping, Gp, Gd):
+    """:func:`_linear_torques` of every row of ``obs``."""
+    out = np.empty((obs.shape[0], n))
+    for b in range(obs.shape[0]):
+        x = obs[b]
+        out[b] = _linear_torques(x[:n], x[n:2 * n], x[2 * n:3 * n], x[3 * n:4 * n], x[4 * n:5 * n], model, structure,
+                                 damping, Gp, Gd)
+    return out
+
+
 if njit is not None:
     _dynamics, _free_dynamics, _errors, _torques_from, _hinf_torques, _linear_torques = (
         njit(cache=True)(f) for f in (_dynamics, _free_dynamics, _errors, _torques_from, _hinf_torques, _linear_torques))
+    _hinf_rows, _linear_rows = (njit(cache=True)(f) for f in (_hinf_rows, _linear_rows))
 
 
 class SingleObsKernel:
@@ -168,6 +189,22 @@ class SingleObsKernel:
         self.laws = [tuple(np.ascontiguousarray(x, float) for x in law) for law in laws]
         self.mode, self.sl, self.n_phases = int(mode), policy.layout.slices, len(policy.plan)
         self.damping = float(policy.null_space_damping)
+
+    def torques_batch(self, obs: np.ndarray) -> np.ndarray:
+        """Torques (B, n) of observations (B, obs_dim): one compiled call per phase present."""
+        phase = np.rint(obs[:, self.sl["phase"].start]).astype(int)
+        if np.any((phase < 0) | (phase >= self.n_phases)):
+            raise ValueError(f"observation phase index must be in 0..{self.n_phases - 1}, found {np.unique(phase)}")
+        n = self.sl["q"].stop
+        rows_of = _hinf_rows if self.mode == HINF else _linear_rows
+        if np.all(phase == phase[0]):  # the common case: every instance in the same phase
+            return rows_of(obs, n, self.model, self.structures[phase[0]], self.damping, *self.laws[phase[0]])
+        tau = np.empty((len(obs), n))
+        for k in np.unique(phase):  # a handful of phases, not a loop over the batch
+            rows = phase == k
+            tau[rows] = rows_of(np.ascontiguousarray(obs[rows]), n, self.model, self.structures[k], self.damping,
+                                *self.laws[k])
+        return tau
 
     def torques(self, obs: np.ndarray) -> np.ndarray:
         s = self.sl

@@ -260,7 +260,7 @@ class ArmEnv(gym.Env):
 
     def reference(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Reference (q_ref, q̇_ref, q̈_ref) of every joint now."""
-        return tuple(r[0] for r in self.task.reference())
+        return tuple(r[0] for r in self.task.current_reference())
 
     @property
     def final_targets(self) -> np.ndarray:

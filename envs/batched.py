@@ -39,6 +39,12 @@ INSTANCE_KWARGS = ("load", "mass_scale", "inertia_scale", "friction_scale", "dis
 _CLOCK = 1.0
 
 
+# Rollout threads of a batched env built without ``threads``; None: the CPU count. A process that shares
+# the cores with others (a leaderboard worker) sets it to its share: two workers each with two threads on
+# the 2-core machine ran a pair 15-20 % slower than with one (eval/parallel.py).
+DEFAULT_THREADS: int | None = None
+
+
 class BatchedArmEnv(VectorEnv):
     """``num_envs`` instances of ``env_id`` (any robustarms id, with its keyword arguments).
 
@@ -49,7 +55,7 @@ class BatchedArmEnv(VectorEnv):
     num_envs : int
         Number of instances.
     threads : int, optional
-        Threads of the physics rollout (default: the CPU count).
+        Threads of the physics rollout (default: :data:`DEFAULT_THREADS`, else the CPU count).
     instance_kwargs : sequence of dict, optional
         One dict per instance overriding the plant and its randomization for that instance only
         (keys among ``INSTANCE_KWARGS``: load range, mass/inertia/friction scales, disturbance); the
@@ -88,8 +94,9 @@ class BatchedArmEnv(VectorEnv):
         N = self.num_envs
         self.physics = [proto.make_physics(u.plant_params) for u in self._protos]
         self._models = [p.model for p in self.physics]
-        self._threads = int(threads or os.cpu_count() or 1)
+        self._threads = int(threads or DEFAULT_THREADS or os.cpu_count() or 1)
         self._datas = [mujoco.MjData(self._models[0]) for _ in range(self._threads)]
+        self._out = None
         self._disturbances = [copy.deepcopy(u.disturbance) for u in self._protos]
         self._rngs = [None] * N
         self.q, self.qd = np.zeros((N, self.n)), np.zeros((N, self.n))
@@ -136,7 +143,7 @@ class BatchedArmEnv(VectorEnv):
 
     def reference(self):
         """(q_ref, q̇_ref, q̈_ref) of every instance, (N, n) each."""
-        return self.task.reference()
+        return self.task.current_reference()
 
     def disturbance(self, i: int):
         """Instance ``i``'s own disturbance (what its resets draw from unless options name another)."""
@@ -256,9 +263,11 @@ class BatchedArmEnv(VectorEnv):
         clock = np.full((self.num_envs, 1), _CLOCK)
         state = np.concatenate([clock, self.q, self.qd], axis=1)
         control = np.concatenate([torque, w, self.locked.astype(float)], axis=1)[:, None, :]
-        out, _ = rollout.rollout(self._models, self._datas, state, np.repeat(control, nstep, axis=1),
-                                 control_spec=_CONTROL, nstep=nstep, persistent_pool=True)
-        last = out[:, -1]
+        if self._out is None:  # the rollout's output, allocated once: its checks took 10 % of a step (skipped)
+            self._out = np.empty((self.num_envs, nstep, state.shape[1]))
+        rollout.rollout(self._models, self._datas, state, np.ascontiguousarray(np.repeat(control, nstep, axis=1)),
+                        control_spec=_CONTROL, nstep=nstep, persistent_pool=True, skip_checks=True, state=self._out)
+        last = self._out[:, -1]
         self.q[run], self.qd[run] = last[run, 1:1 + self.n], last[run, 1 + self.n:1 + 2 * self.n]
         return last[:, 0] >= _CLOCK
 

@@ -168,6 +168,7 @@ class Task:
             self.weights["tracking"], self.weights["velocity"], self.weights["torque"]]
         self._params[[kernel.PENALTY, kernel.MAX_SPEED, kernel.MEASURED, kernel.EPISODE_STEPS]] = [
             self.divergence_penalty, self.max_speed, float(self.measured), self.episode_steps]
+        self._ref_now = None  # the reference part of the last observation (see current_reference)
         self.compiled = kernel.AVAILABLE  # False: the numpy path (the reference the kernels are tested against)
 
     # views of the packed reference (properties, so that a deep copy keeps them views of its own arrays)
@@ -184,6 +185,7 @@ class Task:
         self.hold[i] = q0  # the reference of each joint outside its controlled phases
         self.w[i] = w
         self.phase[i] = -1
+        self._ref_now = None
 
     def enter_phase(self, i: int, k: int, q: np.ndarray, qd: np.ndarray) -> None:
         """Instance ``i`` enters phase ``k`` at position ``q`` and velocity ``qd`` (after the brakes'
@@ -191,6 +193,7 @@ class Task:
         reference starts at ``q`` (and ``qd`` with measured starts)."""
         t = self.table
         prev = self.phase[i]
+        self._ref_now = None
         if prev >= 0:
             c = t.controlled[prev]
             self.hold[i, c] = t.target[prev, c]
@@ -208,6 +211,7 @@ class Task:
 
     def advance(self, run: np.ndarray) -> np.ndarray:
         """Count a step for the instances ``run``; returns the instances whose phase ends now."""
+        self._ref_now = None
         if self.compiled:
             return kernel.advance(run, self.step_count, self.time, self.dt, self._ends)
         self.step_count += run
@@ -262,10 +266,24 @@ class Task:
             q_ref, qd_ref, qdd_ref = q_ref + v * g, qd_ref + v * dg, qdd_ref + v * ddg
         return q_ref, qd_ref, qdd_ref
 
+    def current_reference(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`reference` now: read from the last observation where one was made since the state last
+        changed (the same numbers an observation carries, without computing them again: a leaderboard
+        rollout asked for it every step), else computed."""
+        if self._ref_now is None:
+            return self.reference()
+        n, r = self.n, self._ref_now
+        return r[:, :n], r[:, n:2 * n], r[:, 2 * n:]
+
+    def _keep_reference(self, obs: np.ndarray) -> None:
+        self._ref_now = obs[:, 2 * self.n:5 * self.n].copy()  # a copy: the caller may change its observation
+
     def observation(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """(N, 7n + 2): q, q̇, the reference, the controlled and locked masks, phase index, progress."""
         tau = self.progress()
-        return np.concatenate([q, qd, *self.reference(tau), self._masks, self.phase[:, None], tau], axis=1)
+        obs = np.concatenate([q, qd, *self.reference(tau), self._masks, self.phase[:, None], tau], axis=1)
+        self._keep_reference(obs)
+        return obs
 
     def errors(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(q − q_ref, q̇ − q̇_ref) on the controlled joints, zero elsewhere, from observations (N, obs)."""
@@ -292,6 +310,7 @@ class Task:
         obs, terms, flags, e = np.empty((N, 7 * self.n + 2)), np.empty((5, N)), np.empty((2, N), bool), np.empty((N, self.n))
         kernel.outcome(q, qd, a, np.asarray(stable, bool), run, self.time, self.step_count, self.phase, self._masks,
                        self._ref, self._timing, self._params, obs, terms, flags, e)
+        self._keep_reference(obs)
         return obs, terms[4], dict(zip(TERMS, terms)), flags[0], flags[1], e
 
     def outcome_numpy(self, q: np.ndarray, qd: np.ndarray, a: np.ndarray, stable: np.ndarray, run: np.ndarray):

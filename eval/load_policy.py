@@ -10,6 +10,7 @@ import zipfile
 import numpy as np
 
 from robustarms.baselines import make_policy, policy_entry, policy_names
+from robustarms.baselines import sb3_predict
 from robustarms.baselines.agent_inputs import AgentInputs, AgentPolicy
 from robustarms.baselines.registry import refuse_non_finite
 from robustarms.baselines.residual import ResidualPolicy
@@ -25,6 +26,8 @@ class LoadedPolicy:
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         refuse_non_finite(observation, f"policy {self.name!r}")
+        if hasattr(self.policy, "policy"):  # a bare SB3 model
+            return sb3_predict.predict(self.policy, observation, deterministic)
         return self.policy.predict(observation, state=state, episode_start=episode_start, deterministic=deterministic)
 
     def __getattr__(self, item):  # design_signals, designs, … of the analytic policies

@@ -36,6 +36,29 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def share_cores(threads: int) -> None:
+    """Use ``threads`` threads in this process for the physics rollout and torch: a worker's share of
+    the cores (oversubscribed, two leaderboard workers with two threads each ran a pair 15-20 % slower)."""
+    import robustarms.envs.batched as batched
+
+    batched.DEFAULT_THREADS = threads
+    try:
+        import torch
+    except ImportError:  # pragma: no cover - torch comes with the rl extra
+        return
+    torch.set_num_threads(threads)
+
+
+def _worker_init(threads: int) -> None:
+    _ignore_sigint()
+    share_cores(threads)
+
+
+def _sharing(fn, threads, job):
+    share_cores(threads)
+    return fn(job)
+
+
 def _local(fn, jobs, workers):
     if workers == 1:
         for job in jobs:
@@ -45,7 +68,9 @@ def _local(fn, jobs, workers):
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
     # spawn, not fork: a forked child inherits mujoco.rollout's thread pool without its threads and hangs
-    pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=_ignore_sigint)
+    threads = max(1, (os.cpu_count() or 1) // workers)
+    pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=_worker_init,
+                               initargs=(threads,))
     try:
         for f in as_completed([pool.submit(fn, j) for j in jobs]):
             yield f.result()
@@ -66,8 +91,8 @@ def _ray(fn, jobs, address, workers):
         ray.init(address=address, num_cpus=None if address else workers, include_dashboard=False,
                  log_to_driver=False, ignore_reinit_error=True)
     try:
-        task = ray.remote(num_cpus=1)(fn)
-        pending = [task.remote(j) for j in jobs]
+        task = ray.remote(num_cpus=1)(_sharing)  # one CPU each: one thread each
+        pending = [task.remote(fn, 1, j) for j in jobs]
         while pending:
             done, pending = ray.wait(pending, num_returns=1)
             yield ray.get(done[0])

@@ -122,3 +122,28 @@ def test_predict_refuses_a_nan_observation():
     obs[0, 4] = np.nan
     with pytest.raises(ValueError, match="non-finite value at index"):
         AgentPolicy(Model(), AgentInputs(3, "error")).predict(obs)
+
+
+@pytest.mark.parametrize("algo", ["PPO", "SAC", "TD3"])
+def test_the_fast_predict_is_bitwise_sb3_s_predict(algo):
+    import stable_baselines3 as sb3
+
+    from robustarms.baselines import sb3_predict
+
+    env = gym.make("robustarms/UArmII-APA-v1")
+    kw = {"n_steps": 64} if algo == "PPO" else {"buffer_size": 100}
+    model = getattr(sb3, algo)("MlpPolicy", env, seed=0, device="cpu", policy_kwargs={"net_arch": [8]}, **kw)
+    obs = np.random.default_rng(0).normal(0, 3, (5, env.observation_space.shape[0]))
+    for deterministic in (True, False):
+        model.policy.set_training_mode(True)  # as during training: the fast path sets eval mode itself
+        for x in (obs, obs[0]):
+            import torch
+
+            torch.manual_seed(1)
+            want, _ = model.predict(x, deterministic=deterministic)
+            torch.manual_seed(1)
+            got, _ = sb3_predict.predict(model, x, deterministic)
+            assert got.shape == want.shape and got.dtype == want.dtype
+            np.testing.assert_array_equal(got, want)
+    with pytest.raises(ValueError, match="observation"):  # a mis-shaped observation gets SB3's own error
+        sb3_predict.predict(model, obs[:, :5])

@@ -75,8 +75,13 @@ def test_compiled_single_observation_path_equals_the_batched_numpy_path(env_id, 
     shaken[:, sl["q"]] += np.random.default_rng(0).uniform(-0.3, 0.3, shaken[:, sl["q"]].shape)
     shaken[:, sl["qd"]] += np.random.default_rng(1).uniform(-2, 2, shaken[:, sl["qd"]].shape)
     for batch in (states, shaken):
-        compiled = np.array([policy._single(x) for x in batch])
-        np.testing.assert_allclose(compiled, policy.torques(batch), rtol=1e-10, atol=1e-12)
+        numpy = policy.torques(batch)
+        one_at_a_time = np.array([policy._compiled(x) for x in batch])
+        np.testing.assert_allclose(one_at_a_time, numpy, rtol=1e-10, atol=1e-12)
+        # the compiled batch (rows in several phases, and rows all in one phase) gives the same
+        np.testing.assert_allclose(policy._compiled(batch), numpy, rtol=1e-10, atol=1e-12)
+        last = batch[batch[:, sl["phase"]][:, 0] == batch[-1, sl["phase"]][0]]
+        np.testing.assert_allclose(policy._compiled(last), policy.torques(last), rtol=1e-10, atol=1e-12)
     assert len(np.unique(states[:, sl["phase"]])) == len(env.unwrapped.plan)
 
 
@@ -97,8 +102,9 @@ def test_compiled_path_equals_numpy_on_redundant_and_vertical_arms(policy_name, 
     states = np.array(states[::7])
     sl = env.unwrapped.obs_slices
     states[:, sl["qd"]] += np.random.default_rng(3).uniform(-2, 2, states[:, sl["qd"]].shape)  # null-space motion
-    compiled = np.array([policy._single(x) for x in states])
+    compiled = np.array([policy._compiled(x) for x in states])
     np.testing.assert_allclose(compiled, policy.torques(states), rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(policy._compiled(states), policy.torques(states), rtol=1e-10, atol=1e-12)
     assert len(np.unique(states[:, sl["phase"]])) == 2
     if kwargs.get("plan") == "redundant":  # the damping acts: the torques differ from z = 0's in the first phase
         other = make_policy(policy_name, env, null_space_damping=10.0 - damping)
