@@ -311,7 +311,7 @@ class Task:
         kernel.outcome(q, qd, a, np.asarray(stable, bool), run, self.time, self.step_count, self.phase, self._masks,
                        self._ref, self._timing, self._params, obs, terms, flags, e)
         self._keep_reference(obs)
-        return obs, terms[4], dict(zip(TERMS, terms)), flags[0], flags[1], e
+        return obs, terms[4], dict(zip(TERMS, terms[:4], strict=True)), flags[0], flags[1], e
 
     def outcome_numpy(self, q: np.ndarray, qd: np.ndarray, a: np.ndarray, stable: np.ndarray, run: np.ndarray):
         """:meth:`outcome` in numpy."""
@@ -321,8 +321,9 @@ class Task:
             obs = np.nan_to_num(obs, nan=0.0, posinf=1e6, neginf=-1e6)
         e, ed = self.errors(obs)
         w, add = self.weights, np.add.reduce
-        terms = dict(zip(TERMS, (-w["tracking"] * add(e**2, axis=1), -w["velocity"] * add(ed**2, axis=1),
-                                 -w["torque"] * add(a**2, axis=1), np.where(diverged, -self.divergence_penalty, 0.0))))
+        values = (-w["tracking"] * add(e**2, axis=1), -w["velocity"] * add(ed**2, axis=1), -w["torque"] * add(a**2, axis=1),
+                  np.where(diverged, -self.divergence_penalty, 0.0))
+        terms = dict(zip(TERMS, values, strict=True))
         truncated = run & ~diverged & (self.step_count >= self.episode_steps)
         return obs, sum(terms.values()), terms, diverged, truncated, e
 

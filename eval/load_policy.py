@@ -9,8 +9,7 @@ import zipfile
 
 import numpy as np
 
-from robustarms.baselines import make_policy, policy_entry, policy_names
-from robustarms.baselines import sb3_predict
+from robustarms.baselines import make_policy, policy_entry, policy_names, sb3_predict
 from robustarms.baselines.agent_inputs import AgentInputs, AgentPolicy
 from robustarms.baselines.registry import refuse_non_finite
 from robustarms.baselines.residual import ResidualPolicy

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from robustarms import envs as E
-from robustarms.envs.batched import BatchedArmEnv
 from robustarms.envs import task_kernel
+from robustarms.envs.batched import BatchedArmEnv
 from robustarms.envs.task import Task
 
 pytestmark = pytest.mark.skipif(not task_kernel.AVAILABLE, reason="numba is not installed")
