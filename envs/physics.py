@@ -59,6 +59,7 @@ class ArmPhysics:
             lim = np.asarray(torque_limits, float)
             self.model.actuator_ctrlrange[:] = np.column_stack([-lim, lim])
         self.data = mujoco.MjData(self.model)
+        self._bad_seen = 0  # bad-state warnings counted so far (see step)
         name = lambda kind, s: mujoco.mj_name2id(self.model, kind, s)  # noqa: E731
         self._links = np.array([name(mujoco.mjtObj.mjOBJ_BODY, f"link{i + 1}") for i in range(n)])
         self._payload = name(mujoco.mjtObj.mjOBJ_BODY, "payload")
@@ -85,7 +86,8 @@ class ArmPhysics:
 
     # --- state ------------------------------------------------------------------------------
     def reset(self, q, qd=None) -> None:
-        mujoco.mj_resetData(self.model, self.data)
+        mujoco.mj_resetData(self.model, self.data)  # zeroes the warning counters too
+        self._bad_seen = 0
         self.data.qpos[:] = q
         self.data.qvel[:] = 0.0 if qd is None else qd
         self.data.eq_active[self._brakes] = False
@@ -142,11 +144,13 @@ class ArmPhysics:
 
         Returns False when MuJoCo found the state unstable (it then resets the data itself).
         """
-        before = self._bad_state_count()
         self.data.ctrl[:] = torque
         self.data.qfrc_applied[:] = disturbance
         mujoco.mj_step(self.model, self.data, nstep=nstep)
-        return self._bad_state_count() == before
+        # only mj_step raises these counters (and mj_resetData zeroes them): the count after the last
+        # step stands for the count before this one
+        seen, self._bad_seen = self._bad_seen, self._bad_state_count()
+        return self._bad_seen == seen
 
     # --- quantities for tests and diagnostics -----------------------------------------------
     def forward(self) -> None:

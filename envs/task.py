@@ -341,9 +341,11 @@ class Task:
     def info(self, torque, w, diverged, terms: dict | None, e: np.ndarray) -> dict:
         """Instance 0's entries of :meth:`infos`, scalars as Python numbers: the single env's ``info``
         (built directly: through ``infos`` it took 4 µs of a 30 µs step)."""
-        info = {"time": float(self.time[0]), "phase": int(self.phase[0]), "load": float(self.load[0]),
-                "disturbance": w[0], "torque": torque[0], "tracking_error": e[0], "controlled": self._ctrl[0].copy(),
-                "locked": self._masks[0, self.n:] > 0.5, "diverged": bool(diverged[0])}
+        k = int(self.phase[0])  # new arrays every call, as Gymnasium asks (its checker warns of shared ones)
+        info = {"time": float(self.time[0]), "phase": k, "load": float(self.load[0]),
+                "disturbance": w[0], "torque": torque[0], "tracking_error": e[0],
+                "controlled": self.table.controlled[k].copy(), "locked": self.table.locked[k].copy(),
+                "diverged": bool(diverged[0])}
         if terms:
             for k, v in terms.items():
                 info[k] = float(v[0])

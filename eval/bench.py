@@ -34,7 +34,10 @@ def add_section(name: str, fn) -> None:
 
 
 def _rate(fn, steps: int, repeats: int = 3) -> float:
-    """Median calls/s of ``fn`` over ``repeats`` runs of ``steps`` calls."""
+    """Median calls/s of ``fn`` over ``repeats`` runs of ``steps`` calls, after ``steps // 10`` calls
+    not timed (first calls load compiled code and warm caches: they are not the rate)."""
+    for _ in range(steps // 10):
+        fn()
     rates = []
     for _ in range(repeats):
         t = time.perf_counter()
@@ -106,7 +109,8 @@ def bench(tiny: bool = False, leaderboard_meta: str = "leaderboard.csv.meta.json
     """Every figure of bench.json; ``tiny`` runs each measurement on a token budget (for tests)."""
     from tqdm.auto import tqdm
 
-    steps, calls = (20, 20) if tiny else (2000, 2000)
+    # 20 000 single-env steps (~0.6 s) per timing: at 2 000 two runs of the same command differed by 30 %
+    steps, calls = (20, 20) if tiny else (20000, 2000)
     sizes = (1, 4) if tiny else (1, 64, 256, 1024)
     vec_n = (4,) if tiny else (16, 256)
     async_n = (2,) if tiny else (2, 16)
@@ -126,10 +130,10 @@ def bench(tiny: bool = False, leaderboard_meta: str = "leaderboard.csv.meta.json
         elif kind == "predict":
             key = "hinf" if t[1] == "hinf" else "lin_brandt"
             out[f"{key}_predict_batch_us"][str(t[2])] = predict_us(t[1], t[2], max(5, calls // max(1, t[2] // 16)))
-        elif kind == "batched":
-            out["batched_steps_per_s"][str(t[1])] = batched_steps_per_s(t[1], max(5, steps // max(1, t[1] // 8)))
+        elif kind == "batched":  # ~0.3 s of stepping per timing at every size
+            out["batched_steps_per_s"][str(t[1])] = batched_steps_per_s(t[1], max(5, steps // max(1, t[1] // 2)))
         else:
-            out[f"{kind}_vector_steps_per_s"][str(t[1])] = vector_steps_per_s(kind, t[1], max(5, steps // t[1]))
+            out[f"{kind}_vector_steps_per_s"][str(t[1])] = vector_steps_per_s(kind, t[1], max(5, steps // (5 * t[1])))
     out["hinf_predict_us"] = out["hinf_predict_batch_us"]["1"]
     out["lin_brandt_predict_us"] = out["lin_brandt_predict_batch_us"]["1"]
     out["raw_control_steps_per_s"] = out["raw_mj_step_per_s"] / out["physics_steps_per_control_step"]

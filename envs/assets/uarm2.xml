@@ -13,7 +13,9 @@
     <equality solref="0.002 1" solimp="0.9999 0.9999 0.001"/>
   </default>
   <asset>
-    <texture name="grid" type="2d" builtin="checker" rgb1=".9 .9 .9" rgb2=".8 .8 .8" width="256" height="256"/>
+    <!-- 32 × 32, not 256 × 256: the texture was 196 KB of a 215 KB model, and a batched env holds one model per
+         instance (at 1024 instances the smaller model ran the rollout 1.8× faster); the checker looks the same -->
+    <texture name="grid" type="2d" builtin="checker" rgb1=".9 .9 .9" rgb2=".8 .8 .8" width="32" height="32"/>
     <material name="grid" texture="grid" texrepeat="8 8"/>
   </asset>
   <worldbody>
