@@ -60,3 +60,12 @@ robustarms/SCARA-v1:
 robustarms/UArmII-APA-v1:
   features: error
   normalize_obs: true
+# the other v1 configurations take AAA's measured choice (error features, normalised observations,
+# 500k steps); they were not A/B-tested one by one
+robustarms/UArmII-AAP-v1: &error_500k
+  features: error
+  normalize_obs: true
+  n_timesteps: 500000
+robustarms/UArmII-PAA-v1: *error_500k
+robustarms/UArmII-APP-v1: *error_500k
+robustarms/UArmII-PPA-v1: *error_500k

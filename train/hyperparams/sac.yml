@@ -46,7 +46,11 @@ robustarms/SCARA-v0: &scara
   residual_scale: 0.005  # H∞'s torque RMS here is 0.0014 N·m
   env_kwargs:   # training only: ending the episode by spinning up past max_speed must cost more
     divergence_penalty: 100000.0   # than tracking badly for the rest of it (8000 steps of e² up to ~10)
-# the v1 ids take their v0 entries (the agents shipped so far were trained on v0)
+# the v1 ids take their v0 entries (the v0 agents were trained with them); AAA-v1 adds PPO's measured
+# input choice (error features, normalised observations)
+robustarms/UArmII-AAA-v1:
+  features: error
+  normalize_obs: true
 robustarms/UArmII-AAP-v1: *uarmii_aap
 robustarms/UArmII-APA-v1: *uarmii_apa
 robustarms/UArmII-PAA-v1: *uarmii_paa
