@@ -162,7 +162,6 @@ class Task:
         self._timing[:, kernel.DURATION] = 1.0
         self._ends = np.full(N, np.inf)  # when the phase hands over to the next (inf in the last phase)
         self._has_step = bool(table.step.any())
-        self._step = np.zeros((N, 1), bool)
         self._params = np.zeros(7)
         self._params[[kernel.W_TRACKING, kernel.W_VELOCITY, kernel.W_TORQUE]] = [
             self.weights["tracking"], self.weights["velocity"], self.weights["torque"]]
@@ -177,6 +176,7 @@ class Task:
     _velocity = property(lambda self: self._ref[:, 2])
     _start = property(lambda self: self._timing[:, kernel.START:kernel.START + 1])
     _duration = property(lambda self: self._timing[:, kernel.DURATION:kernel.DURATION + 1])
+    _step = property(lambda self: self._timing[:, kernel.STEP:kernel.STEP + 1] > 0.5)
 
     # --- episodes and phases ---------------------------------------------------------------------
     def start(self, i: int, q0: np.ndarray, load: float, w: np.ndarray) -> None:
@@ -206,7 +206,6 @@ class Task:
         self._span[i] = np.where(ctrl, t.target[k] - q, 0.0)
         self._velocity[i] = np.where(ctrl, qd, 0.0) if self.measured and not t.step[k] else 0.0
         self._timing[i] = t.start[k], t.duration[k], float(t.step[k])
-        self._step[i, 0] = t.step[k]
         self._ends[i] = t.end[k] - _PHASE_EPS if k + 1 < len(t) else np.inf
 
     def advance(self, run: np.ndarray) -> np.ndarray:
