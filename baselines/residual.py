@@ -36,8 +36,7 @@ class ResidualPolicy:
         self.observation_space, self.action_space = getattr(model, "observation_space", None), model.action_space
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
-        from .sb3_predict import predict  # an AgentPolicy (inputs in front) has its own predict
+        from .sb3_predict import predict
 
-        learned, _ = (self.model.predict(observation, deterministic=deterministic) if not hasattr(self.model, "policy")
-                      else predict(self.model, observation, deterministic))
+        learned, _ = predict(self.model, observation, deterministic)
         return compose(self.base, observation, learned, self.scale), state

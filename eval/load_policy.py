@@ -25,9 +25,7 @@ class LoadedPolicy:
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         refuse_non_finite(observation, f"policy {self.name!r}")
-        if hasattr(self.policy, "policy"):  # a bare SB3 model
-            return sb3_predict.predict(self.policy, observation, deterministic)
-        return self.policy.predict(observation, state=state, episode_start=episode_start, deterministic=deterministic)
+        return sb3_predict.predict(self.policy, observation, deterministic, state, episode_start)
 
     def __getattr__(self, item):  # design_signals, designs, … of the analytic policies
         return getattr(self.policy, item)
