@@ -118,7 +118,7 @@ SHIPPED_SEED0 = {
     ("SCARA-v1", "residual-ppo"): (8.4891, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.47838, 0.0389986),
     ("UArmII-AAP-v1", "residual-ppo"): (0.153617, 0.0994326), ("UArmII-PAA-v1", "residual-ppo"): (0.0542374, 0.0491407),
     ("UArmII-APP-v1", "residual-ppo"): (0.572221, 0.404266), ("UArmII-PPA-v1", "residual-ppo"): (0.63615, 0.523492),
-    ("UArmII-AAA-v1", "sac"): (5.38205, 10.0348), ("UArmII-AAP-v1", "ppo"): (8.62315, 26.4738),
+    ("UArmII-AAA-v1", "sac"): (1.32935, 1.02379), ("UArmII-AAP-v1", "ppo"): (8.62315, 26.4738),
     ("UArmII-PAA-v1", "ppo"): (2.33235, 10.9177), ("UArmII-APP-v1", "ppo"): (14.6794, 14.4929),
     ("UArmII-PPA-v1", "ppo"): (2.71342, 7.94788),
 }

@@ -46,11 +46,12 @@ robustarms/SCARA-v0: &scara
   residual_scale: 0.005  # H∞'s torque RMS here is 0.0014 N·m
   env_kwargs:   # training only: ending the episode by spinning up past max_speed must cost more
     divergence_penalty: 100000.0   # than tracking badly for the rest of it (8000 steps of e² up to ~10)
-# the v1 ids take their v0 entries (the v0 agents were trained with them); AAA-v1 adds PPO's measured
-# input choice (error features, normalised observations)
+# the v1 ids take their v0 entries (the v0 agents were trained with them). AAA-v1 keeps the default's
+# raw observation: with PPO's measured choice (error features, normalised observations) SAC did worse,
+# 200k steps, 10 randomized episodes (seeds 0-9): 5.34° RMS / 10.0° final against 1.84° / 4.22° raw;
+# raw at 500k: 1.33° / 1.02° (its curve: 1.81°, 2.72°, 3.51°, 1.33° RMS at 200k-500k, not monotone)
 robustarms/UArmII-AAA-v1:
-  features: error
-  normalize_obs: true
+  n_timesteps: 500000
 robustarms/UArmII-AAP-v1: *uarmii_aap
 robustarms/UArmII-APA-v1: *uarmii_apa
 robustarms/UArmII-PAA-v1: *uarmii_paa

@@ -1,14 +1,14 @@
 algo: sac
 env_id: robustarms/UArmII-AAA-v1
 seed: 0
-timesteps: 200000
+timesteps: 500000
 residual: null
 device: auto
 n_envs: 1
 action_noise_std: null
 normalize_reward: true
-normalize_obs: true
-features: error
+normalize_obs: false
+features: raw
 reward:
   abs_weight: 0.0
   bonus_weight: 0.0
