@@ -120,7 +120,8 @@ SHIPPED_SEED0 = {
     ("UArmII-APP-v1", "residual-ppo"): (0.572221, 0.404266), ("UArmII-PPA-v1", "residual-ppo"): (0.63615, 0.523492),
     ("UArmII-AAA-v1", "sac"): (1.32935, 1.02379), ("UArmII-AAP-v1", "ppo"): (8.62315, 26.4738),
     ("UArmII-PAA-v1", "ppo"): (2.33235, 10.9177), ("UArmII-APP-v1", "ppo"): (14.6794, 14.4929),
-    ("UArmII-PPA-v1", "ppo"): (2.71342, 7.94788),
+    ("UArmII-PPA-v1", "ppo"): (2.71342, 7.94788), ("UArmII-APA-v1", "sac"): (2.08862, 6.83612),
+    ("UArmII-PAP-v1", "sac"): (3.88894, 17.5456),
 }
 
 

@@ -53,9 +53,9 @@ robustarms/SCARA-v0: &scara
 robustarms/UArmII-AAA-v1:
   n_timesteps: 500000
 robustarms/UArmII-AAP-v1: *uarmii_aap
-robustarms/UArmII-APA-v1: *uarmii_apa
+robustarms/UArmII-APA-v1: {<<: *uarmii_apa, n_timesteps: 500000}   # AAA's budget (the shipped agent)
 robustarms/UArmII-PAA-v1: *uarmii_paa
 robustarms/UArmII-APP-v1: *uarmii_app
-robustarms/UArmII-PAP-v1: *uarmii_pap
+robustarms/UArmII-PAP-v1: {<<: *uarmii_pap, n_timesteps: 500000}
 robustarms/UArmII-PPA-v1: *uarmii_ppa
 robustarms/SCARA-v1: *scara
