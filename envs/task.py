@@ -346,6 +346,6 @@ class Task:
                 "controlled": self.table.controlled[k].copy(), "locked": self.table.locked[k].copy(),
                 "diverged": bool(diverged[0])}
         if terms:
-            for k, v in terms.items():
-                info[k] = float(v[0])
+            for key, v in terms.items():
+                info[key] = float(v[0])
         return info

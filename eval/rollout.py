@@ -42,12 +42,12 @@ def rollout_batched(venv, policy, seeds: Sequence[int], options: dict | None = N
         actions, _ = policy.predict(obs, deterministic=True)
         obs, _, terminated, truncated, info = venv.step(actions)
         q_ref, qd_ref, _ = base.reference()
-        r = running if not running.all() else slice(None)  # a slice while all run: 10 masked copies cost 8 % of a step
+        rows = running if not running.all() else slice(None)  # a slice while all run: 10 masked copies cost 8 % of a step
         for key, value in (("q", base.q), ("qd", base.qd), ("q_ref", q_ref), ("qd_ref", qd_ref), ("torque", info["torque"]),
                            ("disturbance", info["disturbance"]), ("time", info["time"]), ("phase", info["phase"]),
                            ("controlled", info["controlled"])):
-            rec[key][r, k] = value[r]
-        rec["valid"][r, k] = True
+            rec[key][rows, k] = value[rows]
+        rec["valid"][rows, k] = True
         r = running
         steps[r] = k + 1
         ended = r & (terminated | truncated)

@@ -99,3 +99,23 @@ def test_the_compiled_controls_equal_numpy_and_refuse_a_non_finite_action():
     bad[2, 0] = np.nan
     assert task.controls(bad) is None and np.array_equal(bad[[0, 1, 3]], a[[0, 1, 3]])
     env.close()
+
+
+@pytest.mark.parametrize("env_id", ["robustarms/UArmII-PAP-v1", "robustarms/SCARA-v1"])
+def test_the_single_env_info_is_instance_0_of_the_batched_info(env_id):
+    # Task.info builds the single env's dict directly (for speed); it must stay row 0 of Task.infos
+    env = BatchedArmEnv(env_id, 1)
+    env.reset(seed=3)
+    rng = np.random.default_rng(4)
+    task = env.task
+    for _ in range(900):  # through PAP's first phase change at 4 s
+        a = rng.uniform(-1, 1, env.action_space.shape)
+        torque, w = task.controls(a.copy())
+        *_, info = env.step(a)
+    obs, reward, terms, diverged, truncated, e = task.outcome(env.q, env.qd, a, np.ones(1, bool), np.ones(1, bool))
+    rows = task.infos(torque, w, diverged, terms, e)
+    one = task.info(torque, w, diverged, terms, e)
+    assert list(one) == list(rows) and task.phase[0] >= (1 if "PAP" in env_id else 0)
+    for key, value in rows.items():
+        np.testing.assert_array_equal(one[key], value[0], err_msg=key)
+    env.close()
