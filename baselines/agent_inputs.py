@@ -13,6 +13,9 @@ trained on. The analytic policies and the residual base always see the raw obser
 ``error``                 the observation, then e and ė (``9n + 2``)
 ``error_integral``        ``error``, then ∫e dt over the episode so far (``10n + 2``): lets a memoryless
                           policy remove a steady offset (a load mismatch, a slow disturbance)
+``error_fine``            ``error``, then tanh(e / 0.5°) (``10n + 2``): the error at the resolution of
+                          the success band, where e itself, normalised by its spread over training
+                          (degrees), hardly moves the input
 ========================  ===========================================================================
 
 The integral is state: it restarts wherever an observation is an episode's first (phase 0 at
@@ -26,7 +29,8 @@ import numpy as np
 
 from robustarms.envs.arm_env import ObsLayout
 
-FEATURES = ("raw", "error", "error_integral")
+FEATURES = ("raw", "error", "error_integral", "error_fine")
+FINE_SCALE = np.radians(0.5)  # rad: the error_fine feature's width
 
 
 class AgentInputs:
@@ -64,7 +68,8 @@ class AgentInputs:
 
     @property
     def size(self) -> int:
-        return self.raw_size + {"raw": 0, "error": 2 * self.n, "error_integral": 3 * self.n}[self.features]
+        return self.raw_size + {"raw": 0, "error": 2 * self.n, "error_integral": 3 * self.n,
+                                "error_fine": 3 * self.n}[self.features]
 
     @property
     def stateful(self) -> bool:
@@ -91,6 +96,8 @@ class AgentInputs:
             parts = [obs, e, ed]
             if self.stateful:
                 parts.append(self._integrate(obs, e, rows))
+            elif self.features == "error_fine":
+                parts.append(np.tanh(e / FINE_SCALE))
             out = np.concatenate(parts, axis=1)
         return out[0] if single else out
 

@@ -57,7 +57,7 @@ def test_normalisation_is_vecnormalize_s_formula_and_shapes_are_checked():
     np.testing.assert_allclose(inputs.normalize(x)[0], np.clip((7.0 - np.arange(16.0)) / np.sqrt(4.0 + 1e-8), -3, 3))
     with pytest.raises(ValueError, match=r"inputs mean: expected \(16,\) but found \(3,\)"):
         AgentInputs(2, "raw", mean=np.zeros(3), var=np.ones(3))
-    with pytest.raises(ValueError, match="features must be one of raw, error, error_integral, found 'errors'"):
+    with pytest.raises(ValueError, match="features must be one of raw, error, error_integral, error_fine, found 'errors'"):
         AgentInputs(2, "errors")
     with pytest.raises(ValueError, match=r"observation: expected \(B, 16\) but found \(1, 23\)"):
         AgentInputs(2, "error").transform(np.zeros((1, 23)))
@@ -147,3 +147,13 @@ def test_the_fast_predict_is_bitwise_sb3_s_predict(algo):
             np.testing.assert_array_equal(got, want)
     with pytest.raises(ValueError, match="observation"):  # a mis-shaped observation gets SB3's own error
         sb3_predict.predict(model, obs[:, :5])
+
+
+def test_fine_error_features_are_tanh_of_the_error_over_half_a_degree():
+    env, seq = _obs_after(PAP, 30)
+    obs = seq[-1]
+    x = AgentInputs(3, "error_fine").transform(obs)
+    e, _ = AgentInputs(3, "error").errors(obs)
+    np.testing.assert_array_equal(x[:, :9 * 3 + 2], AgentInputs(3, "error").transform(obs))
+    np.testing.assert_allclose(x[:, 9 * 3 + 2:], np.tanh(np.degrees(e) / 0.5), rtol=1e-12)
+    assert 0 < np.abs(x[:, 9 * 3 + 2:]).max() < 1

@@ -341,7 +341,9 @@ def yaml_load(path):
 @pytest.mark.parametrize("kwargs, hp, message", [
     ({"scale": -1.0}, "", r"residual scale must be in \(0, 2\]"),
     ({}, ", warp_factor: 9", r"ppo cannot be built with these hyperparameters .*warp_factor"),
-    ({}, ", learning_rate: fast", r"ppo cannot be built with these hyperparameters .*learning_rate='fast'"),
+    ({}, ", learning_rate: fast", r"hyperparameter learning_rate must be a number or lin_<number > 0> .*found 'fast'"),
+    ({}, ", clip_range: lin_-1", r"hyperparameter clip_range must be a number or lin_<number > 0> .*found 'lin_-1'"),
+    ({}, ", n_envs: 1, stagger: true", r"hyperparameter stagger needs the batched env: n_envs >= 2"),
     ({"device": "bogus"}, "", r"ppo cannot be built with these hyperparameters .*device='bogus'"),
 ])
 def test_refused_training_leaves_no_run_folder(tmp_path, kwargs, hp, message):
@@ -412,3 +414,20 @@ def test_a_residual_entry_overrides_the_hyperparameters_of_residual_runs_only(tm
     assert (plain["features"], plain["normalize_obs"]) == ("error", False)
     assert (res["features"], res["normalize_obs"]) == ("error_integral", True)
     assert plain["hyperparameters"] == res["hyperparameters"] == {"policy": "MlpPolicy", "gamma": 0.9}
+
+
+def test_a_linear_schedule_anneals_from_its_value_to_zero_over_the_run(tmp_path):
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, n_envs: 2, stagger: true, n_steps: 32, batch_size: 32, n_epochs: 1,\n"
+                  "  learning_rate: lin_3e-4, clip_range: lin_0.2, policy_kwargs: {net_arch: [8]}}\n")
+    run = train("ppo", AAA, timesteps=128, seed=0, out=str(tmp_path), hyperparams=str(hp), progress=False, eval_freq=0,
+                eval_episodes=1)
+    config = yaml_load(run / "config.yml")
+    assert config["stagger"] is True and config["hyperparameters"]["learning_rate"] == "lin_3e-4"
+    import stable_baselines3 as sb3
+
+    model = sb3.PPO.load(run / "model.zip", device="cpu")
+    assert model.lr_schedule(1.0) == pytest.approx(3e-4) and model.lr_schedule(0.25) == pytest.approx(7.5e-5)
+    assert model.clip_range(0.5) == pytest.approx(0.1)
+    # the optimizer keeps the rate of the last update, made with no progress left: annealed to 0
+    assert model.policy.optimizer.param_groups[0]["lr"] == 0.0

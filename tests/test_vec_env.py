@@ -73,3 +73,28 @@ def test_passes_sb3_checks_and_trains_ppo_and_sac():
                   learning_starts=32, batch_size=16, device="cpu", seed=0)
     sac.learn(128)
     assert sac.num_timesteps == 128 and sac.replay_buffer.size() > 0
+
+
+def test_stagger_cuts_each_first_episode_so_the_instances_spread_over_the_episode():
+    n = 4
+    stag = BatchedVecEnv("robustarms/UArmII-AAA-v1", n, scale=0.1, env_kwargs=SHORT, stagger=True)
+    plain = BatchedVecEnv("robustarms/UArmII-AAA-v1", n, scale=0.1, env_kwargs=SHORT)
+    T = stag.venv.proto.episode_steps
+    for v in (stag, plain):
+        v.seed(5)
+    os_, op = stag.reset(), plain.reset()
+    lengths, count = [[] for _ in range(n)], np.zeros(n, int)
+    for t in range(2 * T):
+        a = np.full((n, 3), 0.01, np.float32)
+        os_, _, ds, infos = stag.step(a)
+        op, _, dp, _ = plain.step(a)
+        count += 1
+        if t < T - (n - 1) * T // n - 1:  # before the first cut both step the same
+            np.testing.assert_array_equal(os_, op)
+        for i in np.flatnonzero(ds):
+            assert infos[i]["TimeLimit.truncated"] and "terminal_observation" in infos[i]
+            lengths[i].append(int(count[i]))
+            count[i] = 0
+    assert [l[0] for l in lengths] == [T - i * T // n for i in range(n)]  # instance 0 runs its whole episode
+    assert all(set(l[1:]) == {T} for l in lengths)  # then every episode its whole length
+    assert (count == np.array([0, T // 4, T // 2, 3 * T // 4])).all()  # evenly spaced from then on

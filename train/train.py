@@ -99,6 +99,7 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
     config = {"algo": algo, "env_id": env_id, "seed": int(seed), "timesteps": int(total), "residual": residual,
               "device": device,
               "n_envs": _typed(hp, "n_envs", 1, "positive int"),
+              "stagger": _typed(hp, "stagger", False, "bool"),
               "action_noise_std": _typed(hp, "action_noise_std", None, "number"),
               "normalize_reward": _typed(hp, "normalize_reward", False, "bool"),
               "normalize_obs": _typed(hp, "normalize_obs", False, "bool"),
@@ -119,8 +120,40 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
         gym.make(env_id, **config["env_kwargs"]).close()
     except TypeError as e:
         raise ValueError(f"hyperparameter env_kwargs for {env_id}: {e}") from None
+    if config["stagger"] and (config["n_envs"] < 2 or config["robust"] is not None):
+        raise ValueError(f"hyperparameter stagger needs the batched env: n_envs >= 2 and no --robust "
+                         f"(found n_envs={config['n_envs']}, robust={config['robust'] is not None})")
+    schedules(hp)  # a malformed lin_<value> is refused here
     config["hyperparameters"] = hp
     return config
+
+
+SCHEDULED = ("learning_rate", "clip_range")
+
+
+def schedules(hp: dict) -> dict:
+    """``hp`` with rl-baselines3-zoo's linear schedules made callables: ``lin_3e-4`` is 3e-4 at the start
+    falling linearly to 0 at the end of training (SB3 calls it with the progress remaining, 1 → 0)."""
+    out = dict(hp)
+    for key in SCHEDULED:
+        v = out.get(key)
+        if isinstance(v, str):
+            m = re.fullmatch(r"lin_([0-9.]+(?:[eE][-+]?\d+)?)", v)
+            if m is None or not np.isfinite(float(m.group(1))) or float(m.group(1)) <= 0:
+                raise ValueError(f"hyperparameter {key} must be a number or lin_<number > 0> (a linear schedule), "
+                                 f"found {v!r}")
+            out[key] = _Linear(float(m.group(1)))
+    return out
+
+
+class _Linear:
+    """A linear schedule (picklable, so SB3 can save it with the model)."""
+
+    def __init__(self, start: float):
+        self.start = start
+
+    def __call__(self, progress_remaining: float) -> float:
+        return self.start * progress_remaining
 
 
 def policy_name(algo: str, residual: str | None, robust: bool = False) -> str:
@@ -140,7 +173,7 @@ def latest_checkpoint(folder: Path) -> Path | None:
 def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, scale: float,
                    normalize_reward: bool = False, gamma: float = 0.99, env_kwargs: dict | None = None,
                    vec_env: str = "auto", features: str = "raw", reward: dict | None = None,
-                   normalize_obs: bool = False, robust: dict | None = None):
+                   normalize_obs: bool = False, robust: dict | None = None, stagger: bool = False):
     """The training VecEnv: with ``n_envs > 1`` (``vec_env="auto"``) the batched env
     (:class:`~robustarms.train.vec_env.BatchedVecEnv` under ``VecMonitor``, the N instances in one
     physics call), else a ``DummyVecEnv`` of monitored single envs (``vec_env="dummy"`` forces it; they
@@ -149,7 +182,8 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
     :class:`~robustarms.train.shaping.TrainingReward`; ``features`` and ``normalize_obs`` make what the
     agent sees (:mod:`robustarms.baselines.agent_inputs`; VecNormalize on observations). ``robust``
     (the robust kind's settings) trains on :class:`~robustarms.train.robust.RandomizedEnv` instances, always
-    single envs (each episode may rebuild its plant)."""
+    single envs (each episode may rebuild its plant). ``stagger`` spreads the batched env's instances
+    over the episode (:class:`~robustarms.train.vec_env.BatchedVecEnv`); it needs the batched env."""
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor, VecNormalize
 
@@ -160,6 +194,10 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
 
     if vec_env not in ("auto", "dummy", "batched"):
         raise ValueError(f"vec_env must be auto, dummy or batched, found {vec_env!r}")
+    batched = robust is None and (vec_env == "batched" or (vec_env == "auto" and n_envs > 1))
+    if stagger and not batched:
+        raise ValueError("stagger needs the batched env: n_envs > 1 and no robust randomization "
+                         f"(found n_envs={n_envs}, vec_env={vec_env!r}, robust={robust is not None})")
     if robust is not None:
         from .robust import RandomizedEnv
 
@@ -170,9 +208,9 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
             return Monitor(env)
 
         venv = DummyVecEnv([make] * n_envs)
-    elif vec_env == "batched" or (vec_env == "auto" and n_envs > 1):
+    elif batched:
         base = make_policy(residual, gym.make(env_id, **(env_kwargs or {}))) if residual else None
-        venv = VecMonitor(BatchedVecEnv(env_id, n_envs, base, scale, env_kwargs))
+        venv = VecMonitor(BatchedVecEnv(env_id, n_envs, base, scale, env_kwargs, stagger=stagger))
     else:
         def make():
             env = gym.make(env_id, **(env_kwargs or {}))
@@ -296,7 +334,8 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
     venv = make_train_env(env_id, config["n_envs"], seed, residual, config["scale"], config["normalize_reward"],
                           hp.get("gamma", 0.99), config["env_kwargs"], features=config["features"],
-                          reward=config["reward"], normalize_obs=config["normalize_obs"], robust=config["robust"])
+                          reward=config["reward"], normalize_obs=config["normalize_obs"], robust=config["robust"],
+                          stagger=config["stagger"])
     normalizing = config["normalize_reward"] or config["normalize_obs"]
     if latest is not None and normalizing and latest[2] is not None:  # the statistics saved with that state
         from stable_baselines3.common.vec_env import VecNormalize
@@ -353,7 +392,7 @@ def _new_model(algo: str, config: dict, venv, run: Path):
     import stable_baselines3 as sb3
     from stable_baselines3.common.noise import NormalActionNoise
 
-    hp, extra = config["hyperparameters"], {}
+    hp, extra = schedules(config["hyperparameters"]), {}
     if config["action_noise_std"] is not None:
         n = venv.action_space.shape[0]
         extra["action_noise"] = NormalActionNoise(np.zeros(n), float(config["action_noise_std"]) * np.ones(n))

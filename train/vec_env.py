@@ -43,6 +43,12 @@ class BatchedVecEnv(VecEnv):
         Keyword arguments of the environment.
     threads : int, optional
         Threads of the physics rollout.
+    stagger : bool
+        Spread the instances over the episode: at :meth:`reset` instance i's episode is cut
+        (truncated, SB3 bootstraps it) after ``T − ⌊i·T/N⌋`` steps, ``T`` the episode's length, so that
+        from then on the N instances run N evenly spaced parts of the episode and each PPO update sees
+        every part of it. Without it the instances step in lockstep and a 64-step update of 64 instances
+        sees one 64-step window of every episode.
     full_infos : bool
         Copy the env's whole ``info`` into each instance's dict, as ``DummyVecEnv`` does (time, phase,
         load, torques, the reward terms, …). Off by default: SB3 reads only ``terminal_observation``
@@ -51,8 +57,8 @@ class BatchedVecEnv(VecEnv):
     """
 
     def __init__(self, env_id: str, num_envs: int, base=None, scale: float = 1.0, env_kwargs: dict | None = None,
-                 threads: int | None = None, full_infos: bool = False):
-        self.full_infos = bool(full_infos)
+                 threads: int | None = None, full_infos: bool = False, stagger: bool = False):
+        self.full_infos, self.stagger = bool(full_infos), bool(stagger)
         self.venv = BatchedArmEnv(env_id, num_envs, threads, **(env_kwargs or {}))
         self.base, self.scale = base, check_scale(scale)
         self.compose = base is not None or self.scale != 1.0
@@ -61,6 +67,7 @@ class BatchedVecEnv(VecEnv):
         self.metadata = {"render_modes": []}
         self._obs = None
         self._actions = None
+        self._cut = None  # per instance: the step its staggered first episode is cut at (-1: none)
 
     # --- SB3's VecEnv API ------------------------------------------------------------------------
     def reset(self):
@@ -69,6 +76,10 @@ class BatchedVecEnv(VecEnv):
         self.reset_infos = self._split(info) if self.full_infos else [{} for _ in range(self.num_envs)]
         self._reset_seeds()
         self._reset_options()
+        if self.stagger:
+            T, N = self.venv.proto.episode_steps, self.num_envs
+            self._cut = T - (np.arange(N) * T) // N  # instance 0 runs its whole first episode
+            self._steps = np.zeros(N, dtype=np.int64)
         return self._obs.copy()
 
     def step_async(self, actions: np.ndarray) -> None:
@@ -77,6 +88,8 @@ class BatchedVecEnv(VecEnv):
     def step_wait(self):
         a = compose(self.base, self._obs, self._actions, self.scale) if self.compose else self._actions
         obs, rewards, terminated, truncated, info = self.venv.step(a)
+        if self._cut is not None:
+            truncated = self._staggered(terminated, truncated)
         dones = terminated | truncated
         infos = self._split(info) if self.full_infos else [{} for _ in range(self.num_envs)]
         for i in np.flatnonzero(dones):
@@ -88,6 +101,16 @@ class BatchedVecEnv(VecEnv):
             obs = np.where(dones[:, None], reset_obs, obs)
         self._obs = obs
         return obs.copy(), rewards.astype(np.float32), dones, infos
+
+    def _staggered(self, terminated, truncated):
+        """``truncated`` with the staggered first episodes cut; instances past theirs run freely."""
+        self._steps += 1
+        cut = (self._cut > 0) & (self._steps >= self._cut) & ~terminated
+        ended = terminated | truncated | cut
+        self._cut[ended] = -1  # one cut per instance: every later episode runs its whole length
+        if (self._cut < 0).all():
+            self._cut = None
+        return truncated | cut
 
     @staticmethod
     def _split(info: dict) -> list[dict]:
