@@ -110,7 +110,7 @@ def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_p
 # input or composition change that alters an agent shows here. A newly shipped agent needs its line.
 SCARA_SHORT = {"duration": 10.0}
 SHIPPED_SEED0 = {
-    ("UArmII-AAA-v1", "ppo"): (1.51711, 0.679837), ("UArmII-AAA-v1", "residual-ppo"): (0.0566303, 0.0192728),
+    ("UArmII-AAA-v1", "ppo"): (0.296586, 0.253437), ("UArmII-AAA-v1", "residual-ppo"): (0.0566303, 0.0192728),
     ("UArmII-AAA-v1", "robust-residual-ppo"): (0.671612, 1.61719), ("UArmII-APA-v1", "ppo"): (1.10123, 4.11275),
     ("UArmII-APA-v1", "residual-ppo"): (0.0345916, 0.0363989), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
     ("UArmII-PAP-v1", "ppo"): (3.25246, 9.43828), ("UArmII-PAP-v1", "residual-ppo"): (0.202733, 0.31642),
@@ -118,8 +118,8 @@ SHIPPED_SEED0 = {
     ("SCARA-v1", "residual-ppo"): (8.4891, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.47838, 0.0389986),
     ("UArmII-AAP-v1", "residual-ppo"): (0.153617, 0.0994326), ("UArmII-PAA-v1", "residual-ppo"): (0.0542374, 0.0491407),
     ("UArmII-APP-v1", "residual-ppo"): (0.572221, 0.404266), ("UArmII-PPA-v1", "residual-ppo"): (0.63615, 0.523492),
-    ("UArmII-AAA-v1", "sac"): (1.32935, 1.02379), ("UArmII-AAP-v1", "ppo"): (8.62315, 26.4738),
-    ("UArmII-PAA-v1", "ppo"): (2.33235, 10.9177), ("UArmII-APP-v1", "ppo"): (14.6794, 14.4929),
+    ("UArmII-AAA-v1", "sac"): (1.32935, 1.02379), ("UArmII-AAP-v1", "ppo"): (2.31625, 13.5928),
+    ("UArmII-PAA-v1", "ppo"): (0.966591, 4.10642), ("UArmII-APP-v1", "ppo"): (14.6794, 14.4929),
     ("UArmII-PPA-v1", "ppo"): (2.71342, 7.94788), ("UArmII-APA-v1", "sac"): (2.08862, 6.83612),
     ("UArmII-PAP-v1", "sac"): (3.88894, 17.5456),
 }
@@ -431,3 +431,11 @@ def test_a_linear_schedule_anneals_from_its_value_to_zero_over_the_run(tmp_path)
     assert model.clip_range(0.5) == pytest.approx(0.1)
     # the optimizer keeps the rate of the last update, made with no progress left: annealed to 0
     assert model.policy.optimizer.param_groups[0]["lr"] == 0.0
+
+
+def test_a_stored_configuration_from_before_a_key_existed_reads_as_that_keys_old_value():
+    from robustarms.train.sweep import _differences
+
+    planned = {"algo": "ppo", "stagger": False, "device": "cpu"}
+    assert _differences({"algo": "ppo", "device": "cuda"}, planned) == []  # no stagger then: it ran without
+    assert _differences({"algo": "ppo"}, {**planned, "stagger": True}) == ["stagger"]

@@ -9,7 +9,9 @@ default:
   # 4 × 1024 samples per update. 64 envs × 64 steps (the same 4096) runs 3× the env steps/s on the
   # batched env (bench.json train_steps_per_s) but learned far worse on AAA-v1 in 1.5M steps (8.07° RMS,
   # 22.7° final, against 0.83° / 1.85° for 4 × 1024 on v0): the 64 instances step in lockstep, so each
-  # update sees one 64-step window of every 1000-step episode. Staggered starts would be needed.
+  # update sees one 64-step window of every 1000-step episode. Staggered starts (stagger: true, with
+  # the error features and an annealed rate, 3M steps; experiments/precision_ab error_obs_stagger) did
+  # not make up for it: nominal 1.65° RMS / 1.39° final against 1.55° / 0.71° for 4 × 1024 at 500k.
   n_envs: 4
   n_steps: 1024
   batch_size: 256
@@ -26,7 +28,8 @@ default:
   # (the load mismatch, the slow disturbance). AAA-v1 over PD, 300k steps, 10 randomized episodes:
   # raw observation 0.71° RMS / 0.91° final / success 0.8; error_integral 0.10° / 0.12° / 1.0 (PD alone
   # 1.32° / 1.41° / 0.6)
-  residual: {features: error_integral, normalize_obs: true}
+  # (the plain agents' training reward stays off for residuals: reward {} is the env's own)
+  residual: {features: error_integral, normalize_obs: true, reward: {}}
   # the robust kind (robustarms train --robust): randomized plant and perturbations in half the draws,
   # the worst-case search as an adversary every 200k steps for a quarter of the episodes
   robust: {probability: 0.5, adversary_every: 200000, adversary_fraction: 0.25, population: 8, iterations: 2}
@@ -34,11 +37,16 @@ default:
 # on AAA-v1 the error features with observation normalisation raised the success rate under the env's
 # randomization from 0.6 to 0.9 (final 1.25° → 0.75°; RMS 1.17° → 1.56°); on PAP-v1 nothing helped
 # (final 14–22° for every candidate). The reward terms (abs, bonus) did not help either.
-robustarms/UArmII-AAA-v1:
-  features: error
+# AAA-v1: the error_fine features (e, ė and tanh(e / 0.5°), normalised) with the constant-slope reward
+# (−0.01·Σ|e|/1°), 500k steps: nominal 0.29° RMS / 0.29° final / 10 of 10 in the 1° band, randomized
+# 0.30° / 0.31° / 1.0 (seeds 100–109; experiments/precision_ab error_fine_abs). Each alone did less:
+# error_fine 0.62° / 1.20° / 0, the slope with the raw observation 1.17° / 0.43° / 1.0, the error
+# features as before 1.55° / 0.71° / 1.0. Longer runs did not help: error features to 1.5M made the
+# randomized success 0.9 → 0.1, error_fine to 1.5M with an annealed rate 0.74° / 1.07° / 0.
+robustarms/UArmII-AAA-v1: &fine_abs
+  features: error_fine
   normalize_obs: true
-  # continuing the same run to 1.5M made it worse on the leaderboard's seeds 0–9 (randomized success
-  # 0.9 at 500k → 0.1 at 1.5M; final 0.77° → 1.28°): the shipped agent is the 500k one
+  reward: {abs_weight: 0.01}
   n_timesteps: 500000
 robustarms/SCARA-v0: &scara
   gamma: 0.995
@@ -57,15 +65,13 @@ robustarms/SCARA-v1:
     divergence_penalty: 100000.0
     duration: 10.0
     reset_noise_scale: 0.5
-robustarms/UArmII-APA-v1:
-  features: error
-  normalize_obs: true
+# APA-v1 and PAP-v1: the shipped agents are the default's (raw observation, 1.5M steps: leaderboard
+# finals 4.8° and 10.1°). AAA's error_fine + slope, 500k, did worse there: nominal 3.11° RMS / 17.6°
+# final (APA) and 4.88° / 20.6° (PAP), success 0 (seeds 100–109)
+robustarms/UArmII-APA-v1: {}
 # the other v1 configurations take AAA's measured choice (error features, normalised observations,
 # 500k steps); they were not A/B-tested one by one
-robustarms/UArmII-AAP-v1: &error_500k
-  features: error
-  normalize_obs: true
-  n_timesteps: 500000
-robustarms/UArmII-PAA-v1: *error_500k
-robustarms/UArmII-APP-v1: *error_500k
-robustarms/UArmII-PPA-v1: *error_500k
+robustarms/UArmII-AAP-v1: *fine_abs
+robustarms/UArmII-PAA-v1: *fine_abs
+robustarms/UArmII-APP-v1: *fine_abs
+robustarms/UArmII-PPA-v1: *fine_abs
