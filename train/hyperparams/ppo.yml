@@ -69,8 +69,9 @@ robustarms/SCARA-v1:
 # finals 4.8° and 10.1°). AAA's error_fine + slope, 500k, did worse there: nominal 3.11° RMS / 17.6°
 # final (APA) and 4.88° / 20.6° (PAP), success 0 (seeds 100–109)
 robustarms/UArmII-APA-v1: {}
-# the other v1 configurations take AAA's measured choice (error features, normalised observations,
-# 500k steps); they were not A/B-tested one by one
+# AAP, PAA, APP, PPA v1 take AAA's recipe: measured better than the error features they had (randomized
+# RMS 2.33° / 0.96° / 10.7° / 1.65° against 8.61° / 2.33° / 14.9° / 2.70°; finals 13.9° / 4.15° / 11.8° /
+# 6.60° against 26.6° / 11.0° / 12.3° / 8.35°), still never within 1°
 robustarms/UArmII-AAP-v1: *fine_abs
 robustarms/UArmII-PAA-v1: *fine_abs
 robustarms/UArmII-APP-v1: *fine_abs

@@ -5,12 +5,13 @@ timesteps: 500000
 residual: null
 device: auto
 n_envs: 4
+stagger: false
 action_noise_std: null
 normalize_reward: true
 normalize_obs: true
-features: error
+features: error_fine
 reward:
-  abs_weight: 0.0
+  abs_weight: 0.01
   bonus_weight: 0.0
   bonus_width_deg: 1.0
 robust: null
