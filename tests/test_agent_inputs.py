@@ -71,6 +71,12 @@ def test_training_reward_terms_equal_their_definition():
     spec = check_reward({"bonus_weight": 0.5, "abs_weight": 0.01, "bonus_width_deg": 2.0})
     extra = TrainingReward.extra(type("R", (), {"spec": spec, "inputs": AgentInputs(n, "error")})(), obs)
     np.testing.assert_allclose(extra, 0.5 * (np.exp(-0.25) + np.exp(-1.0)) - 0.01 * 3.0, rtol=1e-12)
+    # locked_weight charges a braked joint's distance from its (held) reference, and nothing else
+    obs[0, 6 * n:7 * n] = [0, 0, 1]  # joint 2 locked 30° from its reference
+    obs[0, 2 * n + 1] = np.radians(5.0)  # q_ref of controlled joint 1: its error is now -7°
+    spec = check_reward({"locked_weight": 0.1, "abs_weight": 0.01})
+    extra = TrainingReward.extra(type("R", (), {"spec": spec, "inputs": AgentInputs(n, "error")})(), obs)
+    np.testing.assert_allclose(extra, -0.1 * 30.0 - 0.01 * (1.0 + 7.0), rtol=1e-12)
     for bad, msg in (({"bonus": 1}, r"reward: unknown keys \['bonus'\]"), ({"abs_weight": -1}, "abs_weight must be a finite"),
                      ({"bonus_width_deg": 0}, "bonus_width_deg must be > 0"), ([1], "reward must be a mapping")):
         with pytest.raises(ValueError, match=msg):

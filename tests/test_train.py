@@ -113,7 +113,7 @@ SHIPPED_SEED0 = {
     ("UArmII-AAA-v1", "ppo"): (0.296586, 0.253437), ("UArmII-AAA-v1", "residual-ppo"): (0.0566303, 0.0192728),
     ("UArmII-AAA-v1", "robust-residual-ppo"): (0.671612, 1.61719), ("UArmII-APA-v1", "ppo"): (1.10123, 4.11275),
     ("UArmII-APA-v1", "residual-ppo"): (0.0345916, 0.0363989), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
-    ("UArmII-PAP-v1", "ppo"): (3.25246, 9.43828), ("UArmII-PAP-v1", "residual-ppo"): (0.202733, 0.31642),
+    ("UArmII-PAP-v1", "ppo"): (0.878477, 2.68871), ("UArmII-PAP-v1", "residual-ppo"): (0.202733, 0.31642),
     ("UArmII-PAP-v1", "robust-residual-ppo"): (0.713359, 0.736739), ("SCARA-v1", "ppo"): (21.0954, 13.2769),
     ("SCARA-v1", "residual-ppo"): (8.4891, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.47838, 0.0389986),
     ("UArmII-AAP-v1", "residual-ppo"): (0.153617, 0.0994326), ("UArmII-PAA-v1", "residual-ppo"): (0.0542374, 0.0491407),
@@ -439,3 +439,6 @@ def test_a_stored_configuration_from_before_a_key_existed_reads_as_that_keys_old
     planned = {"algo": "ppo", "stagger": False, "device": "cpu"}
     assert _differences({"algo": "ppo", "device": "cuda"}, planned) == []  # no stagger then: it ran without
     assert _differences({"algo": "ppo"}, {**planned, "stagger": True}) == ["stagger"]
+    reward = {"abs_weight": 0.01, "bonus_weight": 0.0, "bonus_width_deg": 1.0}  # no locked_weight then
+    assert _differences({**planned, "reward": reward}, {**planned, "reward": {**reward, "locked_weight": 0.0}}) == []
+    assert _differences({**planned, "reward": reward}, {**planned, "reward": {**reward, "locked_weight": 0.1}}) == ["reward"]

@@ -9,13 +9,18 @@ inside ``VecNormalize``:
 - :class:`TrainingReward` adds precision terms to the environment's reward (``reward:`` in the file).
   The environment's own reward, −w·Σe² in rad², has almost no slope below a few degrees (1° of error
   costs 3e-3 per step at the default weight), so an agent gains little for the last degree. The terms,
-  on the controlled joints, from the observation after the step (e in degrees):
+  from the observation after the step (e = q − q_ref in degrees):
 
-  ==================  ===================================================================
-  ``abs_weight`` c    −c · Σ|e| / 1°: a constant slope at every error
-  ``bonus_weight`` b  +b · Σ exp(−(e / w)²), ``bonus_width_deg`` w (default 1°): a reward for
-                      being inside the success band
-  ==================  ===================================================================
+  ===================  ===================================================================
+  ``abs_weight`` c     −c · Σ_controlled |e| / 1°: a constant slope at every error
+  ``bonus_weight`` b   +b · Σ_controlled exp(−(e / w)²), ``bonus_width_deg`` w (default 1°): a
+                       reward for being inside the success band
+  ``locked_weight`` l  −l · Σ_locked |e| / 1°: the error a phase leaves on a joint whose brake then
+                       holds it (its reference stays at the phase's target), charged every step
+                       it stays locked. The environment's reward counts controlled joints only,
+                       so a passive joint's end-of-phase error, which the final error keeps,
+                       costs nothing after its phase
+  ===================  ===================================================================
 
 The environment's reward (and so ``VecMonitor``'s episode returns) is unchanged; evaluation scores
 metrics, never a reward.
@@ -29,7 +34,7 @@ from stable_baselines3.common.vec_env import VecEnvWrapper
 
 from robustarms.baselines.agent_inputs import FEATURES, AgentInputs
 
-REWARD_KEYS = {"abs_weight": 0.0, "bonus_weight": 0.0, "bonus_width_deg": 1.0}
+REWARD_KEYS = {"abs_weight": 0.0, "bonus_weight": 0.0, "bonus_width_deg": 1.0, "locked_weight": 0.0}
 
 
 def check_entry(name: str, spec, defaults: dict) -> dict:
@@ -70,11 +75,12 @@ class TrainingReward(VecEnvWrapper):
         self.spec, self.inputs = check_reward(spec), AgentInputs(n, "error")
 
     def extra(self, obs: np.ndarray) -> np.ndarray:
-        e = np.degrees(np.abs(self.inputs.errors(np.asarray(obs, float))[0]))
-        ctrl = np.asarray(obs)[:, self.inputs.slices["controlled"]] > 0.5
-        s = self.spec
+        obs, sl, s = np.asarray(obs, float), self.inputs.slices, self.spec
+        e = np.degrees(np.abs(self.inputs.errors(obs)[0]))  # controlled joints (0 elsewhere)
+        ctrl = obs[:, sl["controlled"]] > 0.5
         bonus = np.where(ctrl, np.exp(-(e / s["bonus_width_deg"]) ** 2), 0.0).sum(axis=1)
-        return s["bonus_weight"] * bonus - s["abs_weight"] * e.sum(axis=1)
+        locked = np.where(obs[:, sl["locked"]] > 0.5, np.degrees(np.abs(obs[:, sl["q"]] - obs[:, sl["q_ref"]])), 0.0)
+        return s["bonus_weight"] * bonus - s["abs_weight"] * e.sum(axis=1) - s["locked_weight"] * locked.sum(axis=1)
 
     def reset(self):
         return self.venv.reset()

@@ -65,9 +65,22 @@ robustarms/SCARA-v1:
     divergence_penalty: 100000.0
     duration: 10.0
     reset_noise_scale: 0.5
-# APA-v1 and PAP-v1: the shipped agents are the default's (raw observation, 1.5M steps: leaderboard
-# finals 4.8° and 10.1°). AAA's error_fine + slope, 500k, did worse there: nominal 3.11° RMS / 17.6°
-# final (APA) and 4.88° / 20.6° (PAP), success 0 (seeds 100–109)
+# The underactuated ids: at the default action_scale 0.1 every plain agent sat on its bound in the phases
+# that move a passive joint through its neighbour, where H∞ and PD need up to 0.42 (AAP), 0.19 (PAA),
+# 0.13 (APA), 0.87 (APP), 0.38 (PAP), 0.54 (PPA) of the limits (peak |τ| over 10 nominal and 10 randomized
+# episodes). &passive (PAP's entry): AAA's recipe, the locked-joint term (a braked joint's error charged while its brake
+# holds it: the env's reward forgets a passive joint once its phase ends) and 2M steps; each id's entry
+# widens the range to about 1.5× that need. Measured (experiments/precision_ab action_range_locked, seeds
+# 100–109, nominal / randomized RMS and final):
+#   PAP 1.00° / 3.22°, 0.87° / 2.74° (the raw 1.5M agent before: 4.60° / 10.8° nominal, leaderboard 4.14° / 10.1°)
+robustarms/UArmII-PAP-v1: &passive
+  features: error_fine
+  normalize_obs: true
+  reward: {abs_weight: 0.01, locked_weight: 0.01}
+  n_timesteps: 2000000
+  action_scale: 0.6
+# APA-v1: the shipped agent is the default's (raw observation, 1.5M steps: leaderboard final 4.8°).
+# AAA's error_fine + slope, 500k, did worse there: nominal 3.11° RMS / 17.6° final, success 0
 robustarms/UArmII-APA-v1: {}
 # AAP, PAA, APP, PPA v1 take AAA's recipe: measured better than the error features they had (randomized
 # RMS 2.33° / 0.96° / 10.7° / 1.65° against 8.61° / 2.33° / 14.9° / 2.70°; finals 13.9° / 4.15° / 11.8° /

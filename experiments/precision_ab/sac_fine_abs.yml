@@ -1,0 +1,25 @@
+# precision A/B candidate 'sac_fine_abs': sac.yml's default entry, 500k steps, with PPO's AAA recipe: error_fine
+# inputs, normalised observations, the constant-slope reward
+default:
+  policy: MlpPolicy
+  normalize_reward: true
+  n_timesteps: 500000
+  action_scale: 0.1
+  residual_scale: 0.02
+  learning_rate: 0.0003
+  buffer_size: 200000
+  batch_size: 256
+  learning_starts: 5000
+  gamma: 0.99
+  tau: 0.005
+  train_freq: 4
+  gradient_steps: 1
+  ent_coef: auto_0.01
+  target_entropy: -9.0
+  policy_kwargs:
+    net_arch:
+    - 64
+    - 64
+  features: error_fine
+  normalize_obs: true
+  reward: {abs_weight: 0.01}
