@@ -72,7 +72,7 @@ robustarms/SCARA-v1:
 # holds it: the env's reward forgets a passive joint once its phase ends) and 2M steps; each id's entry
 # widens the range to about 1.5× that need. Measured (experiments/precision_ab action_range_locked, seeds
 # 100–109, nominal / randomized RMS and final):
-#   PAP 1.00° / 3.22°, 0.87° / 2.74° (the raw 1.5M agent before: 4.60° / 10.8° nominal, leaderboard 4.14° / 10.1°)
+#   PAP 1.00° / 3.22°, 0.87° / 2.74° (the raw 1.5M agent before: 5.28° / 12.9° nominal, leaderboard 4.14° / 10.1°)
 robustarms/UArmII-PAP-v1: &passive
   features: error_fine
   normalize_obs: true
