@@ -79,9 +79,9 @@ robustarms/UArmII-PAP-v1: &passive
   reward: {abs_weight: 0.01, locked_weight: 0.01}
   n_timesteps: 2000000
   action_scale: 0.6
-# APA-v1: the shipped agent is the default's (raw observation, 1.5M steps: leaderboard final 4.8°).
-# AAA's error_fine + slope, 500k, did worse there: nominal 3.11° RMS / 17.6° final, success 0
-robustarms/UArmII-APA-v1: {}
+# APA-v1: nominal 0.69° RMS / 0.34° final, 10 of 10 in the band (the raw 1.5M agent before: 1.82° / 2.58°,
+# 0/10; AAA's recipe alone at 0.1 and 500k: 3.11° / 17.6°)
+robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2}
 # AAP, PAA, APP, PPA v1 take AAA's recipe: measured better than the error features they had (randomized
 # RMS 2.33° / 0.96° / 10.7° / 1.65° against 8.61° / 2.33° / 14.9° / 2.70°; finals 13.9° / 4.15° / 11.8° /
 # 6.60° against 26.6° / 11.0° / 12.3° / 8.35°), still never within 1°

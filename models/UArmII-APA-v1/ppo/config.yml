@@ -1,11 +1,23 @@
 algo: ppo
 env_id: robustarms/UArmII-APA-v1
 seed: 0
-timesteps: 1500000
+timesteps: 2000000
 residual: null
-scale: 0.1
 device: auto
+n_envs: 4
+stagger: false
+action_noise_std: null
+normalize_reward: true
+normalize_obs: true
+features: error_fine
+reward:
+  abs_weight: 0.01
+  bonus_weight: 0.0
+  bonus_width_deg: 1.0
+  locked_weight: 0.01
+robust: null
 env_kwargs: {}
+scale: 0.2
 hyperparameters:
   policy: MlpPolicy
   n_steps: 1024
