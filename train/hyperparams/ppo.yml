@@ -82,10 +82,14 @@ robustarms/UArmII-PAP-v1: &passive
 # APA-v1: nominal 0.69° RMS / 0.34° final, 10 of 10 in the band (the raw 1.5M agent before: 1.82° / 2.58°,
 # 0/10; AAA's recipe alone at 0.1 and 500k: 3.11° / 17.6°)
 robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2}
-# AAP, PAA, APP, PPA v1 take AAA's recipe: measured better than the error features they had (randomized
-# RMS 2.33° / 0.96° / 10.7° / 1.65° against 8.61° / 2.33° / 14.9° / 2.70°; finals 13.9° / 4.15° / 11.8° /
-# 6.60° against 26.6° / 11.0° / 12.3° / 8.35°), still never within 1°
+# AAP, PAA, APP v1 take AAA's recipe: measured better than the error features they had (randomized
+# RMS 2.33° / 0.96° / 10.7° against 8.61° / 2.33° / 14.9°; finals 13.9° / 4.15° / 11.8° against 26.6° /
+# 11.0° / 12.3°), still never within 1°. The passive recipe did worse on them (2M steps, randomized RMS /
+# final: AAP 3.48° / 16.3° at 0.6, PAA 1.51° / 5.24° at 0.3, APP 11.9° / 44.5° at 1.0), and so did γ 0.999
+# with it on AAP (19.8° / 30.3°)
 robustarms/UArmII-AAP-v1: *fine_abs
 robustarms/UArmII-PAA-v1: *fine_abs
 robustarms/UArmII-APP-v1: *fine_abs
-robustarms/UArmII-PPA-v1: *fine_abs
+# PPA-v1: nominal 0.58° RMS / 1.28° final, randomized 0.52° / 0.44° / success 1.0 (AAA's recipe at 0.1 and
+# 500k before: nominal 2.67° / 11.6°, leaderboard 1.80° / 7.53° / 0)
+robustarms/UArmII-PPA-v1: {<<: *passive, action_scale: 0.8}
