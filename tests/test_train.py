@@ -6,6 +6,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import pytest
+import yaml
 
 import robustarms.envs as E
 
@@ -95,6 +96,12 @@ def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_p
     with pytest.raises(ValueError, match="--resume: no checkpoint"):
         train("sac", AAA, timesteps=200, resume=True, **kw)
     run = train("sac", AAA, timesteps=200, **kw)
+    # the record is the plan: SB3 writes use_sde into the policy_kwargs it is given, which must not reach it
+    from robustarms.train.sweep import _differences
+    from robustarms.train.train import plan
+
+    stored = yaml.safe_load((run / "config.yml").read_text())
+    assert _differences(stored, plan("sac", AAA, 200, hyperparams=str(hp))) == []
     with pytest.raises(ValueError, match="already holds a trained model"):
         train("sac", AAA, timesteps=200, **kw)
     run = train("sac", AAA, timesteps=400, resume=True, **kw)
@@ -113,7 +120,7 @@ SHIPPED_SEED0 = {
     ("UArmII-AAA-v1", "ppo"): (0.296586, 0.253437), ("UArmII-AAA-v1", "residual-ppo"): (0.0566303, 0.0192728),
     ("UArmII-AAA-v1", "robust-residual-ppo"): (0.671612, 1.61719), ("UArmII-APA-v1", "ppo"): (0.560666, 0.24941),
     ("UArmII-APA-v1", "residual-ppo"): (0.0345916, 0.0363989), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
-    ("UArmII-PAP-v1", "ppo"): (0.878477, 2.68871), ("UArmII-PAP-v1", "residual-ppo"): (0.202733, 0.31642),
+    ("UArmII-PAP-v1", "ppo"): (0.537205, 0.447015), ("UArmII-PAP-v1", "residual-ppo"): (0.202733, 0.31642),
     ("UArmII-PAP-v1", "robust-residual-ppo"): (0.713359, 0.736739), ("SCARA-v1", "ppo"): (21.0954, 13.2769),
     ("SCARA-v1", "residual-ppo"): (8.4891, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.47838, 0.0389986),
     ("UArmII-AAP-v1", "residual-ppo"): (0.153617, 0.0994326), ("UArmII-PAA-v1", "residual-ppo"): (0.0542374, 0.0491407),

@@ -10,6 +10,7 @@ checkpoints, and the run folder ``<out>/<name>/<env>_<seed>/`` holding ``model.z
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 import re
@@ -392,7 +393,8 @@ def _new_model(algo: str, config: dict, venv, run: Path):
     import stable_baselines3 as sb3
     from stable_baselines3.common.noise import NormalActionNoise
 
-    hp, extra = schedules(config["hyperparameters"]), {}
+    # a copy: SB3 writes into the policy_kwargs it is given (use_sde), and config.yml must stay the plan
+    hp, extra = schedules(copy.deepcopy(config["hyperparameters"])), {}
     if config["action_noise_std"] is not None:
         n = venv.action_space.shape[0]
         extra["action_noise"] = NormalActionNoise(np.zeros(n), float(config["action_noise_std"]) * np.ones(n))

@@ -68,20 +68,21 @@ robustarms/SCARA-v1:
 # The underactuated ids: at the default action_scale 0.1 every plain agent sat on its bound in the phases
 # that move a passive joint through its neighbour, where H∞ and PD need up to 0.42 (AAP), 0.19 (PAA),
 # 0.13 (APA), 0.87 (APP), 0.38 (PAP), 0.54 (PPA) of the limits (peak |τ| over 10 nominal and 10 randomized
-# episodes). &passive (PAP's entry): AAA's recipe, the locked-joint term (a braked joint's error charged while its brake
-# holds it: the env's reward forgets a passive joint once its phase ends) and 2M steps; each id's entry
-# widens the range to about 1.5× that need. Measured (experiments/precision_ab action_range_locked, seeds
-# 100–109, nominal / randomized RMS and final):
-#   PAP 1.00° / 3.22°, 0.87° / 2.74° (the raw 1.5M agent before: 5.28° / 12.9° nominal, leaderboard 4.14° / 10.1°)
+# episodes). &passive (PAP's entry): AAA's recipe plus the locked-joint term (a braked joint's error
+# charged while its brake holds it: the env's reward forgets a passive joint once its phase ends) and
+# 2M–4M steps; each id's entry widens the range to about 1.5× that need. Measured (experiments/precision_ab
+# action_range_locked, seeds 100–109; nominal and randomized RMS / final / success):
+#   PAP, 4M: 0.50° / 1.91° / 0 and 0.54° / 0.74° / 0.8; at 2M 1.00° / 3.22° / 0 and 0.87° / 2.74° / 0
+#   (the raw 1.5M agent before: nominal 5.28° / 12.9° / 0, leaderboard 4.14° / 10.1° / 0)
 robustarms/UArmII-PAP-v1: &passive
   features: error_fine
   normalize_obs: true
   reward: {abs_weight: 0.01, locked_weight: 0.01}
-  n_timesteps: 2000000
+  n_timesteps: 4000000
   action_scale: 0.6
-# APA-v1: nominal 0.69° RMS / 0.34° final, 10 of 10 in the band (the raw 1.5M agent before: 1.82° / 2.58°,
-# 0/10; AAA's recipe alone at 0.1 and 500k: 3.11° / 17.6°)
-robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2}
+# APA-v1, 2M: nominal 0.69° / 0.34° / 1.0 (the raw 1.5M agent before: 1.82° / 2.58° / 0; AAA's recipe
+# alone at 0.1 and 500k: 3.11° / 17.6° / 0)
+robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2, n_timesteps: 2000000}
 # AAP, PAA, APP v1 take AAA's recipe: measured better than the error features they had (randomized
 # RMS 2.33° / 0.96° / 10.7° against 8.61° / 2.33° / 14.9°; finals 13.9° / 4.15° / 11.8° against 26.6° /
 # 11.0° / 12.3°), still never within 1°. The passive recipe did worse on them (2M steps, randomized RMS /
@@ -90,6 +91,6 @@ robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2}
 robustarms/UArmII-AAP-v1: *fine_abs
 robustarms/UArmII-PAA-v1: *fine_abs
 robustarms/UArmII-APP-v1: *fine_abs
-# PPA-v1: nominal 0.58° RMS / 1.28° final, randomized 0.52° / 0.44° / success 1.0 (AAA's recipe at 0.1 and
-# 500k before: nominal 2.67° / 11.6°, leaderboard 1.80° / 7.53° / 0)
-robustarms/UArmII-PPA-v1: {<<: *passive, action_scale: 0.8}
+# PPA-v1, 2M: nominal 0.58° / 1.28° / 0, randomized 0.52° / 0.44° / 1.0 (AAA's recipe at 0.1 and 500k
+# before: nominal 2.67° / 11.6° / 0, leaderboard 1.80° / 7.53° / 0)
+robustarms/UArmII-PPA-v1: {<<: *passive, action_scale: 0.8, n_timesteps: 2000000}
