@@ -49,9 +49,13 @@ robustarms/SCARA-v0: &scara
 # the v1 ids take their v0 entries (the v0 agents were trained with them). AAA-v1 keeps the default's
 # raw observation: with PPO's measured choice (error features, normalised observations) SAC did worse,
 # 200k steps, 10 randomized episodes (seeds 0-9): 5.34° RMS / 10.0° final against 1.84° / 4.22° raw;
-# raw at 500k: 1.33° / 1.02° (its curve: 1.81°, 2.72°, 3.51°, 1.33° RMS at 200k-500k, not monotone)
+# raw at 500k: 1.33° / 1.02° (its curve: 1.81°, 2.72°, 3.51°, 1.33° RMS at 200k-500k, not monotone).
+# With PPO's constant-slope reward (−0.01·Σ|e|/1°), 500k (experiments/precision_ab sac_abs, seeds 100–109):
+# nominal 0.88° RMS / 0.21° final / 10 of 10 in the band, randomized 0.89° / 0.24° / 1.0 (raw reward:
+# 1.33° / 1.03° / 0 nominal); error_fine inputs with it (without the slope) had done worse: 1.36° / 3.54° / 0
 robustarms/UArmII-AAA-v1:
   n_timesteps: 500000
+  reward: {abs_weight: 0.01}
 robustarms/UArmII-AAP-v1: *uarmii_aap
 robustarms/UArmII-APA-v1: {<<: *uarmii_apa, n_timesteps: 500000}   # AAA's budget (the shipped agent)
 robustarms/UArmII-PAA-v1: *uarmii_paa

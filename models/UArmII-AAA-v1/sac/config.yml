@@ -5,14 +5,16 @@ timesteps: 500000
 residual: null
 device: auto
 n_envs: 1
+stagger: false
 action_noise_std: null
 normalize_reward: true
 normalize_obs: false
 features: raw
 reward:
-  abs_weight: 0.0
+  abs_weight: 0.01
   bonus_weight: 0.0
   bonus_width_deg: 1.0
+  locked_weight: 0.0
 robust: null
 env_kwargs: {}
 scale: 0.1
@@ -32,4 +34,3 @@ hyperparameters:
     net_arch:
     - 64
     - 64
-    use_sde: false

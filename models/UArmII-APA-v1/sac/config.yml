@@ -32,4 +32,3 @@ hyperparameters:
     net_arch:
     - 64
     - 64
-    use_sde: false
