@@ -126,7 +126,7 @@ SHIPPED_SEED0 = {
     ("UArmII-AAP-v1", "residual-ppo"): (0.153617, 0.0994326), ("UArmII-PAA-v1", "residual-ppo"): (0.0542374, 0.0491407),
     ("UArmII-APP-v1", "residual-ppo"): (0.572221, 0.404266), ("UArmII-PPA-v1", "residual-ppo"): (0.63615, 0.523492),
     ("UArmII-AAA-v1", "sac"): (0.882134, 0.193625), ("UArmII-AAP-v1", "ppo"): (2.31625, 13.5928),
-    ("UArmII-PAA-v1", "ppo"): (0.966591, 4.10642), ("UArmII-APP-v1", "ppo"): (10.8376, 13.4519),
+    ("UArmII-PAA-v1", "ppo"): (0.806148, 3.4101), ("UArmII-APP-v1", "ppo"): (10.8376, 13.4519),
     ("UArmII-PPA-v1", "ppo"): (0.51944, 0.557647), ("UArmII-APA-v1", "sac"): (2.08862, 6.83612),
     ("UArmII-PAP-v1", "sac"): (3.88894, 17.5456),
 }
@@ -171,7 +171,7 @@ def test_shipped_agents_reproduce_their_pinned_numbers(env_id):
 
 # ids whose ppo.yml entry widens the plain action range past the default 0.1, so that the agent can apply
 # the torque the analytic laws move the passive joints with (at 0.1 every plain agent sat on its bound)
-WIDENED = [f"robustarms/UArmII-{c}-v1" for c in ("APA", "PAP", "PPA")]
+WIDENED = [f"robustarms/UArmII-{c}-v1" for c in ("PAA", "APA", "PAP", "PPA")]
 
 
 @pytest.mark.parametrize("env_id", WIDENED)

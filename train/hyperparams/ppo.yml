@@ -83,14 +83,15 @@ robustarms/UArmII-PAP-v1: &passive
 # APA-v1, 2M: nominal 0.69° / 0.34° / 1.0 (the raw 1.5M agent before: 1.82° / 2.58° / 0; AAA's recipe
 # alone at 0.1 and 500k: 3.11° / 17.6° / 0)
 robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2, n_timesteps: 2000000}
-# AAP, PAA, APP v1 take AAA's recipe: measured better than the error features they had (randomized
-# RMS 2.33° / 0.96° / 10.7° against 8.61° / 2.33° / 14.9°; finals 13.9° / 4.15° / 11.8° against 26.6° /
-# 11.0° / 12.3°), still never within 1°. The passive recipe did worse on them (2M steps, randomized RMS /
-# final: AAP 3.48° / 16.3° at 0.6, PAA 1.51° / 5.24° at 0.3, APP 11.9° / 44.5° at 1.0), and so did γ 0.999
-# with it on AAP (19.8° / 30.3°)
+# AAP and APP v1 take AAA's recipe: measured better than the error features they had (randomized RMS
+# 2.33° / 10.7° against 8.61° / 14.9°; finals 13.9° / 11.8° against 26.6° / 12.3°), still never within 1°.
+# The passive recipe did worse on them (2M steps, randomized RMS / final: AAP 3.48° / 16.3° at 0.6, APP
+# 11.9° / 44.5° at 1.0), and so did γ 0.999 with it on AAP (19.8° / 30.3°)
 robustarms/UArmII-AAP-v1: *fine_abs
-robustarms/UArmII-PAA-v1: *fine_abs
 robustarms/UArmII-APP-v1: *fine_abs
+# PAA-v1, 4M: nominal 0.87° / 4.19° / 0, randomized 0.87° / 3.46° / 0 (AAA's recipe at 0.1 and 500k before:
+# nominal 1.17° / 5.66° / 0, randomized 0.96° / 4.15° / 0; the passive recipe at 2M: 1.51° / 5.24° / 0)
+robustarms/UArmII-PAA-v1: {<<: *passive, action_scale: 0.3}
 # PPA-v1, 2M: nominal 0.58° / 1.28° / 0, randomized 0.52° / 0.44° / 1.0 (AAA's recipe at 0.1 and 500k
 # before: nominal 2.67° / 11.6° / 0, leaderboard 1.80° / 7.53° / 0)
 robustarms/UArmII-PPA-v1: {<<: *passive, action_scale: 0.8, n_timesteps: 2000000}

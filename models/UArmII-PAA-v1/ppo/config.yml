@@ -1,7 +1,7 @@
 algo: ppo
 env_id: robustarms/UArmII-PAA-v1
 seed: 0
-timesteps: 500000
+timesteps: 4000000
 residual: null
 device: auto
 n_envs: 4
@@ -14,9 +14,10 @@ reward:
   abs_weight: 0.01
   bonus_weight: 0.0
   bonus_width_deg: 1.0
+  locked_weight: 0.01
 robust: null
 env_kwargs: {}
-scale: 0.1
+scale: 0.3
 hyperparameters:
   policy: MlpPolicy
   n_steps: 1024
