@@ -122,15 +122,18 @@ def jobs(spec: dict) -> list[dict]:
             for a, e, s in itertools.product(spec["algos"], spec["envs"], spec["seeds"])]
 
 
-# keys a later version added to config.yml (and to its reward entry), with the value every run before it had
-ADDED_KEYS = {"stagger": False}
-ADDED_REWARD_KEYS = {"locked_weight": 0.0}
+# keys a later version added to config.yml, with the value every run before it had (a mapping: keys added
+# inside that entry)
+ADDED_KEYS = {"stagger": False, "reward": {"locked_weight": 0.0}}
 
 
 def _differences(stored: dict, planned: dict) -> list[str]:
-    stored = {**ADDED_KEYS, **stored}  # a run from before a key existed ran with its old behaviour
-    if isinstance(stored.get("reward"), dict):
-        stored["reward"] = {**ADDED_REWARD_KEYS, **stored["reward"]}
+    stored = dict(stored)  # a run from before a key existed ran with its old behaviour
+    for key, old in ADDED_KEYS.items():
+        if not isinstance(old, dict):
+            stored.setdefault(key, old)
+        elif isinstance(stored.get(key), dict):
+            stored[key] = {**old, **stored[key]}
     keys = (set(stored) | set(planned)) - {"device"}
     return sorted(k for k in keys if stored.get(k) != planned.get(k))
 
