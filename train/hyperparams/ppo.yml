@@ -92,6 +92,6 @@ robustarms/UArmII-APP-v1: *fine_abs
 # PAA-v1, 4M: nominal 0.87° / 4.19° / 0, randomized 0.87° / 3.46° / 0 (AAA's recipe at 0.1 and 500k before:
 # nominal 1.17° / 5.66° / 0, randomized 0.96° / 4.15° / 0; the passive recipe at 2M: 1.51° / 5.24° / 0)
 robustarms/UArmII-PAA-v1: {<<: *passive, action_scale: 0.3}
-# PPA-v1, 2M: nominal 0.58° / 1.28° / 0, randomized 0.52° / 0.44° / 1.0 (AAA's recipe at 0.1 and 500k
-# before: nominal 2.67° / 11.6° / 0, leaderboard 1.80° / 7.53° / 0)
-robustarms/UArmII-PPA-v1: {<<: *passive, action_scale: 0.8, n_timesteps: 2000000}
+# PPA-v1, 4M: nominal 0.22° / 0.57° / 1.0, randomized 0.24° / 0.99° / 0.4; at 2M 0.58° / 1.28° / 0 and
+# 0.52° / 0.44° / 1.0 (AAA's recipe at 0.1 and 500k before: nominal 2.67° / 11.6° / 0, leaderboard 1.80° / 7.53° / 0)
+robustarms/UArmII-PPA-v1: {<<: *passive, action_scale: 0.8}

@@ -1,7 +1,7 @@
 algo: ppo
 env_id: robustarms/UArmII-PPA-v1
 seed: 0
-timesteps: 2000000
+timesteps: 4000000
 residual: null
 device: auto
 n_envs: 4
