@@ -70,15 +70,16 @@ robustarms/SCARA-v1:
 # 0.13 (APA), 0.87 (APP), 0.38 (PAP), 0.54 (PPA) of the limits (peak |τ| over 10 nominal and 10 randomized
 # episodes). &passive (PAP's entry): AAA's recipe plus the locked-joint term (a braked joint's error
 # charged while its brake holds it: the env's reward forgets a passive joint once its phase ends) and
-# 2M–4M steps; each id's entry widens the range to about 1.5× that need. Measured (experiments/precision_ab
+# 2M–6M steps; each id's entry widens the range to about 1.5× that need. Measured (experiments/precision_ab
 # action_range_locked, seeds 100–109; nominal and randomized RMS / final / success):
-#   PAP, 4M: 0.50° / 1.91° / 0 and 0.54° / 0.74° / 0.8; at 2M 1.00° / 3.22° / 0 and 0.87° / 2.74° / 0
+#   PAP, 6M: 0.39° / 0.95° / 1.0 and 0.41° / 1.31° / 0.1 (longer training met the nominal band and lost
+#   randomized finals); 4M: 0.50° / 1.91° / 0 and 0.54° / 0.74° / 0.8; 2M: 1.00° / 3.22° / 0 and 0.87° / 2.74° / 0
 #   (the raw 1.5M agent before: nominal 5.28° / 12.9° / 0, leaderboard 4.14° / 10.1° / 0)
 robustarms/UArmII-PAP-v1: &passive
   features: error_fine
   normalize_obs: true
   reward: {abs_weight: 0.01, locked_weight: 0.01}
-  n_timesteps: 4000000
+  n_timesteps: 6000000
   action_scale: 0.6
 # APA-v1, 2M: nominal 0.69° / 0.34° / 1.0 (the raw 1.5M agent before: 1.82° / 2.58° / 0; AAA's recipe
 # alone at 0.1 and 500k: 3.11° / 17.6° / 0)
@@ -91,7 +92,7 @@ robustarms/UArmII-AAP-v1: *fine_abs
 robustarms/UArmII-APP-v1: *fine_abs
 # PAA-v1, 4M: nominal 0.87° / 4.19° / 0, randomized 0.87° / 3.46° / 0 (AAA's recipe at 0.1 and 500k before:
 # nominal 1.17° / 5.66° / 0, randomized 0.96° / 4.15° / 0; the passive recipe at 2M: 1.51° / 5.24° / 0)
-robustarms/UArmII-PAA-v1: {<<: *passive, action_scale: 0.3}
+robustarms/UArmII-PAA-v1: {<<: *passive, action_scale: 0.3, n_timesteps: 4000000}
 # PPA-v1, 4M: nominal 0.22° / 0.57° / 1.0, randomized 0.24° / 0.99° / 0.4; at 2M 0.58° / 1.28° / 0 and
 # 0.52° / 0.44° / 1.0 (AAA's recipe at 0.1 and 500k before: nominal 2.67° / 11.6° / 0, leaderboard 1.80° / 7.53° / 0)
-robustarms/UArmII-PPA-v1: {<<: *passive, action_scale: 0.8}
+robustarms/UArmII-PPA-v1: {<<: *passive, action_scale: 0.8, n_timesteps: 4000000}

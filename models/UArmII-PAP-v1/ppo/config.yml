@@ -1,7 +1,7 @@
 algo: ppo
 env_id: robustarms/UArmII-PAP-v1
 seed: 0
-timesteps: 4000000
+timesteps: 6000000
 residual: null
 device: auto
 n_envs: 4
