@@ -46,15 +46,17 @@ robustarms/SCARA-v0: &scara
   residual_scale: 0.005  # H∞'s torque RMS here is 0.0014 N·m
   env_kwargs:   # training only: ending the episode by spinning up past max_speed must cost more
     divergence_penalty: 100000.0   # than tracking badly for the rest of it (8000 steps of e² up to ~10)
-# the v1 ids take their v0 entries (the v0 agents were trained with them). AAA-v1 keeps the default's
-# raw observation: with PPO's measured choice (error features, normalised observations) SAC did worse,
-# 200k steps, 10 randomized episodes (seeds 0-9): 5.34° RMS / 10.0° final against 1.84° / 4.22° raw;
-# raw at 500k: 1.33° / 1.02° (its curve: 1.81°, 2.72°, 3.51°, 1.33° RMS at 200k-500k, not monotone).
-# With PPO's constant-slope reward (−0.01·Σ|e|/1°), 500k (experiments/precision_ab sac_abs, seeds 100–109):
-# nominal 0.88° RMS / 0.21° final / 10 of 10 in the band, randomized 0.89° / 0.24° / 1.0 (raw reward:
-# 1.33° / 1.03° / 0 nominal); error_fine inputs with it (without the slope) had done worse: 1.36° / 3.54° / 0
+# the v1 ids take their v0 entries (the v0 agents were trained with them). AAA-v1, measured one change at a
+# time (experiments/precision_ab, 500k unless said; seeds 100–109, nominal RMS / final / success):
+#   raw observation and reward: 1.33° / 1.03° / 0 (at 200k, randomized, error features with normalised
+#   observations had done worse than raw: 5.34° / 10.0° against 1.84° / 4.22°)
+#   error_fine inputs, normalised (sac_error_fine): 1.36° / 3.54° / 0
+#   the constant-slope reward −0.01·Σ|e|/1° (sac_abs), raw observation: 0.88° / 0.21° / 1.0
+#   both, PPO's AAA recipe (sac_fine_abs): 0.36° / 0.48° / 1.0, randomized 0.36° / 0.48° / 1.0 (shipped)
 robustarms/UArmII-AAA-v1:
   n_timesteps: 500000
+  features: error_fine
+  normalize_obs: true
   reward: {abs_weight: 0.01}
 robustarms/UArmII-AAP-v1: *uarmii_aap
 robustarms/UArmII-APA-v1: {<<: *uarmii_apa, n_timesteps: 500000}   # AAA's budget (the shipped agent)

@@ -8,8 +8,8 @@ n_envs: 1
 stagger: false
 action_noise_std: null
 normalize_reward: true
-normalize_obs: false
-features: raw
+normalize_obs: true
+features: error_fine
 reward:
   abs_weight: 0.01
   bonus_weight: 0.0
