@@ -81,8 +81,11 @@ robustarms/UArmII-PAP-v1: &passive
   reward: {abs_weight: 0.01, locked_weight: 0.01}
   n_timesteps: 6000000
   action_scale: 0.6
-# APA-v1, 2M: nominal 0.69° / 0.34° / 1.0 (the raw 1.5M agent before: 1.82° / 2.58° / 0; AAA's recipe
-# alone at 0.1 and 500k: 3.11° / 17.6° / 0)
+# APA-v1, 2M, three seeds (the run's --seed; nominal and randomized RMS / final / success): seed 0 0.69° /
+# 0.34° / 1.0 and 0.58° / 0.21° / 1.0; seed 1 1.06° / 5.94° / 0 and 0.98° / 5.42° / 0; seed 2 0.33° / 0.45° / 1.0
+# and 0.31° / 0.29° / 1.0 (shipped: `robustarms train --algo ppo --env robustarms/UArmII-APA-v1 --seed 2`).
+# Seed 0 at 3M: 0.85° / 0.61° nominal. The raw 1.5M agent before: 1.82° / 2.58° / 0; AAA's recipe alone at
+# 0.1 and 500k: 3.11° / 17.6° / 0
 robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2, n_timesteps: 2000000}
 # AAP and APP v1 take AAA's recipe: measured better than the error features they had (randomized RMS
 # 2.33° / 10.7° against 8.61° / 14.9°; finals 13.9° / 11.8° against 26.6° / 12.3°), still never within 1°.
