@@ -93,8 +93,10 @@ robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2, n_timesteps: 2000000
 # 11.9° / 44.5° at 1.0), and so did γ 0.999 with it on AAP (19.8° / 30.3°)
 robustarms/UArmII-AAP-v1: *fine_abs
 robustarms/UArmII-APP-v1: *fine_abs
-# PAA-v1, 4M: nominal 0.87° / 4.19° / 0, randomized 0.87° / 3.46° / 0 (AAA's recipe at 0.1 and 500k before:
-# nominal 1.17° / 5.66° / 0, randomized 0.96° / 4.15° / 0; the passive recipe at 2M: 1.51° / 5.24° / 0)
+# PAA-v1, 4M, three seeds (nominal and randomized RMS / final / success): seed 0 0.87° / 4.19° / 0 and 0.87° /
+# 3.46° / 0; seed 1 0.64° / 1.18° / 0 and 0.46° / 1.16° / 0; seed 2 0.19° / 0.34° / 1.0 and 0.18° / 0.07° / 1.0
+# (shipped: `--seed 2`). AAA's recipe at 0.1 and 500k before: nominal 1.17° / 5.66° / 0, randomized 0.96° /
+# 4.15° / 0; the passive recipe, seed 0 at 2M: 1.51° / 5.24° / 0
 robustarms/UArmII-PAA-v1: {<<: *passive, action_scale: 0.3, n_timesteps: 4000000}
 # PPA-v1, 4M: nominal 0.22° / 0.57° / 1.0, randomized 0.24° / 0.99° / 0.4; at 2M 0.58° / 1.28° / 0 and
 # 0.52° / 0.44° / 1.0 (AAA's recipe at 0.1 and 500k before: nominal 2.67° / 11.6° / 0, leaderboard 1.80° / 7.53° / 0)

@@ -1,6 +1,6 @@
 algo: ppo
 env_id: robustarms/UArmII-PAA-v1
-seed: 0
+seed: 2
 timesteps: 4000000
 residual: null
 device: auto
