@@ -59,9 +59,21 @@ robustarms/UArmII-AAA-v1:
   normalize_obs: true
   reward: {abs_weight: 0.01}
 robustarms/UArmII-AAP-v1: *uarmii_aap
-robustarms/UArmII-APA-v1: {<<: *uarmii_apa, n_timesteps: 500000}   # AAA's budget (the shipped agent)
+# APA-v1 and PAP-v1: AAA's recipe plus PPO's passive one (the locked-joint term, ppo.yml's widened action range),
+# 1M steps (experiments/precision_ab sac_passive_fine: 500k, then --resume --timesteps 1000000). Nominal and
+# randomized RMS / final / success, seeds 100–109: APA 0.31° / 0.63° / 1.0 and 0.30° / 0.55° / 1.0 (at 500k
+# 2.80° / 3.26° / 0); PAP 1.53° / 1.93° / 0 and 1.39° / 1.71° / 0 (at 500k 4.36° / 9.76° / 0). Before, raw
+# inputs and reward at range 0.1, 500k: APA 2.09° / 9.12° / 0 nominal, PAP 4.32° / 18.9° / 0; the passive terms
+# with the raw observation (sac_passive, 500k): APA 2.76° / 7.55° / 0, PAP 9.34° / 21.6° / 0
+robustarms/UArmII-APA-v1: &sac_passive
+  <<: *uarmii_apa
+  n_timesteps: 1000000
+  features: error_fine
+  normalize_obs: true
+  reward: {abs_weight: 0.01, locked_weight: 0.01}
+  action_scale: 0.2
 robustarms/UArmII-PAA-v1: *uarmii_paa
 robustarms/UArmII-APP-v1: *uarmii_app
-robustarms/UArmII-PAP-v1: {<<: *uarmii_pap, n_timesteps: 500000}
+robustarms/UArmII-PAP-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.6}
 robustarms/UArmII-PPA-v1: *uarmii_ppa
 robustarms/SCARA-v1: *scara

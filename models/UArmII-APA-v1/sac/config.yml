@@ -1,21 +1,23 @@
 algo: sac
 env_id: robustarms/UArmII-APA-v1
 seed: 0
-timesteps: 500000
+timesteps: 1000000
 residual: null
 device: auto
 n_envs: 1
+stagger: false
 action_noise_std: null
 normalize_reward: true
-normalize_obs: false
-features: raw
+normalize_obs: true
+features: error_fine
 reward:
-  abs_weight: 0.0
+  abs_weight: 0.01
   bonus_weight: 0.0
   bonus_width_deg: 1.0
+  locked_weight: 0.01
 robust: null
 env_kwargs: {}
-scale: 0.1
+scale: 0.2
 hyperparameters:
   policy: MlpPolicy
   learning_rate: 0.0003
