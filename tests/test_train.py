@@ -171,21 +171,23 @@ def test_shipped_agents_reproduce_their_pinned_numbers(env_id):
 
 # ids whose ppo.yml entry widens the plain action range past the default 0.1, so that the agent can apply
 # the torque the analytic laws move the passive joints with (at 0.1 every plain agent sat on its bound)
-WIDENED = [f"robustarms/UArmII-{c}-v1" for c in ("PAA", "APA", "PAP", "PPA")]
+WIDENED = [("ppo", f"robustarms/UArmII-{c}-v1") for c in ("PAA", "APA", "PAP", "PPA")] + [
+    ("sac", f"robustarms/UArmII-{c}-v1") for c in ("APA", "PAP")]
 
 
-@pytest.mark.parametrize("env_id", WIDENED)
-def test_a_widened_plain_action_range_covers_the_torque_pd_needs_at_nominal_conditions(env_id):
+@pytest.mark.parametrize("algo, env_id", WIDENED)
+def test_a_widened_plain_action_range_covers_the_torque_pd_needs_at_nominal_conditions(algo, env_id):
     from robustarms.envs.batched import BatchedArmEnv
     from robustarms.eval.rollout import rollout_batched
     from robustarms.train.train import plan
 
-    scale = plan("ppo", env_id)["scale"]
+    scale = plan(algo, env_id)["scale"]
     kw = {"load": 0.0, "disturbance": "none"}
     env = gym.make(env_id, **kw)
     r = rollout_batched(BatchedArmEnv(env_id, 1, **kw), load_policy("pd", env), [0])
     need = np.abs(r["torque"][0]).max(axis=0) / env.unwrapped.torque_limits
     assert 0.1 < need.max() <= scale, (env_id, need.round(3), scale)  # 0.1 would clip PD; the range does not
+
 
 def _tiny_sweep(tmp_path, backend):
     hp = tmp_path / "hp.yml"
