@@ -128,7 +128,7 @@ SHIPPED_SEED0 = {
     ("UArmII-AAA-v1", "sac"): (0.361773, 0.465952), ("UArmII-AAP-v1", "ppo"): (2.31625, 13.5928),
     ("UArmII-PAA-v1", "ppo"): (0.180015, 0.0479598), ("UArmII-APP-v1", "ppo"): (10.8376, 13.4519),
     ("UArmII-PPA-v1", "ppo"): (0.223981, 0.845434), ("UArmII-APA-v1", "sac"): (0.291174, 0.498419),
-    ("UArmII-PAP-v1", "sac"): (0.385117, 0.95024),
+    ("UArmII-PAP-v1", "sac"): (0.371858, 0.382091),
 }
 
 

@@ -26,3 +26,4 @@ default:
 robustarms/UArmII-APA-v1: {action_scale: 0.2, target_entropy: -6.0}
 robustarms/UArmII-PAP-v1: {action_scale: 0.6, target_entropy: -3.0}
 robustarms/UArmII-PPA-v1: {action_scale: 0.8, target_entropy: -3.0}
+robustarms/UArmII-PAA-v1: {action_scale: 0.3, target_entropy: -6.0}

@@ -60,10 +60,10 @@ robustarms/UArmII-AAA-v1:
   reward: {abs_weight: 0.01}
 robustarms/UArmII-AAP-v1: *uarmii_aap
 # APA-v1 and PAP-v1: AAA's recipe plus PPO's passive one (the locked-joint term, ppo.yml's widened action range),
-# APA 1M, PAP 1.5M (experiments/precision_ab sac_passive_fine: 500k, then --resume --timesteps 1000000, PAP then
-# 1500000). Nominal and randomized RMS / final / success, seeds 100–109: APA 0.31° / 0.63° / 1.0 and 0.30° / 0.55° /
-# 1.0 (at 500k 2.80° / 3.26° / 0); PAP 0.66° / 1.34° / 0 and 0.49° / 0.92° / 0.8 (at 1M 1.53° / 1.93° / 0 and
-# 1.39° / 1.71° / 0, at 500k 4.36° / 9.76° / 0). Before, raw
+# APA 1M, PAP 2M (experiments/precision_ab sac_passive_fine: 500k, then --resume --timesteps 1000000, PAP then
+# 1500000 and 2000000). Nominal and randomized RMS / final / success, seeds 100–109: APA 0.31° / 0.63° / 1.0 and
+# 0.30° / 0.55° / 1.0 (at 500k 2.80° / 3.26° / 0); PAP 0.65° / 0.63° / 1.0 and 0.33° / 0.41° / 1.0 (at 1.5M 0.66° /
+# 1.34° / 0 and 0.49° / 0.92° / 0.8, at 1M 1.53° / 1.93° / 0 and 1.39° / 1.71° / 0, at 500k 4.36° / 9.76° / 0). Before, raw
 # inputs and reward at range 0.1, 500k: APA 2.09° / 9.12° / 0 nominal, PAP 4.32° / 18.9° / 0; the passive terms
 # with the raw observation (sac_passive, 500k): APA 2.76° / 7.55° / 0, PAP 9.34° / 21.6° / 0
 robustarms/UArmII-APA-v1: &sac_passive
@@ -75,6 +75,6 @@ robustarms/UArmII-APA-v1: &sac_passive
   action_scale: 0.2
 robustarms/UArmII-PAA-v1: *uarmii_paa
 robustarms/UArmII-APP-v1: *uarmii_app
-robustarms/UArmII-PAP-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.6, n_timesteps: 1500000}
+robustarms/UArmII-PAP-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.6, n_timesteps: 2000000}
 robustarms/UArmII-PPA-v1: *uarmii_ppa
 robustarms/SCARA-v1: *scara

@@ -1,7 +1,7 @@
 algo: sac
 env_id: robustarms/UArmII-PAP-v1
 seed: 0
-timesteps: 1500000
+timesteps: 2000000
 residual: null
 device: auto
 n_envs: 1
