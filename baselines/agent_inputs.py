@@ -18,6 +18,10 @@ trained on. The analytic policies and the residual base always see the raw obser
                           (degrees), hardly moves the input
 ========================  ===========================================================================
 
+``progress=False`` holds the phase-progress entry of the observation at 0: a time-invariant law, for
+a set-point task scored on longer episodes than it trains on (the SCARA trains on 10 s and is scored on
+80 s, where the progress runs 8× slower than the agent learned it).
+
 The integral is state: it restarts wherever an observation is an episode's first (phase 0 at
 progress 0), so it needs no episode-start signal and behaves alike in SB3's autoreset, in
 :func:`~robustarms.eval.rollout.rollout_batched` and in a single env.
@@ -48,15 +52,19 @@ class AgentInputs:
         Normalisation statistics of the features (SB3's ``VecNormalize.obs_rms``); None: no normalisation.
     clip, epsilon : float
         As ``VecNormalize``: ``clip((x − mean) / sqrt(var + epsilon), −clip, clip)``.
+    progress : bool
+        Whether the agent sees the phase progress; False holds that entry at 0.
     """
 
     def __init__(self, n: int, features: str = "raw", dt: float = 0.005, mean=None, var=None,
-                 clip: float = 10.0, epsilon: float = 1e-8):
+                 clip: float = 10.0, epsilon: float = 1e-8, progress: bool = True):
         if features not in FEATURES:
             raise ValueError(f"features must be one of {', '.join(FEATURES)}, found {features!r}")
+        if not isinstance(progress, (bool, np.bool_)):
+            raise ValueError(f"progress must be true or false, found {progress!r}")
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a positive number, found {dt!r}")
-        self.n, self.features, self.dt = int(n), features, float(dt)
+        self.n, self.features, self.dt, self.progress = int(n), features, float(dt), bool(progress)
         self.raw_size, self.slices = ObsLayout(self.n).size, ObsLayout(self.n).slices  # the env's observation
         self.clip, self.epsilon = float(clip), float(epsilon)
         self.mean = None if mean is None else np.asarray(mean, float)
@@ -99,6 +107,9 @@ class AgentInputs:
             elif self.features == "error_fine":
                 parts.append(np.tanh(e / FINE_SCALE))
             out = np.concatenate(parts, axis=1)
+        if not self.progress:  # after the integral, which finds episode starts by the raw progress
+            out = out.copy() if out is obs else out
+            out[:, self.slices["progress"]] = 0.0
         return out[0] if single else out
 
     def _integrate(self, obs, e, rows) -> np.ndarray:
@@ -124,17 +135,19 @@ class AgentInputs:
 
     def to_dict(self) -> dict:
         d = {"features": self.features, "n": self.n, "dt": self.dt, "clip": self.clip, "epsilon": self.epsilon}
+        if not self.progress:  # written only where it differs: the shipped inputs.json files stay as they are
+            d["progress"] = False
         if self.mean is not None:
             d.update(mean=self.mean.tolist(), var=self.var.tolist())
         return d
 
     @classmethod
     def from_dict(cls, d: dict) -> "AgentInputs":
-        unknown = set(d) - {"features", "n", "dt", "clip", "epsilon", "mean", "var"}
+        unknown = set(d) - {"features", "n", "dt", "clip", "epsilon", "mean", "var", "progress"}
         if unknown:
             raise ValueError(f"inputs: unknown keys {sorted(unknown)}")
         return cls(d["n"], d.get("features", "raw"), d.get("dt", 0.005), d.get("mean"), d.get("var"),
-                   d.get("clip", 10.0), d.get("epsilon", 1e-8))
+                   d.get("clip", 10.0), d.get("epsilon", 1e-8), d.get("progress", True))
 
 
 class AgentPolicy:

@@ -51,6 +51,22 @@ def test_the_error_integral_sums_e_dt_and_restarts_at_an_episodes_first_observat
     np.testing.assert_allclose(first[:, 9 * 3 + 2:], errors[0] * env.dt, rtol=1e-12)
 
 
+@pytest.mark.parametrize("features", ["raw", "error_integral"])
+def test_without_the_progress_input_only_the_progress_entry_is_zero_and_the_integral_still_restarts(features):
+    env, seq = _obs_after(AAA, 40)
+    with_p, without = AgentInputs(3, features, dt=env.dt), AgentInputs(3, features, dt=env.dt, progress=False)
+    p = 7 * 3 + 1  # the progress entry (ObsLayout)
+    for obs in seq + [seq[0]]:  # ends on a first observation: the integral restarts in both
+        before = obs.copy()
+        x, y = with_p.transform(obs), without.transform(obs)
+        np.testing.assert_array_equal(obs, before)  # the caller's observation is left as it was
+        assert np.all(y[:, p] == 0) and np.array_equal(np.delete(x, p, axis=1), np.delete(y, p, axis=1))
+    assert np.all(seq[-1][:, p] > 0)
+    assert AgentInputs.from_dict(without.to_dict()).progress is False and "progress" not in with_p.to_dict()
+    with pytest.raises(ValueError, match="progress must be true or false, found 'no'"):
+        AgentInputs(3, features, progress="no")
+
+
 def test_normalisation_is_vecnormalize_s_formula_and_shapes_are_checked():
     inputs = AgentInputs(2, "raw", mean=np.arange(16.0), var=np.full(16, 4.0), clip=3.0)
     x = np.full((1, 16), 7.0)
@@ -83,7 +99,9 @@ def test_training_reward_terms_equal_their_definition():
             check_reward(bad)
 
 
-def test_an_agent_with_features_and_normalised_observations_acts_alike_in_training_and_through_load_policy(tmp_path):
+@pytest.mark.parametrize("progress_input", [True, False])
+def test_an_agent_with_features_and_normalised_observations_acts_alike_in_training_and_through_load_policy(
+        tmp_path, progress_input):
     """The model acts on VecNormalize(FeatureVecEnv(...)) observations in training; load_policy must
     rebuild the same inputs from the run folder and give the same action on the raw observation."""
     from stable_baselines3.common.vec_env import VecNormalize
@@ -94,13 +112,15 @@ def test_an_agent_with_features_and_normalised_observations_acts_alike_in_traini
 
     hp = tmp_path / "hp.yml"
     hp.write_text("default: {policy: MlpPolicy, n_envs: 2, n_steps: 64, batch_size: 64, n_epochs: 1, action_scale: 0.1,\n"
-                  "  normalize_reward: true, normalize_obs: true, features: error_integral, reward: {bonus_weight: 0.1}}\n")
+                  "  normalize_reward: true, normalize_obs: true, features: error_integral, reward: {bonus_weight: 0.1},\n"
+                  f"  progress_input: {str(progress_input).lower()}}}\n")
     run = train("ppo", AAA, timesteps=256, out=str(tmp_path / "runs"), hyperparams=str(hp), progress=False, eval_freq=0,
                 eval_episodes=1)
     loaded = load_policy(str(run), gym.make(AAA))
     assert isinstance(loaded.policy.model, AgentPolicy) and loaded.policy.model.inputs.mean is not None
+    assert loaded.policy.model.inputs.progress is progress_input
     venv = make_train_env(AAA, 2, 7, None, 0.1, True, 0.99, {}, features="error_integral", normalize_obs=True,
-                          reward={"bonus_weight": 0.1})
+                          reward={"bonus_weight": 0.1}, progress_input=progress_input)
     venv = VecNormalize.load(str(run / "vecnormalize.pkl"), venv.venv)
     venv.training = False
     model = loaded.policy.model.model

@@ -372,6 +372,7 @@ def yaml_load(path):
     ({}, ", learning_rate: fast", r"hyperparameter learning_rate must be a number or lin_<number > 0> .*found 'fast'"),
     ({}, ", clip_range: lin_-1", r"hyperparameter clip_range must be a number or lin_<number > 0> .*found 'lin_-1'"),
     ({}, ", n_envs: 1, stagger: true", r"hyperparameter stagger needs the batched env: n_envs >= 2"),
+    ({}, ", progress_input: 0", r"hyperparameter progress_input must be a bool, found 0"),
     ({"device": "bogus"}, "", r"ppo cannot be built with these hyperparameters .*device='bogus'"),
 ])
 def test_refused_training_leaves_no_run_folder(tmp_path, kwargs, hp, message):
@@ -464,9 +465,11 @@ def test_a_linear_schedule_anneals_from_its_value_to_zero_over_the_run(tmp_path)
 def test_a_stored_configuration_from_before_a_key_existed_reads_as_that_keys_old_value():
     from robustarms.train.sweep import _differences
 
-    planned = {"algo": "ppo", "stagger": False, "device": "cpu"}
+    planned = {"algo": "ppo", "stagger": False, "progress_input": True, "device": "cpu"}
     assert _differences({"algo": "ppo", "device": "cuda"}, planned) == []  # no stagger then: it ran without
     assert _differences({"algo": "ppo"}, {**planned, "stagger": True}) == ["stagger"]
+    assert _differences({"algo": "ppo"}, planned) == []  # it saw the progress then
+    assert _differences({"algo": "ppo"}, {**planned, "progress_input": False}) == ["progress_input"]
     reward = {"abs_weight": 0.01, "bonus_weight": 0.0, "bonus_width_deg": 1.0}  # no locked_weight then
     assert _differences({**planned, "reward": reward}, {**planned, "reward": {**reward, "locked_weight": 0.0}}) == []
     assert _differences({**planned, "reward": reward}, {**planned, "reward": {**reward, "locked_weight": 0.1}}) == ["reward"]

@@ -105,6 +105,7 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
               "normalize_reward": _typed(hp, "normalize_reward", False, "bool"),
               "normalize_obs": _typed(hp, "normalize_obs", False, "bool"),
               "features": check_features(hp.pop("features", "raw")),
+              "progress_input": _typed(hp, "progress_input", True, "bool"),
               "reward": check_reward(hp.pop("reward", None)),
               "robust": robust_spec if robust else None,
               # reward weights etc. for training only (evaluation scores metrics, not the reward)
@@ -174,14 +175,16 @@ def latest_checkpoint(folder: Path) -> Path | None:
 def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, scale: float,
                    normalize_reward: bool = False, gamma: float = 0.99, env_kwargs: dict | None = None,
                    vec_env: str = "auto", features: str = "raw", reward: dict | None = None,
-                   normalize_obs: bool = False, robust: dict | None = None, stagger: bool = False):
+                   normalize_obs: bool = False, robust: dict | None = None, stagger: bool = False,
+                   progress_input: bool = True):
     """The training VecEnv: with ``n_envs > 1`` (``vec_env="auto"``) the batched env
     (:class:`~robustarms.train.vec_env.BatchedVecEnv` under ``VecMonitor``, the N instances in one
     physics call), else a ``DummyVecEnv`` of monitored single envs (``vec_env="dummy"`` forces it; they
     give the same transitions). ``normalize_reward`` wraps it in VecNormalize on rewards only (the
     tracking reward reaches −1e6 per episode early on). ``reward`` adds the precision terms of
     :class:`~robustarms.train.shaping.TrainingReward`; ``features`` and ``normalize_obs`` make what the
-    agent sees (:mod:`robustarms.baselines.agent_inputs`; VecNormalize on observations). ``robust``
+    agent sees (:mod:`robustarms.baselines.agent_inputs`; VecNormalize on observations; ``progress_input=False``
+    holds the phase progress at 0). ``robust``
     (the robust kind's settings) trains on :class:`~robustarms.train.robust.RandomizedEnv` instances, always
     single envs (each episode may rebuild its plant). ``stagger`` spreads the batched env's instances
     over the episode (:class:`~robustarms.train.vec_env.BatchedVecEnv`); it needs the batched env."""
@@ -224,14 +227,15 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
     n = (venv.observation_space.shape[0] - 2) // 7
     if reward is not None and any(v for k, v in check_reward(reward).items() if k != "bonus_width_deg"):
         venv = TrainingReward(venv, n, reward)
-    if features != "raw":
-        venv = FeatureVecEnv(venv, AgentInputs(n, check_features(features), gym.make(env_id, **(env_kwargs or {})).unwrapped.dt))
+    if features != "raw" or not progress_input:
+        venv = FeatureVecEnv(venv, AgentInputs(n, check_features(features), gym.make(env_id, **(env_kwargs or {})).unwrapped.dt,
+                                               progress=progress_input))
     if normalize_reward or normalize_obs:
         venv = VecNormalize(venv, norm_obs=bool(normalize_obs), norm_reward=bool(normalize_reward), gamma=gamma)
     return venv
 
 
-def agent_inputs(venv, env_id: str, env_kwargs: dict, features: str, normalize_obs: bool):
+def agent_inputs(venv, env_id: str, env_kwargs: dict, features: str, normalize_obs: bool, progress_input: bool = True):
     """The :class:`AgentInputs` of a training VecEnv: its features and (``normalize_obs``) the current
     VecNormalize statistics, as evaluation will apply them."""
     from stable_baselines3.common.vec_env import VecNormalize
@@ -240,7 +244,8 @@ def agent_inputs(venv, env_id: str, env_kwargs: dict, features: str, normalize_o
     stats = venv.obs_rms if normalize_obs and isinstance(venv, VecNormalize) else None
     return AgentInputs(env.n, features, env.dt, None if stats is None else stats.mean.copy(),
                        None if stats is None else stats.var.copy(),
-                       venv.clip_obs if stats is not None else 10.0, venv.epsilon if stats is not None else 1e-8)
+                       venv.clip_obs if stats is not None else 10.0, venv.epsilon if stats is not None else 1e-8,
+                       progress_input)
 
 
 def _stored_config(run: Path) -> dict | None:
@@ -336,7 +341,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     venv = make_train_env(env_id, config["n_envs"], seed, residual, config["scale"], config["normalize_reward"],
                           hp.get("gamma", 0.99), config["env_kwargs"], features=config["features"],
                           reward=config["reward"], normalize_obs=config["normalize_obs"], robust=config["robust"],
-                          stagger=config["stagger"])
+                          stagger=config["stagger"], progress_input=config["progress_input"])
     normalizing = config["normalize_reward"] or config["normalize_obs"]
     if latest is not None and normalizing and latest[2] is not None:  # the statistics saved with that state
         from stable_baselines3.common.vec_env import VecNormalize
@@ -346,8 +351,9 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     run.mkdir(parents=True, exist_ok=True)
     _write_config(run, config, resume)
     done, start = int(model.num_timesteps), time.perf_counter()
-    inputs = None if config["features"] == "raw" and not config["normalize_obs"] else (
-        lambda: agent_inputs(model.get_env(), env_id, config["env_kwargs"], config["features"], config["normalize_obs"]))
+    plain_inputs = config["features"] == "raw" and not config["normalize_obs"] and config["progress_input"]
+    inputs = None if plain_inputs else (lambda: agent_inputs(model.get_env(), env_id, config["env_kwargs"], config["features"],
+                                                             config["normalize_obs"], config["progress_input"]))
     callbacks = _callbacks(config, run, checkpoint_freq, hasattr(model, "replay_buffer"), normalizing, progress,
                            done, eval_freq, eval_episodes, inputs)
     try:
