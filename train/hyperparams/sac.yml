@@ -76,5 +76,7 @@ robustarms/UArmII-APA-v1: &sac_passive
 robustarms/UArmII-PAA-v1: *uarmii_paa
 robustarms/UArmII-APP-v1: *uarmii_app
 robustarms/UArmII-PAP-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.6, n_timesteps: 2000000}
-robustarms/UArmII-PPA-v1: *uarmii_ppa
+# PPA-v1: the same, range 0.8, 1M (sac_passive_fine): nominal 0.18° / 0.19° / 1.0, randomized 0.20° / 0.14° / 1.0
+# (at 500k, on the curve's 3 episodes: 0.59° / 2.96°)
+robustarms/UArmII-PPA-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.8}
 robustarms/SCARA-v1: *scara
