@@ -73,7 +73,9 @@ robustarms/UArmII-APA-v1: &sac_passive
   normalize_obs: true
   reward: {abs_weight: 0.01, locked_weight: 0.01}
   action_scale: 0.2
-robustarms/UArmII-PAA-v1: *uarmii_paa
+# PAA-v1: the same, range 0.3, 2M (sac_passive_fine, 1M, then --resume --timesteps 2000000): nominal 0.48° / 0.39° /
+# 1.0, randomized 0.22° / 0.34° / 1.0 (at 1M 1.28° / 3.43° / 0 and 1.31° / 2.40° / 0)
+robustarms/UArmII-PAA-v1: {<<: *sac_passive, action_scale: 0.3, n_timesteps: 2000000}
 robustarms/UArmII-APP-v1: *uarmii_app
 robustarms/UArmII-PAP-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.6, n_timesteps: 2000000}
 # PPA-v1: the same, range 0.8, 1M (sac_passive_fine): nominal 0.18° / 0.19° / 1.0, randomized 0.20° / 0.14° / 1.0
