@@ -87,10 +87,10 @@ robustarms/UArmII-PAP-v1: &passive
 # Seed 0 at 3M: 0.85° / 0.61° nominal. The raw 1.5M agent before: 1.82° / 2.58° / 0; AAA's recipe alone at
 # 0.1 and 500k: 3.11° / 17.6° / 0
 robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2, n_timesteps: 2000000}
-# AAP and APP v1 take AAA's recipe: measured better than the error features they had (randomized RMS
-# 2.33° / 10.7° against 8.61° / 14.9°; finals 13.9° / 11.8° against 26.6° / 12.3°), still never within 1°.
-# The passive recipe did worse on them (2M steps, randomized RMS / final: AAP 3.48° / 16.3° at 0.6, APP
-# 11.9° / 44.5° at 1.0), and so did γ 0.999 with it on AAP (19.8° / 30.3°)
+# AAP and APP v1 took AAA's recipe until the wide networks below: it measured better than the error features they
+# had (randomized RMS 2.33° / 10.7° against 8.61° / 14.9°; finals 13.9° / 11.8° against 26.6° / 12.3°), still never
+# within 1°. The passive recipe with [64, 64] did worse on them (2M steps, randomized RMS / final: AAP 3.48° / 16.3°
+# at 0.6, APP 11.9° / 44.5° at 1.0), and so did γ 0.999 with it on AAP (19.8° / 30.3°)
 # AAP-v1: the passive recipe (range 0.6, 2M) with networks four times as wide, [256, 256]
 # (experiments/precision_ab action_range_locked_wide): nominal 1.51° / 0.65° / 1.0, randomized 0.81° / 0.25° /
 # 1.0 — with [64, 64] the same ended 18.9°, 18.2° and 4.06° off on seeds 0, 1, 2 (its free joint swung 65°
@@ -100,7 +100,13 @@ robustarms/UArmII-AAP-v1:
   action_scale: 0.6
   n_timesteps: 2000000
   policy_kwargs: {net_arch: [256, 256], log_std_init: -1.0}
-robustarms/UArmII-APP-v1: *fine_abs
+# APP-v1: the same, range 1.0 (its need is 0.87): nominal 1.20° / 1.11° / 0, randomized 0.66° / 0.31° / 1.0
+# (AAA's recipe, shipped before: 12.0° / 15.2° / 0; the passive recipe with [64, 64]: randomized 11.9° / 44.5° / 0)
+robustarms/UArmII-APP-v1:
+  <<: *passive
+  action_scale: 1.0
+  n_timesteps: 2000000
+  policy_kwargs: {net_arch: [256, 256], log_std_init: -1.0}
 # PAA-v1, 4M, three seeds (nominal and randomized RMS / final / success): seed 0 0.87° / 4.19° / 0 and 0.87° /
 # 3.46° / 0; seed 1 0.64° / 1.18° / 0 and 0.46° / 1.16° / 0; seed 2 0.19° / 0.34° / 1.0 and 0.18° / 0.07° / 1.0
 # (shipped: `--seed 2`). AAA's recipe at 0.1 and 500k before: nominal 1.17° / 5.66° / 0, randomized 0.96° /

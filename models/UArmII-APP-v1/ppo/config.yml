@@ -1,7 +1,7 @@
 algo: ppo
 env_id: robustarms/UArmII-APP-v1
 seed: 0
-timesteps: 500000
+timesteps: 2000000
 residual: null
 device: auto
 n_envs: 4
@@ -10,13 +10,15 @@ action_noise_std: null
 normalize_reward: true
 normalize_obs: true
 features: error_fine
+progress_input: true
 reward:
   abs_weight: 0.01
   bonus_weight: 0.0
   bonus_width_deg: 1.0
+  locked_weight: 0.01
 robust: null
 env_kwargs: {}
-scale: 0.1
+scale: 1.0
 hyperparameters:
   policy: MlpPolicy
   n_steps: 1024
@@ -29,6 +31,6 @@ hyperparameters:
   ent_coef: 0.0
   policy_kwargs:
     net_arch:
-    - 64
-    - 64
+    - 256
+    - 256
     log_std_init: -1.0
