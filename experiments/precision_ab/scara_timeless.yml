@@ -1,7 +1,8 @@
 # precision A/B candidate 'scara_timeless': ppo.yml's SCARA-v1 entry (the error features, normalised; 10 s training
 # episodes from start angles spread ±0.5 rad; the divergence penalty; γ 0.995; action_scale 0.02; 1.5M) with the
 # phase progress held at 0 (progress_input: false). The id is scored on 80 s episodes, where the progress the agent
-# sees runs 8× slower than in training: the shipped agent is 9–35° off at t = 10 s depending on the episode length.
+# sees runs 8× slower than in training: at t = 10 s the shipped agent is 14° off in a 10 s episode and 8° in an 80 s
+# one (resumed to 4M: 9° and 35°).
 default:
   policy: MlpPolicy
   normalize_reward: true
