@@ -95,6 +95,7 @@ robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2, n_timesteps: 2000000
 # (experiments/precision_ab action_range_locked_wide): nominal 1.51° / 0.65° / 1.0, randomized 0.81° / 0.25° /
 # 1.0 — with [64, 64] the same ended 18.9°, 18.2° and 4.06° off on seeds 0, 1, 2 (its free joint swung 65°
 # where H∞ swings 170°), and AAA's recipe (shipped before) 2.73° / 16.0° / 0
+# (the same wide networks on PAP and PPA, 2M: nominal 9.65° / 17.4° / 0 and 6.96° / 25.3° / 0, far worse than [64, 64])
 robustarms/UArmII-AAP-v1:
   <<: *passive
   action_scale: 0.6
