@@ -131,6 +131,7 @@ SHIPPED_SEED0 = {
     ("UArmII-PAP-v1", "sac"): (0.371858, 0.382091),
     ("UArmII-PPA-v1", "sac"): (0.185496, 0.0951898),
     ("UArmII-PAA-v1", "sac"): (0.20429, 0.331218),
+    ("UArmII-APP-v1", "sac"): (0.450238, 0.619791),
 }
 
 
@@ -174,7 +175,7 @@ def test_shipped_agents_reproduce_their_pinned_numbers(env_id):
 # ids whose ppo.yml entry widens the plain action range past the default 0.1, so that the agent can apply
 # the torque the analytic laws move the passive joints with (at 0.1 every plain agent sat on its bound)
 WIDENED = [("ppo", f"robustarms/UArmII-{c}-v1") for c in ("AAP", "PAA", "APA", "APP", "PAP", "PPA")] + [
-    ("sac", f"robustarms/UArmII-{c}-v1") for c in ("PAA", "APA", "PAP", "PPA")]
+    ("sac", f"robustarms/UArmII-{c}-v1") for c in ("PAA", "APA", "APP", "PAP", "PPA")]
 
 
 @pytest.mark.parametrize("algo, env_id", WIDENED)

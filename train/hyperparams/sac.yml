@@ -58,6 +58,9 @@ robustarms/UArmII-AAA-v1:
   features: error_fine
   normalize_obs: true
   reward: {abs_weight: 0.01}
+# AAP-v1 keeps its v0 entry (no v1 SAC shipped): the passive recipe with [256, 256] networks (below, APP's),
+# range 0.6, 1M: nominal 9.43° / 16.6° / 0, randomized 9.38° / 13.6° / 0 (experiments/precision_ab
+# sac_passive_fine_wide; the curve's 3 episodes 7.6° / 14.4° at 1M, no better than at 500k)
 robustarms/UArmII-AAP-v1: *uarmii_aap
 # APA-v1 and PAP-v1: AAA's recipe plus PPO's passive one (the locked-joint term, ppo.yml's widened action range),
 # APA 1M, PAP 2M (experiments/precision_ab sac_passive_fine: 500k, then --resume --timesteps 1000000, PAP then
@@ -76,9 +79,21 @@ robustarms/UArmII-APA-v1: &sac_passive
 # PAA-v1: the same, range 0.3, 2M (sac_passive_fine, 1M, then --resume --timesteps 2000000): nominal 0.48° / 0.39° /
 # 1.0, randomized 0.22° / 0.34° / 1.0 (at 1M 1.28° / 3.43° / 0 and 1.31° / 2.40° / 0)
 robustarms/UArmII-PAA-v1: {<<: *sac_passive, action_scale: 0.3, n_timesteps: 2000000}
-robustarms/UArmII-APP-v1: *uarmii_app
+# APP-v1: the same with [256, 256] networks (what carried plain PPO here; experiments/precision_ab
+# sac_passive_fine_wide), range 1.0, 1.5M (1M, then --resume --timesteps 1500000): nominal 1.07° / 0.79° / 1.0,
+# randomized 0.46° / 0.58° / 1.0 (at 1M 2.48° / 12.3° / 0 and 0.82° / 1.67° / 0)
+robustarms/UArmII-APP-v1:
+  <<: *sac_passive
+  target_entropy: -3.0
+  action_scale: 1.0
+  n_timesteps: 1500000
+  policy_kwargs: {net_arch: [256, 256]}
 robustarms/UArmII-PAP-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.6, n_timesteps: 2000000}
 # PPA-v1: the same, range 0.8, 1M (sac_passive_fine): nominal 0.18° / 0.19° / 1.0, randomized 0.20° / 0.14° / 1.0
 # (at 500k, on the curve's 3 episodes: 0.59° / 2.96°)
 robustarms/UArmII-PPA-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.8}
+# SCARA-v1 (no v1 SAC shipped): ppo.yml's SCARA-v1 recipe (the error features, normalised inputs, 10 s training
+# episodes from spread starts) over this entry, 1M planned (experiments/precision_ab sac_scara): the curve's 3
+# training-env episodes 31° / 41° at 200k, 28° / 23° at 300k, 55° / 170° at 400k, 156° / 490° at 500k — it spun
+# up; stopped there
 robustarms/SCARA-v1: *scara
