@@ -1,6 +1,6 @@
 # precision A/B candidate 'sac_passive_fine_wide': sac_passive_fine.yml (error_fine, normalised observations, the
 # constant slope, the locked-joint term, each id's widened action range) with networks four times as wide,
-# [256, 256] — what carried plain PPO on AAP and APP, where [64, 64] left the free joint 4–19° off (ppo.yml)
+# [256, 256] — what carried plain PPO on AAP and APP, where with [64, 64] AAP ended 4–19° off (ppo.yml)
 default:
   policy: MlpPolicy
   normalize_reward: true
