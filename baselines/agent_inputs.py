@@ -22,6 +22,11 @@ trained on. The analytic policies and the residual base always see the raw obser
 a set-point task scored on longer episodes than it trains on (the SCARA trains on 10 s and is scored on
 80 s, where the progress runs 8× slower than the agent learned it).
 
+``action_repeat=k`` makes the agent decide every k control steps and hold its action in between (a
+zero-order hold, as dm_control's and DrQ's action repeat): in training the env repeats the action
+(``robustarms.train.shaping.ActionRepeat``), in evaluation :class:`AgentPolicy` holds it, counting from
+each episode's first observation; the integral then advances k control periods per decision.
+
 The integral is state: it restarts wherever an observation is an episode's first (phase 0 at
 progress 0), so it needs no episode-start signal and behaves alike in SB3's autoreset, in
 :func:`~robustarms.eval.rollout.rollout_batched` and in a single env.
@@ -54,17 +59,23 @@ class AgentInputs:
         As ``VecNormalize``: ``clip((x − mean) / sqrt(var + epsilon), −clip, clip)``.
     progress : bool
         Whether the agent sees the phase progress; False holds that entry at 0.
+    action_repeat : int
+        Control steps per decision (1: every step); :class:`AgentPolicy` holds the action in between.
     """
 
     def __init__(self, n: int, features: str = "raw", dt: float = 0.005, mean=None, var=None,
-                 clip: float = 10.0, epsilon: float = 1e-8, progress: bool = True):
+                 clip: float = 10.0, epsilon: float = 1e-8, progress: bool = True, action_repeat: int = 1):
         if features not in FEATURES:
             raise ValueError(f"features must be one of {', '.join(FEATURES)}, found {features!r}")
         if not isinstance(progress, (bool, np.bool_)):
             raise ValueError(f"progress must be true or false, found {progress!r}")
+        if isinstance(action_repeat, (bool, np.bool_)) or not isinstance(action_repeat, (int, np.integer)) \
+                or action_repeat < 1:
+            raise ValueError(f"action_repeat must be an integer >= 1, found {action_repeat!r}")
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a positive number, found {dt!r}")
         self.n, self.features, self.dt, self.progress = int(n), features, float(dt), bool(progress)
+        self.action_repeat = int(action_repeat)
         self.raw_size, self.slices = ObsLayout(self.n).size, ObsLayout(self.n).slices  # the env's observation
         self.clip, self.epsilon = float(clip), float(epsilon)
         self.mean = None if mean is None else np.asarray(mean, float)
@@ -88,6 +99,10 @@ class AgentInputs:
         ctrl = obs[:, sl["controlled"]] > 0.5
         return (np.where(ctrl, obs[:, sl["q"]] - obs[:, sl["q_ref"]], 0.0),
                 np.where(ctrl, obs[:, sl["qd"]] - obs[:, sl["qd_ref"]], 0.0))
+
+    def first(self, obs: np.ndarray) -> np.ndarray:
+        """(B,) whether each of ``obs`` (B, 7n + 2) is an episode's first observation (phase 0 at progress 0)."""
+        return (obs[:, self.slices["phase"]][:, 0] == 0) & (obs[:, self.slices["progress"]][:, 0] == 0)
 
     def transform(self, obs, rows=None) -> np.ndarray:
         """Features of ``obs`` (B, 7n + 2), or of the instances ``rows`` (indices into the integral's
@@ -118,9 +133,8 @@ class AgentInputs:
                 self._integral = np.zeros((len(obs), self.n))
             rows = np.arange(len(obs))
         rows = np.asarray(rows)
-        phase, progress = obs[:, self.slices["phase"]][:, 0], obs[:, self.slices["progress"]][:, 0]
-        start = (phase == 0) & (progress == 0)  # phase 0 at progress 0: a first observation
-        value = np.where(start[:, None], 0.0, self._integral[rows]) + e * self.dt
+        # a decision every action_repeat control periods: the error holds for that long between them
+        value = np.where(self.first(obs)[:, None], 0.0, self._integral[rows]) + e * (self.dt * self.action_repeat)
         self._integral[rows] = value
         return value
 
@@ -129,29 +143,35 @@ class AgentInputs:
             return x
         return np.clip((x - self.mean) / np.sqrt(self.var + self.epsilon), -self.clip, self.clip)
 
-    def __call__(self, obs) -> np.ndarray:
+    def __call__(self, obs, rows=None) -> np.ndarray:
         # float32 features, then VecNormalize's float64 arithmetic: bitwise what training fed the agent
-        return self.normalize(self.transform(obs).astype(np.float32)).astype(np.float32)
+        return self.normalize(self.transform(obs, rows).astype(np.float32)).astype(np.float32)
 
     def to_dict(self) -> dict:
         d = {"features": self.features, "n": self.n, "dt": self.dt, "clip": self.clip, "epsilon": self.epsilon}
         if not self.progress:  # written only where it differs: the shipped inputs.json files stay as they are
             d["progress"] = False
+        if self.action_repeat != 1:
+            d["action_repeat"] = self.action_repeat
         if self.mean is not None:
             d.update(mean=self.mean.tolist(), var=self.var.tolist())
         return d
 
     @classmethod
     def from_dict(cls, d: dict) -> "AgentInputs":
-        unknown = set(d) - {"features", "n", "dt", "clip", "epsilon", "mean", "var", "progress"}
+        unknown = set(d) - {"features", "n", "dt", "clip", "epsilon", "mean", "var", "progress", "action_repeat"}
         if unknown:
             raise ValueError(f"inputs: unknown keys {sorted(unknown)}")
         return cls(d["n"], d.get("features", "raw"), d.get("dt", 0.005), d.get("mean"), d.get("var"),
-                   d.get("clip", 10.0), d.get("epsilon", 1e-8), d.get("progress", True))
+                   d.get("clip", 10.0), d.get("epsilon", 1e-8), d.get("progress", True), d.get("action_repeat", 1))
 
 
 class AgentPolicy:
-    """An SB3 model behind its :class:`AgentInputs`: ``predict`` takes the env's raw observation."""
+    """An SB3 model behind its :class:`AgentInputs`: ``predict`` takes the env's raw observation.
+
+    With ``inputs.action_repeat = k > 1`` it is stateful: each instance of the batch decides at its
+    episode's first observation and every k calls after it, and returns its held action in between,
+    as the training env's :class:`~robustarms.train.shaping.ActionRepeat` played it."""
 
     def __init__(self, model, inputs: AgentInputs):
         self.model, self.inputs = model, inputs
@@ -159,11 +179,27 @@ class AgentPolicy:
         if tuple(model.observation_space.shape) != (inputs.size,):
             raise ValueError(f"model's observation shape {tuple(model.observation_space.shape)} does not fit its "
                              f"inputs ({inputs.features!r} features of {inputs.n} joints: ({inputs.size},))")
+        self._held, self._count = None, None  # per instance: the held action, control steps since a decision
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         from . import sb3_predict
         from .registry import refuse_non_finite
 
         refuse_non_finite(observation, "a learned agent")
-        x = self.inputs(observation)
-        return sb3_predict.predict(self.model, x, deterministic)
+        if self.inputs.action_repeat == 1:
+            return sb3_predict.predict(self.model, self.inputs(observation), deterministic)
+        obs = np.asarray(observation, float)
+        single = obs.ndim == 1
+        obs = obs[None] if single else obs
+        if self._held is None or len(self._held) != len(obs):  # a new batch: every instance decides now
+            self._held = np.zeros((len(obs), *self.action_space.shape), np.float32)
+            self._count = np.zeros(len(obs), np.int64)
+        self._count[self.inputs.first(obs)] = 0
+        decide = self._count % self.inputs.action_repeat == 0
+        if decide.all():
+            self._held = np.asarray(sb3_predict.predict(self.model, self.inputs(obs), deterministic)[0], np.float32)
+        elif decide.any():
+            rows = np.flatnonzero(decide)
+            self._held[rows] = sb3_predict.predict(self.model, self.inputs(obs[rows], rows), deterministic)[0]
+        self._count += 1
+        return (self._held[0].copy() if single else self._held.copy()), None

@@ -183,3 +183,72 @@ def test_fine_error_features_are_tanh_of_the_error_over_half_a_degree():
     np.testing.assert_array_equal(x[:, :9 * 3 + 2], AgentInputs(3, "error").transform(obs))
     np.testing.assert_allclose(x[:, 9 * 3 + 2:], np.tanh(np.degrees(e) / 0.5), rtol=1e-12)
     assert 0 < np.abs(x[:, 9 * 3 + 2:]).max() < 1
+
+
+def test_an_agent_deciding_every_k_steps_acts_alike_in_training_and_through_load_policy(tmp_path):
+    """action_repeat 3: training plays each decision for 3 control steps (ActionRepeat on single envs);
+    load_policy must hold the same action for those 3 steps of a plain env and arrive at the same state."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from robustarms.baselines.residual import compose
+    from robustarms.eval.load_policy import load_policy
+    from robustarms.train.train import make_train_env, train
+
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, n_envs: 2, n_steps: 32, batch_size: 64, n_epochs: 1, action_scale: 0.1,\n"
+                  "  normalize_reward: true, normalize_obs: true, features: error_integral, action_repeat: 3}\n")
+    run = train("ppo", AAA, timesteps=128, out=str(tmp_path / "runs"), hyperparams=str(hp), progress=False, eval_freq=0,
+                eval_episodes=1)
+    loaded = load_policy(str(run), gym.make(AAA))
+    assert loaded.policy.model.inputs.action_repeat == 3
+    venv = make_train_env(AAA, 2, 7, None, 0.1, True, 0.99, {}, features="error_integral", normalize_obs=True,
+                          action_repeat=3)
+    venv = VecNormalize.load(str(run / "vecnormalize.pkl"), venv.venv)
+    venv.training = False
+    model, env = loaded.policy.model.model, gym.make(AAA)
+    seen = venv.reset()
+    obs, _ = env.reset(seed=7)  # the training env's instance 0
+    for _ in range(12):
+        np.testing.assert_array_equal(venv.get_original_obs()[0, :len(obs)], obs.astype(np.float32))
+        decided = model.predict(seen[:1], deterministic=True)[0]  # a batch of one, as the plain env's: BLAS
+        for _ in range(3):                                            # rounds by the batch's size
+            a_eval, _ = loaded.predict(obs)
+            np.testing.assert_array_equal(a_eval, compose(None, obs, decided[0], 0.1))
+            obs, *_ = env.step(a_eval)
+        seen, *_ = venv.step(np.repeat(decided, 2, axis=0))
+
+
+def test_a_held_action_is_decided_at_every_episodes_first_observation_and_every_k_steps_after():
+    class Model:  # the action is the first feature, so each decision is visible in it
+        observation_space = gym.spaces.Box(-np.inf, np.inf, (7 * 2 + 2,), np.float32)
+        action_space = gym.spaces.Box(-1, 1, (2,), np.float32)
+
+        def predict(self, x, deterministic=True):
+            return np.repeat(np.asarray(x)[..., :1], 2, axis=-1), None
+
+    policy = AgentPolicy(Model(), AgentInputs(2, "raw", action_repeat=3))
+    obs = np.zeros((9, 16))
+    obs[:, 0] = np.arange(9) + 1.0  # q0 marks the step
+    obs[:, 15] = np.r_[0.0, np.full(4, 0.1), 0.0, np.full(3, 0.1)]  # progress 0 again at step 5: a new episode
+    acted = [policy.predict(o)[0][0] for o in obs]
+    assert acted == [1, 1, 1, 4, 4, 6, 6, 6, 9]
+
+
+def test_action_repeat_plays_k_control_steps_and_sums_their_rewards_up_to_the_episode_end():
+    from robustarms.train.shaping import ActionRepeat
+
+    SCARA = "robustarms/SCARA-v1"
+    repeated, plain = ActionRepeat(gym.make(SCARA, duration=0.05), 3), gym.make(SCARA, duration=0.05)  # 5 steps
+    repeated.reset(seed=1)
+    plain.reset(seed=1)
+    a = np.array([0.3, -0.2], np.float32)
+    steps = [plain.step(a) for _ in range(5)]
+    rewards = [s[1] for s in steps]
+    obs, r, term, trunc, _ = repeated.step(a)
+    assert r == pytest.approx(sum(rewards[:3]), rel=1e-12) and not (term or trunc)
+    np.testing.assert_array_equal(obs, steps[2][0])
+    obs, r, term, trunc, _ = repeated.step(a)  # the episode ends after 2 of the 3 steps
+    assert r == pytest.approx(sum(rewards[3:]), rel=1e-12) and trunc and steps[4][3]
+    np.testing.assert_array_equal(obs, steps[4][0])
+    with pytest.raises(ValueError, match="action_repeat must be an integer >= 1, found 0"):
+        ActionRepeat(gym.make(SCARA), 0)

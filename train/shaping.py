@@ -1,6 +1,7 @@
-"""Training-only choices of the hyperparameter files: the agent's input features and the training reward.
+"""Training-only choices of the hyperparameter files: the agent's input features, the training reward
+and how often the agent decides.
 
-Both are SB3 ``VecEnvWrapper``\\ s over the training VecEnv (the batched adapter or a ``DummyVecEnv``),
+The first two are SB3 ``VecEnvWrapper``\\ s over the training VecEnv (the batched adapter or a ``DummyVecEnv``),
 inside ``VecNormalize``:
 
 - :class:`FeatureVecEnv` turns the raw observation into the features of
@@ -24,10 +25,16 @@ inside ``VecNormalize``:
 
 The environment's reward (and so ``VecMonitor``'s episode returns) is unchanged; evaluation scores
 metrics, never a reward.
+
+:class:`ActionRepeat` (``action_repeat:`` k in the file) is a single env's wrapper: the agent's action
+is played for k control steps and their rewards summed, so the agent decides at a k times longer
+period; :class:`~robustarms.baselines.agent_inputs.AgentPolicy` holds the action the same way in
+evaluation. The precision terms above are then charged k times on each decision's last observation.
 """
 
 from __future__ import annotations
 
+import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env import VecEnvWrapper
@@ -67,12 +74,33 @@ def check_features(value) -> str:
     return value
 
 
-class TrainingReward(VecEnvWrapper):
-    """The environment's reward plus the precision terms of ``spec`` (see the module docstring)."""
+class ActionRepeat(gym.Wrapper):
+    """The action played for ``repeat`` control steps (fewer where the episode ends first), their
+    rewards summed; the info is the last step's."""
 
-    def __init__(self, venv, n: int, spec: dict):
+    def __init__(self, env, repeat: int):
+        super().__init__(env)
+        if isinstance(repeat, bool) or not isinstance(repeat, (int, np.integer)) or repeat < 1:
+            raise ValueError(f"action_repeat must be an integer >= 1, found {repeat!r}")
+        self.repeat = int(repeat)
+
+    def step(self, action):
+        total = 0.0
+        for _ in range(self.repeat):
+            obs, reward, terminated, truncated, info = self.env.step(action)
+            total += float(reward)
+            if terminated or truncated:
+                break
+        return obs, total, terminated, truncated, info
+
+
+class TrainingReward(VecEnvWrapper):
+    """The environment's reward plus the precision terms of ``spec`` (see the module docstring), times
+    ``repeat`` (the control steps of one agent step, whose rewards the environment's reward sums)."""
+
+    def __init__(self, venv, n: int, spec: dict, repeat: int = 1):
         super().__init__(venv)
-        self.spec, self.inputs = check_reward(spec), AgentInputs(n, "error")
+        self.spec, self.inputs, self.repeat = check_reward(spec), AgentInputs(n, "error"), int(repeat)
 
     def extra(self, obs: np.ndarray) -> np.ndarray:
         obs, sl, s = np.asarray(obs, float), self.inputs.slices, self.spec
@@ -90,7 +118,7 @@ class TrainingReward(VecEnvWrapper):
         after = np.array(obs, float)
         for i in np.flatnonzero(dones):  # the step's own last observation, not the next episode's first
             after[i] = infos[i]["terminal_observation"]
-        return obs, (rewards + self.extra(after)).astype(np.float32), dones, infos
+        return obs, (rewards + self.repeat * self.extra(after)).astype(np.float32), dones, infos
 
 
 class FeatureVecEnv(VecEnvWrapper):

@@ -30,7 +30,7 @@ from robustarms.baselines.agent_inputs import AgentInputs
 
 from .residual import DEFAULT_SCALE, check_scale
 from .robust import check_robust
-from .shaping import FeatureVecEnv, TrainingReward, check_features, check_reward
+from .shaping import ActionRepeat, FeatureVecEnv, TrainingReward, check_features, check_reward
 
 ALGOS = ("ppo", "sac", "td3")
 HYPERPARAMS = Path(__file__).with_name("hyperparams")
@@ -106,6 +106,7 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
               "normalize_obs": _typed(hp, "normalize_obs", False, "bool"),
               "features": check_features(hp.pop("features", "raw")),
               "progress_input": _typed(hp, "progress_input", True, "bool"),
+              "action_repeat": _typed(hp, "action_repeat", 1, "positive int"),
               "reward": check_reward(hp.pop("reward", None)),
               "robust": robust_spec if robust else None,
               # reward weights etc. for training only (evaluation scores metrics, not the reward)
@@ -122,9 +123,10 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
         gym.make(env_id, **config["env_kwargs"]).close()
     except TypeError as e:
         raise ValueError(f"hyperparameter env_kwargs for {env_id}: {e}") from None
-    if config["stagger"] and (config["n_envs"] < 2 or config["robust"] is not None):
-        raise ValueError(f"hyperparameter stagger needs the batched env: n_envs >= 2 and no --robust "
-                         f"(found n_envs={config['n_envs']}, robust={config['robust'] is not None})")
+    if config["stagger"] and (config["n_envs"] < 2 or config["robust"] is not None or config["action_repeat"] > 1):
+        raise ValueError(f"hyperparameter stagger needs the batched env: n_envs >= 2, no --robust and action_repeat 1 "
+                         f"(found n_envs={config['n_envs']}, robust={config['robust'] is not None}, "
+                         f"action_repeat={config['action_repeat']})")
     schedules(hp)  # a malformed lin_<value> is refused here
     config["hyperparameters"] = hp
     return config
@@ -176,7 +178,7 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
                    normalize_reward: bool = False, gamma: float = 0.99, env_kwargs: dict | None = None,
                    vec_env: str = "auto", features: str = "raw", reward: dict | None = None,
                    normalize_obs: bool = False, robust: dict | None = None, stagger: bool = False,
-                   progress_input: bool = True):
+                   progress_input: bool = True, action_repeat: int = 1):
     """The training VecEnv: with ``n_envs > 1`` (``vec_env="auto"``) the batched env
     (:class:`~robustarms.train.vec_env.BatchedVecEnv` under ``VecMonitor``, the N instances in one
     physics call), else a ``DummyVecEnv`` of monitored single envs (``vec_env="dummy"`` forces it; they
@@ -187,7 +189,10 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
     holds the phase progress at 0). ``robust``
     (the robust kind's settings) trains on :class:`~robustarms.train.robust.RandomizedEnv` instances, always
     single envs (each episode may rebuild its plant). ``stagger`` spreads the batched env's instances
-    over the episode (:class:`~robustarms.train.vec_env.BatchedVecEnv`); it needs the batched env."""
+    over the episode (:class:`~robustarms.train.vec_env.BatchedVecEnv`); it needs the batched env.
+    ``action_repeat`` > 1 (:class:`~robustarms.train.shaping.ActionRepeat`) plays each action for that many
+    control steps, on single envs: an instance of the batched env cannot stop mid-repeat where its
+    episode ends."""
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor, VecNormalize
 
@@ -198,10 +203,13 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
 
     if vec_env not in ("auto", "dummy", "batched"):
         raise ValueError(f"vec_env must be auto, dummy or batched, found {vec_env!r}")
-    batched = robust is None and (vec_env == "batched" or (vec_env == "auto" and n_envs > 1))
+    if action_repeat > 1 and vec_env == "batched":
+        raise ValueError(f"action_repeat {action_repeat} needs single envs (vec_env auto or dummy), found vec_env='batched'")
+    batched = robust is None and action_repeat == 1 and (vec_env == "batched" or (vec_env == "auto" and n_envs > 1))
     if stagger and not batched:
-        raise ValueError("stagger needs the batched env: n_envs > 1 and no robust randomization "
-                         f"(found n_envs={n_envs}, vec_env={vec_env!r}, robust={robust is not None})")
+        raise ValueError("stagger needs the batched env: n_envs > 1, no robust randomization and action_repeat 1 "
+                         f"(found n_envs={n_envs}, vec_env={vec_env!r}, robust={robust is not None}, "
+                         f"action_repeat={action_repeat})")
     if robust is not None:
         from .robust import RandomizedEnv
 
@@ -209,7 +217,7 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
             env = RandomizedEnv(env_id, env_kwargs, robust["probability"], robust["adversary_fraction"])
             if residual or scale != 1.0:
                 env = ResidualWrapper(env, make_policy(residual, env.env) if residual else None, scale)
-            return Monitor(env)
+            return Monitor(ActionRepeat(env, action_repeat) if action_repeat > 1 else env)
 
         venv = DummyVecEnv([make] * n_envs)
     elif batched:
@@ -220,22 +228,23 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
             env = gym.make(env_id, **(env_kwargs or {}))
             if residual or scale != 1.0:
                 env = ResidualWrapper(env, make_policy(residual, env) if residual else None, scale)
-            return Monitor(env)
+            return Monitor(ActionRepeat(env, action_repeat) if action_repeat > 1 else env)
 
         venv = DummyVecEnv([make] * n_envs)
     venv.seed(seed)
     n = (venv.observation_space.shape[0] - 2) // 7
     if reward is not None and any(v for k, v in check_reward(reward).items() if k != "bonus_width_deg"):
-        venv = TrainingReward(venv, n, reward)
+        venv = TrainingReward(venv, n, reward, action_repeat)
     if features != "raw" or not progress_input:
         venv = FeatureVecEnv(venv, AgentInputs(n, check_features(features), gym.make(env_id, **(env_kwargs or {})).unwrapped.dt,
-                                               progress=progress_input))
+                                               progress=progress_input, action_repeat=action_repeat))
     if normalize_reward or normalize_obs:
         venv = VecNormalize(venv, norm_obs=bool(normalize_obs), norm_reward=bool(normalize_reward), gamma=gamma)
     return venv
 
 
-def agent_inputs(venv, env_id: str, env_kwargs: dict, features: str, normalize_obs: bool, progress_input: bool = True):
+def agent_inputs(venv, env_id: str, env_kwargs: dict, features: str, normalize_obs: bool, progress_input: bool = True,
+                 action_repeat: int = 1):
     """The :class:`AgentInputs` of a training VecEnv: its features and (``normalize_obs``) the current
     VecNormalize statistics, as evaluation will apply them."""
     from stable_baselines3.common.vec_env import VecNormalize
@@ -245,7 +254,7 @@ def agent_inputs(venv, env_id: str, env_kwargs: dict, features: str, normalize_o
     return AgentInputs(env.n, features, env.dt, None if stats is None else stats.mean.copy(),
                        None if stats is None else stats.var.copy(),
                        venv.clip_obs if stats is not None else 10.0, venv.epsilon if stats is not None else 1e-8,
-                       progress_input)
+                       progress_input, action_repeat)
 
 
 def _stored_config(run: Path) -> dict | None:
@@ -341,7 +350,8 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     venv = make_train_env(env_id, config["n_envs"], seed, residual, config["scale"], config["normalize_reward"],
                           hp.get("gamma", 0.99), config["env_kwargs"], features=config["features"],
                           reward=config["reward"], normalize_obs=config["normalize_obs"], robust=config["robust"],
-                          stagger=config["stagger"], progress_input=config["progress_input"])
+                          stagger=config["stagger"], progress_input=config["progress_input"],
+                          action_repeat=config["action_repeat"])
     normalizing = config["normalize_reward"] or config["normalize_obs"]
     if latest is not None and normalizing and latest[2] is not None:  # the statistics saved with that state
         from stable_baselines3.common.vec_env import VecNormalize
@@ -351,9 +361,11 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     run.mkdir(parents=True, exist_ok=True)
     _write_config(run, config, resume)
     done, start = int(model.num_timesteps), time.perf_counter()
-    plain_inputs = config["features"] == "raw" and not config["normalize_obs"] and config["progress_input"]
+    plain_inputs = (config["features"] == "raw" and not config["normalize_obs"] and config["progress_input"]
+                    and config["action_repeat"] == 1)
     inputs = None if plain_inputs else (lambda: agent_inputs(model.get_env(), env_id, config["env_kwargs"], config["features"],
-                                                             config["normalize_obs"], config["progress_input"]))
+                                                             config["normalize_obs"], config["progress_input"],
+                                                             config["action_repeat"]))
     callbacks = _callbacks(config, run, checkpoint_freq, hasattr(model, "replay_buffer"), normalizing, progress,
                            done, eval_freq, eval_episodes, inputs)
     try:
