@@ -55,16 +55,39 @@ robustarms/SCARA-v0: &scara
   env_kwargs:   # training only: ending the episode by spinning up past max_speed must cost more
     divergence_penalty: 100000.0   # than tracking badly for the rest of it (8000 steps of e² up to ~10)
 # SCARA-v1: the v0 entry plus training episodes of 10 s (not 80 s: eight times as many episodes in a
-# budget) from start angles spread ±0.5 rad around the paper's (reset_noise_scale), and the error
-# features; evaluation runs the id's own 80 s episode from the paper's start
+# budget) from start angles spread ±0.5 rad around the paper's (reset_noise_scale); evaluation runs the
+# id's own 80 s episode from the paper's start. The plain agent decides every 10 control steps
+# (action_repeat; γ 0.99 and 4 × 256 decisions an update: 10 s and 2.56 training episodes, as γ 0.995
+# and 4 × 1024 were at 10 ms) with AAA's error_fine inputs and constant-slope reward, 1M decisions
+# (experiments/precision_ab scara_repeat_fine; seeds 100–109, nominal and randomized RMS / final /
+# success): 8.99° / 0.75° / 1.0 and 7.81° / 0.17° / 1.0. It overshoots joint 0 by 16° and comes back
+# slowly: on 80 s episodes its phase progress runs 8× slower than in training, and it reaches the band
+# about when the episode ends (at 2M decisions it had not: 7.55° / 7.38° / 0). Before (the error features
+# at every step, 1.5M): 14.5° / 16.5° / 0. At 10 ms one action barely moves the arm (0.28 rad/s² on
+# joint 0 at the range's torque) and per-step noise averages out; the shipped agent before coasted
+# after its opening kick with 2.5 % of its range. Measured one change at a time (nominal):
+#   decisions every 10 steps alone (scara_repeat): 500k 8.61° / 12.2° / 0; 1.5M 6.58° / 12.0° / 0
+#   every 5 steps (scara_repeat5_fine, γ 0.995, 4 × 512): 13.6° / 0.36° / 1.0 (a 30° overshoot, back at 80 s)
+#   progress held at 0 (scara_repeat_fine_timeless): 4.92° / 2.00° / 0 (joint 1 in a 4° limit cycle);
+#   at 5 steps (scara_repeat5_fine_timeless) 35° / 46° on the curve at 650k, stopped
+#   80 s training episodes (scara_repeat_fine80): spun (curve 6000° RMS at 50k, 377° at 700k), stopped
+#   at every step: γ 0.999 and λ 0.99 (scara_horizon, 1.5M) 14.6° / 12.5° / 0; gSDE drawn once a rollout
+#   (scara_sde) spun (curve 1100° RMS at 1M), stopped
+# The residual runs keep the per-step settings they were trained with.
 robustarms/SCARA-v1:
   <<: *scara
-  features: error
+  features: error_fine
   normalize_obs: true
+  reward: {abs_weight: 0.01}
+  action_repeat: 10
+  gamma: 0.99
+  n_steps: 256
+  n_timesteps: 1000000
   env_kwargs:
     divergence_penalty: 100000.0
     duration: 10.0
     reset_noise_scale: 0.5
+  residual: {features: error_integral, normalize_obs: true, reward: {}, action_repeat: 1, gamma: 0.995, n_steps: 1024}
 # The underactuated ids: at the default action_scale 0.1 every plain agent sat on its bound in the phases
 # that move a passive joint through its neighbour, where H∞ and PD need up to 0.42 (AAP), 0.19 (PAA),
 # 0.13 (APA), 0.87 (APP), 0.38 (PAP), 0.54 (PPA) of the limits (peak |τ| over 10 nominal and 10 randomized
