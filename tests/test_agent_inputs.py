@@ -252,3 +252,22 @@ def test_action_repeat_plays_k_control_steps_and_sums_their_rewards_up_to_the_ep
     np.testing.assert_array_equal(obs, steps[4][0])
     with pytest.raises(ValueError, match="action_repeat must be an integer >= 1, found 0"):
         ActionRepeat(gym.make(SCARA), 0)
+
+
+def test_with_action_repeat_the_training_reward_sums_the_env_s_k_rewards_and_charges_the_terms_k_times():
+    from robustarms.baselines.residual import compose
+    from robustarms.train.train import make_train_env
+
+    venv = make_train_env(AAA, 1, 5, None, 0.1, reward={"abs_weight": 0.01}, action_repeat=3)
+    env = gym.make(AAA)
+    venv.reset()
+    obs, _ = env.reset(seed=5)
+    a = np.array([[0.4, -0.3, 0.2]], np.float32)
+    for _ in range(4):
+        total = 0.0
+        for _ in range(3):
+            obs, r, *_ = env.step(compose(None, obs, a[0], 0.1))
+            total += r
+        e = np.degrees(np.abs(obs[:3] - obs[6:9]))  # every joint of AAA is controlled
+        _, got, *_ = venv.step(a)
+        assert got[0] == pytest.approx(total - 3 * 0.01 * e.sum(), rel=1e-6)
