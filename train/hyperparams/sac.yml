@@ -92,8 +92,27 @@ robustarms/UArmII-PAP-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale:
 # PPA-v1: the same, range 0.8, 1M (sac_passive_fine): nominal 0.18° / 0.19° / 1.0, randomized 0.20° / 0.14° / 1.0
 # (at 500k, on the curve's 3 episodes: 0.59° / 2.96°)
 robustarms/UArmII-PPA-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.8}
-# SCARA-v1 (no v1 SAC shipped): ppo.yml's SCARA-v1 recipe (the error features, normalised inputs, 10 s training
-# episodes from spread starts) over this entry, 1M planned (experiments/precision_ab sac_scara): the curve's 3
-# training-env episodes 31° / 41° at 200k, 28° / 23° at 300k, 55° / 170° at 400k, 156° / 490° at 500k — it spun
-# up; stopped there
-robustarms/SCARA-v1: *scara
+# SCARA-v1: ppo.yml's SCARA-v1 recipe at every control step (the error features, normalised inputs, 10 s
+# training episodes from spread starts) over this entry, 1M planned (experiments/precision_ab sac_scara): the
+# curve's 3 training-env episodes 31° / 41° at 200k, 28° / 23° at 300k, 55° / 170° at 400k, 156° / 490° at
+# 500k — it spun up; stopped there. Deciding every 10 control steps (action_repeat 10, γ 0.99: 10 s at 0.1 s)
+# it did not spin (sac_scara_repeat: curve 22.9° / 24.9° at 225k, stopped); with AAA's error_fine inputs and
+# slope reward and the phase progress held at 0 (a time-invariant law: on the id's 80 s episodes the
+# progress runs 8× slower than in training) (sac_scara_repeat_fine_timeless; seeds 100–109, nominal and
+# randomized RMS / final / success): 300k 6.29° / 4.09° / 0 and 6.11° / 2.44° / 0; 600k 5.36° / 1.54° / 0.5
+# and 5.87° / 1.88° / 0; 1M (shipped: 300k, then --resume to 600k and 1M) 5.12° / 0.89° / 1.0 and 5.65° /
+# 1.33° / 0. Its joint 1 chatters at the band's edge: inside at the end of every nominal episode, never
+# settled, and outside under the load and disturbance
+robustarms/SCARA-v1:
+  <<: *scara
+  gamma: 0.99
+  features: error_fine
+  normalize_obs: true
+  reward: {abs_weight: 0.01}
+  progress_input: false
+  action_repeat: 10
+  n_timesteps: 1000000
+  env_kwargs:
+    divergence_penalty: 100000.0
+    duration: 10.0
+    reset_noise_scale: 0.5
