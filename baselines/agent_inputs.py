@@ -42,6 +42,13 @@ FEATURES = ("raw", "error", "error_integral", "error_fine")
 FINE_SCALE = np.radians(0.5)  # rad: the error_fine feature's width
 
 
+def check_action_repeat(value) -> int:
+    """``value`` as the control steps per decision (an integer >= 1), or a ValueError naming it."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f"action_repeat must be an integer >= 1, found {value!r}")
+    return int(value)
+
+
 class AgentInputs:
     """Features of (B, 7n + 2) observations, and their normalisation.
 
@@ -69,9 +76,7 @@ class AgentInputs:
             raise ValueError(f"features must be one of {', '.join(FEATURES)}, found {features!r}")
         if not isinstance(progress, (bool, np.bool_)):
             raise ValueError(f"progress must be true or false, found {progress!r}")
-        if isinstance(action_repeat, (bool, np.bool_)) or not isinstance(action_repeat, (int, np.integer)) \
-                or action_repeat < 1:
-            raise ValueError(f"action_repeat must be an integer >= 1, found {action_repeat!r}")
+        check_action_repeat(action_repeat)
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a positive number, found {dt!r}")
         self.n, self.features, self.dt, self.progress = int(n), features, float(dt), bool(progress)

@@ -39,7 +39,7 @@ import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env import VecEnvWrapper
 
-from robustarms.baselines.agent_inputs import FEATURES, AgentInputs
+from robustarms.baselines.agent_inputs import FEATURES, AgentInputs, check_action_repeat
 
 REWARD_KEYS = {"abs_weight": 0.0, "bonus_weight": 0.0, "bonus_width_deg": 1.0, "locked_weight": 0.0}
 
@@ -80,9 +80,7 @@ class ActionRepeat(gym.Wrapper):
 
     def __init__(self, env, repeat: int):
         super().__init__(env)
-        if isinstance(repeat, bool) or not isinstance(repeat, (int, np.integer)) or repeat < 1:
-            raise ValueError(f"action_repeat must be an integer >= 1, found {repeat!r}")
-        self.repeat = int(repeat)
+        self.repeat = check_action_repeat(repeat)
 
     def step(self, action):
         total = 0.0
