@@ -1,6 +1,6 @@
 algo: ppo
 env_id: robustarms/UArmII-APP-v1
-seed: 0
+seed: 1
 timesteps: 2000000
 residual: null
 device: auto
@@ -11,6 +11,7 @@ normalize_reward: true
 normalize_obs: true
 features: error_fine
 progress_input: true
+action_repeat: 1
 reward:
   abs_weight: 0.01
   bonus_weight: 0.0
