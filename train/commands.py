@@ -49,7 +49,9 @@ def add_commands(sub) -> None:
                        formatter_class=HELP)
     p.add_argument("--algo", required=True, help=", ".join(ALGOS))
     p.add_argument("--env", required=True, help="environment id (e.g. robustarms/UArmII-AAA-v1)")
-    p.add_argument("--timesteps", type=positive_int, default=None, help="default: the hyperparameter file's n_timesteps")
+    p.add_argument("--timesteps", type=positive_int, default=None,
+                   help="agent steps (decisions: action_repeat control steps each); default: the hyperparameter "
+                        "file's n_timesteps")
     p.add_argument("--seed", type=seed, default=0, help="seed of the agent and of the training episodes")
     p.add_argument("--residual", default=None,
                    help=f"learn a bounded residual over this registered policy ({', '.join(policy_names(residual_base=True))})")
