@@ -1,6 +1,6 @@
 algo: ppo
 env_id: robustarms/SCARA-v1
-seed: 0
+seed: 1
 timesteps: 1000000
 residual: null
 device: auto
