@@ -76,11 +76,10 @@ class AgentInputs:
             raise ValueError(f"features must be one of {', '.join(FEATURES)}, found {features!r}")
         if not isinstance(progress, (bool, np.bool_)):
             raise ValueError(f"progress must be true or false, found {progress!r}")
-        check_action_repeat(action_repeat)
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a positive number, found {dt!r}")
         self.n, self.features, self.dt, self.progress = int(n), features, float(dt), bool(progress)
-        self.action_repeat = int(action_repeat)
+        self.action_repeat = check_action_repeat(action_repeat)
         self.raw_size, self.slices = ObsLayout(self.n).size, ObsLayout(self.n).slices  # the env's observation
         self.clip, self.epsilon = float(clip), float(epsilon)
         self.mean = None if mean is None else np.asarray(mean, float)

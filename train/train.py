@@ -210,14 +210,19 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
         raise ValueError("stagger needs the batched env: n_envs > 1, no robust randomization and action_repeat 1 "
                          f"(found n_envs={n_envs}, vec_env={vec_env!r}, robust={robust is not None}, "
                          f"action_repeat={action_repeat})")
+
+    def single(env, plant):
+        """One training env: the residual (or scaled) action over ``plant``'s base law, the repeat, the monitor."""
+        if residual or scale != 1.0:
+            env = ResidualWrapper(env, make_policy(residual, plant) if residual else None, scale)
+        return Monitor(ActionRepeat(env, action_repeat) if action_repeat > 1 else env)
+
     if robust is not None:
         from .robust import RandomizedEnv
 
         def make():
             env = RandomizedEnv(env_id, env_kwargs, robust["probability"], robust["adversary_fraction"])
-            if residual or scale != 1.0:
-                env = ResidualWrapper(env, make_policy(residual, env.env) if residual else None, scale)
-            return Monitor(ActionRepeat(env, action_repeat) if action_repeat > 1 else env)
+            return single(env, env.env)
 
         venv = DummyVecEnv([make] * n_envs)
     elif batched:
@@ -226,9 +231,7 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
     else:
         def make():
             env = gym.make(env_id, **(env_kwargs or {}))
-            if residual or scale != 1.0:
-                env = ResidualWrapper(env, make_policy(residual, env) if residual else None, scale)
-            return Monitor(ActionRepeat(env, action_repeat) if action_repeat > 1 else env)
+            return single(env, env)
 
         venv = DummyVecEnv([make] * n_envs)
     venv.seed(seed)
