@@ -254,6 +254,32 @@ def test_action_repeat_plays_k_control_steps_and_sums_their_rewards_up_to_the_ep
         ActionRepeat(gym.make(SCARA), 0)
 
 
+def test_nominal_episodes_run_a_fraction_of_the_episodes_with_no_load_and_no_disturbance():
+    from robustarms.train.shaping import NominalEpisodes
+
+    env = NominalEpisodes(gym.make("robustarms/UArmII-AAA-v1"), 0.25)
+    env.reset(seed=4)
+    draws = []
+    for _ in range(400):
+        _, info = env.reset()
+        _, _, _, _, info = env.step(np.zeros(3, np.float32))
+        draws.append((info["load"], float(np.abs(info["disturbance"]).max())))
+    nominal = [d for load, d in draws if load == 0.0]
+    assert 70 <= len(nominal) <= 130 and max(nominal) == 0.0  # binomial(400, 0.25): 100 ± 8.7, undisturbed
+    assert min(d for load, d in draws if load != 0.0) > 0.0  # the others: the env's random disturbance
+    env.reset(seed=4)
+    again = []
+    for _ in range(400):
+        env.reset()
+        again.append(env.unwrapped.load)
+    assert again == [load for load, _ in draws]  # seeded by the reset seed
+    for _ in range(20):
+        env.reset(options={"load": 0.7})
+        assert env.unwrapped.load == 0.7  # the caller's options win over the draw
+    with pytest.raises(ValueError, match=r"nominal_fraction must be a number in \[0, 1\], found -0.1"):
+        NominalEpisodes(gym.make("robustarms/UArmII-AAA-v1"), -0.1)
+
+
 def test_with_action_repeat_the_training_reward_sums_the_env_s_k_rewards_and_charges_the_terms_k_times():
     from robustarms.baselines.residual import compose
     from robustarms.train.train import make_train_env

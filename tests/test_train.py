@@ -379,6 +379,8 @@ def yaml_load(path):
     ({}, ", progress_input: 0", r"hyperparameter progress_input must be a bool, found 0"),
     ({}, ", action_repeat: 0", r"hyperparameter action_repeat must be a positive int, found 0"),
     ({}, ", n_envs: 2, stagger: true, action_repeat: 2", r"hyperparameter stagger needs the batched env: .*action_repeat=2"),
+    ({}, ", nominal_fraction: 1.5", r"hyperparameter nominal_fraction must be a number in \[0, 1\], found 1.5"),
+    ({"robust": True}, ", nominal_fraction: 0.25", r"nominal_fraction 0.25 cannot be used with --robust"),
     ({"device": "bogus"}, "", r"ppo cannot be built with these hyperparameters .*device='bogus'"),
 ])
 def test_refused_training_leaves_no_run_folder(tmp_path, kwargs, hp, message):
@@ -471,13 +473,16 @@ def test_a_linear_schedule_anneals_from_its_value_to_zero_over_the_run(tmp_path)
 def test_a_stored_configuration_from_before_a_key_existed_reads_as_that_keys_old_value():
     from robustarms.train.sweep import _differences
 
-    planned = {"algo": "ppo", "stagger": False, "progress_input": True, "action_repeat": 1, "device": "cpu"}
+    planned = {"algo": "ppo", "stagger": False, "progress_input": True, "action_repeat": 1, "nominal_fraction": 0.0,
+               "device": "cpu"}
     assert _differences({"algo": "ppo", "device": "cuda"}, planned) == []  # no stagger then: it ran without
     assert _differences({"algo": "ppo"}, {**planned, "stagger": True}) == ["stagger"]
     assert _differences({"algo": "ppo"}, planned) == []  # it saw the progress then
     assert _differences({"algo": "ppo"}, {**planned, "progress_input": False}) == ["progress_input"]
     assert _differences({"algo": "ppo"}, {**planned, "action_repeat": 1}) == []  # it decided every step then
     assert _differences({"algo": "ppo"}, {**planned, "action_repeat": 10}) == ["action_repeat"]
+    assert _differences({"algo": "ppo"}, {**planned, "nominal_fraction": 0.0}) == []  # every episode drawn then
+    assert _differences({"algo": "ppo"}, {**planned, "nominal_fraction": 0.25}) == ["nominal_fraction"]
     reward = {"abs_weight": 0.01, "bonus_weight": 0.0, "bonus_width_deg": 1.0}  # no locked_weight then
     assert _differences({**planned, "reward": reward}, {**planned, "reward": {**reward, "locked_weight": 0.0}}) == []
     assert _differences({**planned, "reward": reward}, {**planned, "reward": {**reward, "locked_weight": 0.1}}) == ["reward"]

@@ -14,13 +14,16 @@ from robustarms.train.vec_env import BatchedVecEnv  # noqa: E402
 SHORT = {"plan": [{"controlled": (0, 1, 2), "duration": 0.2}], "hold_time": 0.05}  # 50-step episodes: autoresets
 
 
-def _lockstep(env_id, n, steps, residual=None, scale=1.0, env_kwargs=None, seed=3):
-    batched = make_train_env(env_id, n, seed, residual, scale, env_kwargs=env_kwargs, vec_env="batched")
-    dummy = make_train_env(env_id, n, seed, residual, scale, env_kwargs=env_kwargs, vec_env="dummy")
+def _lockstep(env_id, n, steps, residual=None, scale=1.0, env_kwargs=None, seed=3, nominal_fraction=0.0, loads=None):
+    """Steps the batched and the dummy training env side by side; the loads of the dummy's episodes go
+    into ``loads`` (their first step's info)."""
+    kw = {"env_kwargs": env_kwargs, "nominal_fraction": nominal_fraction}
+    batched = make_train_env(env_id, n, seed, residual, scale, vec_env="batched", **kw)
+    dummy = make_train_env(env_id, n, seed, residual, scale, vec_env="dummy", **kw)
     ob, od = batched.reset(), dummy.reset()
     np.testing.assert_allclose(ob, od, rtol=0, atol=1e-12)
     rng = np.random.default_rng(0)
-    ends = 0
+    ends, first = 0, np.ones(n, bool)
     for _ in range(steps):
         a = rng.uniform(-1, 1, (n,) + batched.action_space.shape).astype(np.float32)
         ob, rb, db, ib = batched.step(a)
@@ -33,6 +36,9 @@ def _lockstep(env_id, n, steps, residual=None, scale=1.0, env_kwargs=None, seed=
             assert ib[i]["TimeLimit.truncated"] == id_[i]["TimeLimit.truncated"]
             assert ib[i]["episode"]["l"] == id_[i]["episode"]["l"]
             assert ib[i]["episode"]["r"] == pytest.approx(id_[i]["episode"]["r"], rel=1e-5)
+        if loads is not None:
+            loads += [id_[i]["load"] for i in np.flatnonzero(first)]
+        first = dd
         ends += int(dd.sum())
     return ends
 
@@ -46,6 +52,15 @@ def test_same_transitions_as_dummy_vec_env_through_autoreset(residual, scale):
 def test_same_transitions_on_an_underactuated_env_with_brakes():
     plan = [{"controlled": (1, 2), "duration": 0.1}, {"controlled": (0, 2), "duration": 0.1, "locked": (1,)}]
     assert _lockstep("robustarms/UArmII-APA-v1", 2, 90, env_kwargs={"plan": plan, "hold_time": 0.0}) == 4
+
+
+def test_nominal_episodes_are_the_same_on_the_batched_env_as_on_single_envs():
+    """nominal_fraction 0.5: about half the episodes at load 0 (the rest drawn on [0, 1]), the same
+    instances' episodes on both (the transitions are compared: a load or a disturbance apart shows)."""
+    loads = []
+    assert _lockstep("robustarms/UArmII-AAA-v1", 4, 300, env_kwargs=SHORT, nominal_fraction=0.5, loads=loads) == 24
+    nominal = sum(load == 0.0 for load in loads)
+    assert len(loads) == 24 and 6 <= nominal <= 18  # binomial(24, 0.5): 12 ± 2.4
 
 
 def test_divergence_ends_like_dummy_vec_env():

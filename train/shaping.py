@@ -30,6 +30,15 @@ metrics, never a reward.
 is played for k control steps and their rewards summed, so the agent decides at a k times longer
 period; :class:`~robustarms.baselines.agent_inputs.AgentPolicy` holds the action the same way in
 evaluation. The precision terms above are then charged k times on each decision's last observation.
+
+``nominal_fraction:`` p in the file puts each training episode, with probability p, at the nominal
+conditions the benchmark's nominal command scores (:data:`NOMINAL`: no load, no disturbance) instead
+of the environment's own draw (load uniform on [0, 1], a random disturbance). Those conditions are an
+edge of the draw: 2 % of the episodes have a load below 0.02, and the agents trained on the draw alone
+tracked worst there (APP PPO: 1.69° RMS at load 0, 0.82° at 0.02, 0.40° at 0.05, 0.25° at 0.5, at
+nominal disturbance). :func:`nominal_choice` draws it per episode, from a generator per env seeded by its reset seed
+(:func:`nominal_rng`), so :class:`NominalEpisodes` on single envs and
+:class:`~robustarms.train.vec_env.BatchedVecEnv` on its instances make the same choices.
 """
 
 from __future__ import annotations
@@ -41,6 +50,7 @@ from stable_baselines3.common.vec_env import VecEnvWrapper
 
 from robustarms.baselines.agent_inputs import FEATURES, AgentInputs, check_action_repeat
 
+NOMINAL = {"load": 0.0, "disturbance": "none"}  # the nominal command's --env-kwarg values
 REWARD_KEYS = {"abs_weight": 0.0, "bonus_weight": 0.0, "bonus_width_deg": 1.0, "locked_weight": 0.0}
 
 
@@ -72,6 +82,37 @@ def check_features(value) -> str:
     if value not in FEATURES:
         raise ValueError(f"features must be one of {', '.join(FEATURES)}, found {value!r}")
     return value
+
+
+def check_nominal_fraction(value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= 1.0:
+        raise ValueError(f"hyperparameter nominal_fraction must be a number in [0, 1], found {value!r}")
+    return float(value)
+
+
+def nominal_rng(seed) -> np.random.Generator:
+    """The generator of the nominal choices, seeded from the env's reset seed (a stream apart from the env's)."""
+    return np.random.default_rng(None if seed is None else [int(seed), 0x6E6F6D])
+
+
+def nominal_choice(rng: np.random.Generator, fraction: float) -> dict:
+    """The reset options of one new episode: :data:`NOMINAL` with probability ``fraction``, else none
+    (the environment's own draw)."""
+    return dict(NOMINAL) if rng.random() < fraction else {}
+
+
+class NominalEpisodes(gym.Wrapper):
+    """A single env whose episodes run at :data:`NOMINAL` with probability ``fraction`` (module docstring);
+    reset options given by the caller win."""
+
+    def __init__(self, env, fraction: float):
+        super().__init__(env)
+        self.fraction, self._rng = check_nominal_fraction(fraction), nominal_rng(None)
+
+    def reset(self, *, seed=None, options=None):
+        if seed is not None:
+            self._rng = nominal_rng(seed)
+        return self.env.reset(seed=seed, options={**nominal_choice(self._rng, self.fraction), **(options or {})} or None)
 
 
 class ActionRepeat(gym.Wrapper):

@@ -124,7 +124,8 @@ def jobs(spec: dict) -> list[dict]:
 
 # keys a later version added to config.yml, with the value every run before it had (a mapping: keys added
 # inside that entry)
-ADDED_KEYS = {"stagger": False, "progress_input": True, "action_repeat": 1, "reward": {"locked_weight": 0.0}}
+ADDED_KEYS = {"stagger": False, "progress_input": True, "action_repeat": 1, "nominal_fraction": 0.0,
+              "reward": {"locked_weight": 0.0}}
 
 
 def _differences(stored: dict, planned: dict) -> list[str]:

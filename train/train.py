@@ -30,7 +30,15 @@ from robustarms.baselines.agent_inputs import AgentInputs
 
 from .residual import DEFAULT_SCALE, check_scale
 from .robust import check_robust
-from .shaping import ActionRepeat, FeatureVecEnv, TrainingReward, check_features, check_reward
+from .shaping import (
+    ActionRepeat,
+    FeatureVecEnv,
+    NominalEpisodes,
+    TrainingReward,
+    check_features,
+    check_nominal_fraction,
+    check_reward,
+)
 
 ALGOS = ("ppo", "sac", "td3")
 HYPERPARAMS = Path(__file__).with_name("hyperparams")
@@ -107,6 +115,7 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
               "features": check_features(hp.pop("features", "raw")),
               "progress_input": _typed(hp, "progress_input", True, "bool"),
               "action_repeat": _typed(hp, "action_repeat", 1, "positive int"),
+              "nominal_fraction": check_nominal_fraction(hp.pop("nominal_fraction", 0.0)),
               "reward": check_reward(hp.pop("reward", None)),
               "robust": robust_spec if robust else None,
               # reward weights etc. for training only (evaluation scores metrics, not the reward)
@@ -127,6 +136,9 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
         raise ValueError(f"hyperparameter stagger needs the batched env: n_envs >= 2, no --robust and action_repeat 1 "
                          f"(found n_envs={config['n_envs']}, robust={config['robust'] is not None}, "
                          f"action_repeat={config['action_repeat']})")
+    if config["nominal_fraction"] > 0 and config["robust"] is not None:
+        raise ValueError(f"hyperparameter nominal_fraction {config['nominal_fraction']} cannot be used with --robust: "
+                         "the robust kind draws every episode's perturbation itself")
     schedules(hp)  # a malformed lin_<value> is refused here
     config["hyperparameters"] = hp
     return config
@@ -178,7 +190,7 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
                    normalize_reward: bool = False, gamma: float = 0.99, env_kwargs: dict | None = None,
                    vec_env: str = "auto", features: str = "raw", reward: dict | None = None,
                    normalize_obs: bool = False, robust: dict | None = None, stagger: bool = False,
-                   progress_input: bool = True, action_repeat: int = 1):
+                   progress_input: bool = True, action_repeat: int = 1, nominal_fraction: float = 0.0):
     """The training VecEnv: with ``n_envs > 1`` (``vec_env="auto"``) the batched env
     (:class:`~robustarms.train.vec_env.BatchedVecEnv` under ``VecMonitor``, the N instances in one
     physics call), else a ``DummyVecEnv`` of monitored single envs (``vec_env="dummy"`` forces it; they
@@ -192,7 +204,8 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
     over the episode (:class:`~robustarms.train.vec_env.BatchedVecEnv`); it needs the batched env.
     ``action_repeat`` > 1 (:class:`~robustarms.train.shaping.ActionRepeat`) plays each action for that many
     control steps, on single envs: an instance of the batched env cannot stop mid-repeat where its
-    episode ends."""
+    episode ends. ``nominal_fraction`` runs that share of the episodes at the benchmark's nominal conditions
+    (:class:`~robustarms.train.shaping.NominalEpisodes`; not with ``robust``)."""
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor, VecNormalize
 
@@ -206,13 +219,18 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
     if action_repeat > 1 and vec_env == "batched":
         raise ValueError(f"action_repeat {action_repeat} needs single envs (vec_env auto or dummy), found vec_env='batched'")
     batched = robust is None and action_repeat == 1 and (vec_env == "batched" or (vec_env == "auto" and n_envs > 1))
+    if nominal_fraction and robust is not None:
+        raise ValueError(f"nominal_fraction {nominal_fraction} cannot be used with robust randomization")
     if stagger and not batched:
         raise ValueError("stagger needs the batched env: n_envs > 1, no robust randomization and action_repeat 1 "
                          f"(found n_envs={n_envs}, vec_env={vec_env!r}, robust={robust is not None}, "
                          f"action_repeat={action_repeat})")
 
     def single(env, plant):
-        """One training env: the residual (or scaled) action over ``plant``'s base law, the repeat, the monitor."""
+        """One training env: the nominal episodes, the residual (or scaled) action over ``plant``'s base law,
+        the repeat, the monitor."""
+        if nominal_fraction:
+            env = NominalEpisodes(env, nominal_fraction)
         if residual or scale != 1.0:
             env = ResidualWrapper(env, make_policy(residual, plant) if residual else None, scale)
         return Monitor(ActionRepeat(env, action_repeat) if action_repeat > 1 else env)
@@ -227,7 +245,8 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
         venv = DummyVecEnv([make] * n_envs)
     elif batched:
         base = make_policy(residual, gym.make(env_id, **(env_kwargs or {}))) if residual else None
-        venv = VecMonitor(BatchedVecEnv(env_id, n_envs, base, scale, env_kwargs, stagger=stagger))
+        venv = VecMonitor(BatchedVecEnv(env_id, n_envs, base, scale, env_kwargs, stagger=stagger,
+                                             nominal_fraction=nominal_fraction))
     else:
         def make():
             env = gym.make(env_id, **(env_kwargs or {}))
@@ -354,7 +373,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
                           hp.get("gamma", 0.99), config["env_kwargs"], features=config["features"],
                           reward=config["reward"], normalize_obs=config["normalize_obs"], robust=config["robust"],
                           stagger=config["stagger"], progress_input=config["progress_input"],
-                          action_repeat=config["action_repeat"])
+                          action_repeat=config["action_repeat"], nominal_fraction=config["nominal_fraction"])
     normalizing = config["normalize_reward"] or config["normalize_obs"]
     if latest is not None and normalizing and latest[2] is not None:  # the statistics saved with that state
         from stable_baselines3.common.vec_env import VecNormalize

@@ -24,6 +24,8 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 from robustarms.baselines.residual import check_scale, compose
 from robustarms.envs.batched import BatchedArmEnv
 
+from .shaping import NOMINAL, check_nominal_fraction, nominal_choice, nominal_rng
+
 
 class BatchedVecEnv(VecEnv):
     """``num_envs`` instances of ``env_id`` as an SB3 ``VecEnv``.
@@ -49,6 +51,9 @@ class BatchedVecEnv(VecEnv):
         from then on the N instances run N evenly spaced parts of the episode and each PPO update sees
         every part of it. Without it the instances step in lockstep and a 64-step update of 64 instances
         sees one 64-step window of every episode.
+    nominal_fraction : float
+        Probability that an instance's new episode runs at the nominal conditions (no load, no
+        disturbance; :func:`~robustarms.train.shaping.nominal_options`) instead of its own draw.
     full_infos : bool
         Copy the env's whole ``info`` into each instance's dict, as ``DummyVecEnv`` does (time, phase,
         load, torques, the reward terms, …). Off by default: SB3 reads only ``terminal_observation``
@@ -57,8 +62,11 @@ class BatchedVecEnv(VecEnv):
     """
 
     def __init__(self, env_id: str, num_envs: int, base=None, scale: float = 1.0, env_kwargs: dict | None = None,
-                 threads: int | None = None, full_infos: bool = False, stagger: bool = False):
+                 threads: int | None = None, full_infos: bool = False, stagger: bool = False,
+                 nominal_fraction: float = 0.0):
         self.full_infos, self.stagger = bool(full_infos), bool(stagger)
+        self.nominal_fraction = check_nominal_fraction(nominal_fraction)
+        self._nominal_rngs = [nominal_rng(None) for _ in range(num_envs)]
         self.venv = BatchedArmEnv(env_id, num_envs, threads, **(env_kwargs or {}))
         self.base, self.scale = base, check_scale(scale)
         self.compose = base is not None or self.scale != 1.0
@@ -72,7 +80,9 @@ class BatchedVecEnv(VecEnv):
     # --- SB3's VecEnv API ------------------------------------------------------------------------
     def reset(self):
         seeds = self._seeds if any(s is not None for s in self._seeds) else None
-        self._obs, info = self.venv.reset(seed=seeds)
+        if seeds is not None:  # one generator per instance, as NominalEpisodes seeds a single env's
+            self._nominal_rngs = [nominal_rng(s) for s in seeds]
+        self._obs, info = self.venv.reset(seed=seeds, options=self._nominal(np.ones(self.num_envs, bool)))
         self.reset_infos = self._split(info) if self.full_infos else [{} for _ in range(self.num_envs)]
         self._reset_seeds()
         self._reset_options()
@@ -97,10 +107,19 @@ class BatchedVecEnv(VecEnv):
         for i in range(self.num_envs):
             infos[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
         if dones.any():  # SB3 resets in the same step: the next observation is the new episode's first
-            reset_obs, _ = self.venv.reset(options={"reset_mask": dones})
+            reset_obs, _ = self.venv.reset(options={"reset_mask": dones, **self._nominal(dones)})
             obs = np.where(dones[:, None], reset_obs, obs)
         self._obs = obs
         return obs.copy(), rewards.astype(np.float32), dones, infos
+
+    def _nominal(self, mask: np.ndarray) -> dict:
+        """Per-instance reset options putting each instance of ``mask`` at the nominal conditions with
+        probability ``nominal_fraction`` (None: the instance's own draw; nothing drawn when it is 0).
+        Called at episode ends only, so the loop over the finished instances is off the step's path."""
+        if self.nominal_fraction == 0.0:
+            return {}
+        picks = {i: nominal_choice(self._nominal_rngs[i], self.nominal_fraction) for i in np.flatnonzero(mask)}
+        return {key: [picks.get(i, {}).get(key) for i in range(self.num_envs)] for key in NOMINAL}
 
     def _staggered(self, terminated, truncated):
         """``truncated`` with the staggered first episodes cut; instances past theirs run freely."""
