@@ -155,6 +155,23 @@ def test_every_shipped_agent_folder_holds_its_run_record_and_learning_curve():
                 assert (folder / record).is_file(), (folder, record)
 
 
+def test_every_shipped_agent_s_configuration_is_what_the_package_hyperparameter_files_plan():
+    """``robustarms train`` with the shipped files retrains each agent as it was configured (the residual
+    runs were given their --timesteps; their entries keep the networks they were trained with)."""
+    import yaml
+
+    from robustarms.eval.load_policy import models_folder
+    from robustarms.train.sweep import _differences
+    from robustarms.train.train import plan
+
+    for env_id in E.ALL_IDS:
+        for name in shipped_agents(env_id):
+            c = yaml.safe_load((Path(models_folder()) / env_id.split("/")[1] / name / "config.yml").read_text())
+            planned = plan(c["algo"], env_id, timesteps=c["timesteps"] if c["residual"] else None, seed=c["seed"],
+                           residual=c["residual"], robust=c["robust"] is not None)
+            assert _differences(c, planned) == [], (env_id, name)
+
+
 @pytest.mark.parametrize("env_id", [e for e in E.ALL_IDS if shipped_agents(e)])
 def test_shipped_agents_reproduce_their_pinned_numbers(env_id):
     from robustarms.envs.batched import BatchedArmEnv

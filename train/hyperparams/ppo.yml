@@ -126,6 +126,9 @@ robustarms/UArmII-AAP-v1:
   action_scale: 0.6
   n_timesteps: 2000000
   policy_kwargs: {net_arch: [256, 256], log_std_init: -1.0}
+  # the residual-ppo (500k, --timesteps 500000) was trained before the wide networks: it keeps [64, 64]
+  residual: &residual64 {features: error_integral, normalize_obs: true, reward: {},
+                         policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}}
 # APP-v1: the same, range 1.0 (its need is 0.87), two seeds (the run's --seed; nominal and randomized RMS /
 # final / success): seed 0 1.20° / 1.11° / 0 and 0.66° / 0.31° / 1.0; seed 1 1.69° / 0.86° / 1.0 and 0.27° /
 # 0.19° / 1.0 (shipped: `robustarms train --algo ppo --env robustarms/UArmII-APP-v1 --seed 1`; leaderboard-protocol
@@ -136,6 +139,7 @@ robustarms/UArmII-APP-v1:
   action_scale: 1.0
   n_timesteps: 2000000
   policy_kwargs: {net_arch: [256, 256], log_std_init: -1.0}
+  residual: *residual64
 # PAA-v1, 4M, three seeds (nominal and randomized RMS / final / success): seed 0 0.87° / 4.19° / 0 and 0.87° /
 # 3.46° / 0; seed 1 0.64° / 1.18° / 0 and 0.46° / 1.16° / 0; seed 2 0.19° / 0.34° / 1.0 and 0.18° / 0.07° / 1.0
 # (shipped: `--seed 2`). AAA's recipe at 0.1 and 500k before: nominal 1.17° / 5.66° / 0, randomized 0.96° /
