@@ -126,7 +126,7 @@ SHIPPED_SEED0 = {
     ("UArmII-AAP-v1", "residual-ppo"): (0.153617, 0.0994326), ("UArmII-PAA-v1", "residual-ppo"): (0.0542374, 0.0491407),
     ("UArmII-APP-v1", "residual-ppo"): (0.572221, 0.404266), ("UArmII-PPA-v1", "residual-ppo"): (0.63615, 0.523492),
     ("UArmII-AAA-v1", "sac"): (0.361773, 0.465952), ("UArmII-AAP-v1", "ppo"): (0.737714, 0.194359),
-    ("UArmII-PAA-v1", "ppo"): (0.180015, 0.0479598), ("UArmII-APP-v1", "ppo"): (0.259674, 0.171920),
+    ("UArmII-PAA-v1", "ppo"): (0.180015, 0.0479598), ("UArmII-APP-v1", "ppo"): (0.186491, 0.250177),
     ("UArmII-PPA-v1", "ppo"): (0.223981, 0.845434), ("UArmII-APA-v1", "sac"): (0.291174, 0.498419),
     ("UArmII-PAP-v1", "sac"): (0.371858, 0.382091),
     ("UArmII-PPA-v1", "sac"): (0.185496, 0.0951898),

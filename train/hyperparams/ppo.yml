@@ -127,18 +127,22 @@ robustarms/UArmII-AAP-v1:
   n_timesteps: 2000000
   policy_kwargs: {net_arch: [256, 256], log_std_init: -1.0}
   # the residual-ppo (500k, --timesteps 500000) was trained before the wide networks: it keeps [64, 64]
-  residual: &residual64 {features: error_integral, normalize_obs: true, reward: {},
+  residual: &residual64 {features: error_integral, normalize_obs: true, reward: {}, nominal_fraction: 0.0,
                          policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}}
 # APP-v1: the same, range 1.0 (its need is 0.87), two seeds (the run's --seed; nominal and randomized RMS /
 # final / success): seed 0 1.20° / 1.11° / 0 and 0.66° / 0.31° / 1.0; seed 1 1.69° / 0.86° / 1.0 and 0.27° /
-# 0.19° / 1.0 (shipped: `robustarms train --algo ppo --env robustarms/UArmII-APP-v1 --seed 1`; leaderboard-protocol
-# robustness 0.78 against seed 0's 0.093). AAA's recipe, shipped before: 12.0° / 15.2° / 0; the passive recipe
-# with [64, 64]: randomized 11.9° / 44.5° / 0
+# 0.19° / 1.0 (leaderboard-protocol robustness 0.78 against seed 0's 0.093). AAA's recipe, shipped before: 12.0° /
+# 15.2° / 0; the passive recipe with [64, 64]: randomized 11.9° / 44.5° / 0.
+# Seed 1 tracked worst at the nominal command's load 0, the edge of the load draw (1.69° RMS; 0.82° at load 0.02,
+# 0.25° at 0.5): with a quarter of the episodes there (nominal_fraction 0.25, experiments/precision_ab nominal_mix,
+# the only change) 0.135° / 0.52° / 1.0 nominal, 0.18° / 0.34° / 1.0 randomized (shipped: `robustarms train
+# --algo ppo --env robustarms/UArmII-APP-v1 --seed 1`)
 robustarms/UArmII-APP-v1:
   <<: *passive
   action_scale: 1.0
   n_timesteps: 2000000
   policy_kwargs: {net_arch: [256, 256], log_std_init: -1.0}
+  nominal_fraction: 0.25
   residual: *residual64
 # PAA-v1, 4M, three seeds (nominal and randomized RMS / final / success): seed 0 0.87° / 4.19° / 0 and 0.87° /
 # 3.46° / 0; seed 1 0.64° / 1.18° / 0 and 0.46° / 1.16° / 0; seed 2 0.19° / 0.34° / 1.0 and 0.18° / 0.07° / 1.0
