@@ -89,6 +89,25 @@ def test_action_and_residual_scales_from_the_hyperparameters_bound_the_learned_a
     assert np.all(np.abs(a - base)[inside] <= 0.01 + 1e-6)
 
 
+def test_an_off_policy_run_resumed_without_its_replay_buffer_refills_it_before_updating(tmp_path):
+    """A finished model.zip alone (as the shipped folders keep): learning_starts transitions are collected
+    before the first gradient step, as in a new run, instead of updating from an empty buffer."""
+    import shutil
+
+    import stable_baselines3 as sb3
+
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, learning_starts: 50, batch_size: 32, policy_kwargs: {net_arch: [8]}}\n")
+    kw = dict(seed=0, out=str(tmp_path), hyperparams=str(hp), progress=False, eval_freq=0, eval_episodes=1)
+    run = train("sac", AAA, timesteps=100, **kw)
+    shutil.rmtree(run / "checkpoints", ignore_errors=True)
+    updates = sb3.SAC.load(run / "model.zip")._n_updates
+    with pytest.warns(UserWarning, match="no replay buffer beside .*collecting 50 transitions before the first update"):
+        train("sac", AAA, timesteps=170, resume=True, **kw)
+    resumed = sb3.SAC.load(run / "model.zip")
+    assert resumed.num_timesteps == 170 and resumed._n_updates - updates == 20  # steps 151–170 only, one each
+
+
 def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_path):
     hp = tmp_path / "hp.yml"
     hp.write_text("default: {policy: MlpPolicy, learning_starts: 50, batch_size: 32, policy_kwargs: {net_arch: [16]}}\n")

@@ -379,7 +379,8 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
         from stable_baselines3.common.vec_env import VecNormalize
 
         venv = VecNormalize.load(str(latest[2]), venv.venv)
-    model = _load_model(algo, latest[1], venv, device, run) if latest else _new_model(algo, config, venv, run)
+    model = (_load_model(algo, latest[1], venv, device, run, hp.get("learning_starts", 100)) if latest
+             else _new_model(algo, config, venv, run))
     run.mkdir(parents=True, exist_ok=True)
     _write_config(run, config, resume)
     done, start = int(model.num_timesteps), time.perf_counter()
@@ -415,7 +416,7 @@ def _check_resumable(run: Path, total: int, resume: bool):
     return latest
 
 
-def _load_model(algo: str, path: Path, venv, device: str, run: Path):
+def _load_model(algo: str, path: Path, venv, device: str, run: Path, learning_starts: int = 100):
     import stable_baselines3 as sb3
 
     try:
@@ -426,6 +427,15 @@ def _load_model(algo: str, path: Path, venv, device: str, run: Path):
     buffer = path.with_name(path.stem.replace("model_", "model_replay_buffer_") + ".pkl")
     if hasattr(model, "load_replay_buffer") and buffer.exists():
         model.load_replay_buffer(buffer)
+    elif hasattr(model, "load_replay_buffer"):
+        # no saved buffer (a finished model.zip, as the shipped folders keep): refill learning_starts
+        # transitions before the first update, as a new run does. Updating from an empty buffer (each
+        # batch drawn from its first few transitions) cost the PAP SAC its precision within 100k steps:
+        # nominal 0.65° → 1.29° RMS at +300k (the shipped APP SAC's curve 0.44° → 2.00° at +100k)
+        warmup = int(learning_starts)
+        warnings.warn(f"{algo}: no replay buffer beside {path}; collecting {warmup} transitions before the "
+                      f"first update", stacklevel=3)
+        model.learning_starts = int(model.num_timesteps) + warmup
     return model
 
 
