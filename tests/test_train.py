@@ -91,7 +91,7 @@ def test_action_and_residual_scales_from_the_hyperparameters_bound_the_learned_a
 
 def test_an_off_policy_run_resumed_without_its_replay_buffer_refills_it_before_updating(tmp_path):
     """A finished model.zip alone (as the shipped folders keep): learning_starts transitions are collected
-    before the first gradient step, as in a new run, instead of updating from an empty buffer."""
+    before the first gradient step, as in a new run, instead of updating from a near-empty buffer."""
     import shutil
 
     import stable_baselines3 as sb3

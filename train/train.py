@@ -429,9 +429,9 @@ def _load_model(algo: str, path: Path, venv, device: str, run: Path, learning_st
         model.load_replay_buffer(buffer)
     elif hasattr(model, "load_replay_buffer"):
         # no saved buffer (a finished model.zip, as the shipped folders keep): refill learning_starts
-        # transitions before the first update, as a new run does. Updating from an empty buffer (each
-        # batch drawn from its first few transitions) cost the PAP SAC its precision within 100k steps:
-        # nominal 0.65° → 1.29° RMS at +300k (the shipped APP SAC's curve 0.44° → 2.00° at +100k)
+        # transitions before the first update, as a new run does, rather than draw each batch from the
+        # buffer's first few transitions. Neither keeps a tuned agent: resumed so on a changed training
+        # mix, the shipped PAP SAC's curve went 0.41° → 2.97° RMS in 100k steps (3.47° without the refill)
         warmup = int(learning_starts)
         warnings.warn(f"{algo}: no replay buffer beside {path}; collecting {warmup} transitions before the "
                       f"first update", stacklevel=3)
