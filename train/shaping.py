@@ -35,9 +35,9 @@ evaluation. The precision terms above are then charged k times on each decision'
 conditions the benchmark's nominal command scores (:data:`NOMINAL`: no load, no disturbance) instead
 of the environment's own draw (load uniform on [0, 1], a random disturbance). Those conditions are an
 edge of the draw: 2 % of the episodes have a load below 0.02, and the agents trained on the draw alone
-tracked worst there (APP PPO: 1.69° RMS at load 0, 0.82° at 0.02, 0.40° at 0.05, 0.25° at 0.5, at
-nominal disturbance). :func:`nominal_choice` draws it per episode, from a generator per env seeded by its reset seed
-(:func:`nominal_rng`), so :class:`NominalEpisodes` on single envs and
+tracked worst there (APP PPO: 1.69° RMS at load 0, 0.82° at 0.02, 0.40° at 0.05, 0.25° at 0.5, with no
+disturbance). :func:`nominal_choice` draws it per episode from a generator per env seeded by its reset
+seed (:func:`nominal_rng`), so :class:`NominalEpisodes` on single envs and
 :class:`~robustarms.train.vec_env.BatchedVecEnv` on its instances make the same choices.
 """
 
