@@ -139,7 +139,9 @@ robustarms/UArmII-AAP-v1:
 # Seed 1 tracked worst at the nominal command's load 0, the edge of the load draw (1.69° RMS; 0.82° at load 0.02,
 # 0.25° at 0.5): with a quarter of the episodes there (nominal_fraction 0.25, experiments/precision_ab nominal_mix,
 # the only change) 0.135° / 0.52° / 1.0 nominal, 0.18° / 0.34° / 1.0 randomized (shipped: `robustarms train
-# --algo ppo --env robustarms/UArmII-APP-v1 --seed 1`)
+# --algo ppo --env robustarms/UArmII-APP-v1 --seed 1`). Not a reliable gain: on seeds 0 and 2 it did worse, 1.08° /
+# 3.79° / 0 and 1.35° / 1.63° / 0 nominal (without it 1.20° / 1.11° / 0 and 0.71° / 0.82° / 1.0; randomized with
+# 0.71° / 3.05° / 0 and 0.83° / 2.50° / 0, without 0.66° / 0.31° / 1.0 and 0.31° / 0.23° / 1.0)
 robustarms/UArmII-APP-v1:
   <<: *passive
   action_scale: 1.0
