@@ -60,11 +60,11 @@ robustarms/SCARA-v0: &scara
 # (action_repeat; γ 0.99 and 4 × 256 decisions an update: 10 s and 2.56 training episodes, as γ 0.995
 # and 4 × 1024 were at 10 ms) with AAA's error_fine inputs and constant-slope reward, 1M decisions
 # (experiments/precision_ab scara_repeat_fine; seeds 100–109, nominal and randomized RMS / final /
-# success), two seeds: seed 1 (shipped: `robustarms train --algo ppo --env robustarms/SCARA-v1 --seed 1`)
+# success), three seeds: seed 1 (shipped: `robustarms train --algo ppo --env robustarms/SCARA-v1 --seed 1`)
 # 4.87° / 0.68° / 1.0 and 5.90° / 0.67° / 1.0, in the band from about 4 s on; seed 0 8.99° / 0.75° / 1.0 and
 # 7.81° / 0.17° / 1.0, which overshoots joint 0 by 16° and comes back slowly: on 80 s episodes its phase
 # progress runs 8× slower than in training, and it reaches the band about when the episode ends (at 2M
-# decisions it had not: 7.55° / 7.38° / 0). Before (the error features at every step, 1.5M): 14.5° / 16.5° / 0. At 10 ms one action barely moves the arm (0.28 rad/s² on
+# decisions it had not: 7.55° / 7.38° / 0); seed 2 10.0° / 22.3° / 0 and 7.29° / 11.6° / 0. Before (the error features at every step, 1.5M): 14.5° / 16.5° / 0. At 10 ms one action barely moves the arm (0.28 rad/s² on
 # joint 0 at the range's torque) and per-step noise averages out; the shipped agent before coasted
 # after its opening kick with 2.5 % of its range. Measured one change at a time (nominal):
 #   decisions every 10 steps alone (scara_repeat): 500k 8.61° / 12.2° / 0; 1.5M 6.58° / 12.0° / 0
