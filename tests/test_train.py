@@ -136,7 +136,7 @@ def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_p
 # input or composition change that alters an agent shows here. A newly shipped agent needs its line.
 SCARA_SHORT = {"duration": 10.0}
 SHIPPED_SEED0 = {
-    ("UArmII-AAA-v1", "ppo"): (0.296586, 0.253437), ("UArmII-AAA-v1", "residual-ppo"): (0.0566303, 0.0192728),
+    ("UArmII-AAA-v1", "ppo"): (0.139951, 0.177719), ("UArmII-AAA-v1", "residual-ppo"): (0.0566303, 0.0192728),
     ("UArmII-AAA-v1", "robust-residual-ppo"): (0.671612, 1.61719), ("UArmII-APA-v1", "ppo"): (0.319455, 0.390514),
     ("UArmII-APA-v1", "residual-ppo"): (0.0345916, 0.0363989), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
     ("UArmII-PAP-v1", "ppo"): (0.405912, 1.30252), ("UArmII-PAP-v1", "residual-ppo"): (0.202733, 0.31642),
@@ -416,7 +416,6 @@ def yaml_load(path):
     ({}, ", action_repeat: 0", r"hyperparameter action_repeat must be a positive int, found 0"),
     ({}, ", n_envs: 2, stagger: true, action_repeat: 2", r"hyperparameter stagger needs the batched env: .*action_repeat=2"),
     ({}, ", nominal_fraction: 1.5", r"hyperparameter nominal_fraction must be a number in \[0, 1\], found 1.5"),
-    ({"robust": True}, ", nominal_fraction: 0.25", r"nominal_fraction 0.25 cannot be used with --robust"),
     ({"device": "bogus"}, "", r"ppo cannot be built with these hyperparameters .*device='bogus'"),
 ])
 def test_refused_training_leaves_no_run_folder(tmp_path, kwargs, hp, message):
@@ -425,6 +424,15 @@ def test_refused_training_leaves_no_run_folder(tmp_path, kwargs, hp, message):
     with pytest.raises(ValueError, match=message):
         train("ppo", AAA, timesteps=64, seed=0, out=str(tmp_path / "runs"), hyperparams=str(f), progress=False, **kwargs)
     assert not (tmp_path / "runs").exists()
+
+
+def test_robust_runs_draw_every_episode_themselves_whatever_the_entry_s_nominal_fraction(tmp_path):
+    from robustarms.train.train import plan
+
+    f = tmp_path / "hp.yml"
+    f.write_text("default: {policy: MlpPolicy, nominal_fraction: 0.25}\n")
+    assert plan("ppo", AAA, hyperparams=str(f))["nominal_fraction"] == 0.25
+    assert plan("ppo", AAA, hyperparams=str(f), robust=True)["nominal_fraction"] == 0.0
 
 
 def test_a_tiny_run_writes_its_learning_curve(tmp_path):

@@ -136,9 +136,8 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
         raise ValueError(f"hyperparameter stagger needs the batched env: n_envs >= 2, no --robust and action_repeat 1 "
                          f"(found n_envs={config['n_envs']}, robust={config['robust'] is not None}, "
                          f"action_repeat={config['action_repeat']})")
-    if config["nominal_fraction"] > 0 and config["robust"] is not None:
-        raise ValueError(f"hyperparameter nominal_fraction {config['nominal_fraction']} cannot be used with --robust: "
-                         "the robust kind draws every episode's perturbation itself")
+    if config["robust"] is not None:  # the robust kind draws every episode's perturbation itself
+        config["nominal_fraction"] = 0.0
     schedules(hp)  # a malformed lin_<value> is refused here
     config["hyperparameters"] = hp
     return config

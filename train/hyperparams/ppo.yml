@@ -29,7 +29,8 @@ default:
   # raw observation 0.71° RMS / 0.91° final / success 0.8; error_integral 0.10° / 0.12° / 1.0 (PD alone
   # 1.32° / 1.41° / 0.6)
   # (the plain agents' training reward stays off for residuals: reward {} is the env's own)
-  residual: {features: error_integral, normalize_obs: true, reward: {}}
+  # (nor the share of nominal episodes a plain entry may set: nominal_fraction 0, as they were trained)
+  residual: {features: error_integral, normalize_obs: true, reward: {}, nominal_fraction: 0.0}
   # the robust kind (robustarms train --robust): randomized plant and perturbations in half the draws,
   # the worst-case search as an adversary every 200k steps for a quarter of the episodes
   robust: {probability: 0.5, adversary_every: 200000, adversary_fraction: 0.25, population: 8, iterations: 2}
@@ -43,6 +44,11 @@ default:
 # error_fine 0.62° / 1.20° / 0, the slope with the raw observation 1.17° / 0.43° / 1.0, the error
 # features as before 1.55° / 0.71° / 1.0. Longer runs did not help: error features to 1.5M made the
 # randomized success 0.9 → 0.1, error_fine to 1.5M with an annealed rate 0.74° / 1.07° / 0.
+# Two seeds (the run's --seed): seed 0 the figures above; seed 1 0.14° / 0.19° / 1.0 and 0.15° / 0.19° / 1.0
+# (shipped: `robustarms train --algo ppo --env robustarms/UArmII-AAA-v1 --seed 1`). With a quarter of the episodes
+# at the nominal command's conditions (nominal_fraction 0.25, experiments/precision_ab nominal_mix_aaa, the one
+# change): seed 0 0.18° / 0.12° / 1.0 and 0.18° / 0.13° / 1.0, seed 1 0.26° / 0.23° / 1.0 and 0.28° / 0.24° / 1.0 —
+# better on one seed, worse on the other, as on APP
 robustarms/UArmII-AAA-v1: &fine_abs
   features: error_fine
   normalize_obs: true

@@ -1,6 +1,6 @@
 algo: ppo
 env_id: robustarms/UArmII-AAA-v1
-seed: 0
+seed: 1
 timesteps: 500000
 residual: null
 device: auto
@@ -10,10 +10,14 @@ action_noise_std: null
 normalize_reward: true
 normalize_obs: true
 features: error_fine
+progress_input: true
+action_repeat: 1
+nominal_fraction: 0.0
 reward:
   abs_weight: 0.01
   bonus_weight: 0.0
   bonus_width_deg: 1.0
+  locked_weight: 0.0
 robust: null
 env_kwargs: {}
 scale: 0.1
