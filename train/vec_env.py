@@ -53,7 +53,7 @@ class BatchedVecEnv(VecEnv):
         sees one 64-step window of every episode.
     nominal_fraction : float
         Probability that an instance's new episode runs at the nominal conditions (no load, no
-        disturbance; :func:`~robustarms.train.shaping.nominal_options`) instead of its own draw.
+        disturbance; :func:`~robustarms.train.shaping.nominal_choice`) instead of its own draw.
     full_infos : bool
         Copy the env's whole ``info`` into each instance's dict, as ``DummyVecEnv`` does (time, phase,
         load, torques, the reward terms, …). Off by default: SB3 reads only ``terminal_observation``
