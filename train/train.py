@@ -41,6 +41,7 @@ from .shaping import (
 )
 
 ALGOS = ("ppo", "sac", "td3")
+SB3_LEARNING_STARTS = 100  # SB3's default for SAC and TD3
 HYPERPARAMS = Path(__file__).with_name("hyperparams")
 
 
@@ -362,9 +363,10 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     config = plan(algo, env_id, timesteps, seed, residual, scale, device, hyperparams, stored, robust)
     latest = _check_resumable(run, config["timesteps"], resume)
     hp = dict(config["hyperparameters"])
-    if algo in ("sac", "td3") and config["timesteps"] <= int(hp.get("learning_starts", 100)):
+    learning_starts = int(hp.get("learning_starts", SB3_LEARNING_STARTS))  # off-policy runs only
+    if algo in ("sac", "td3") and config["timesteps"] <= learning_starts:
         warnings.warn(f"{algo}: {config['timesteps']} timesteps do not exceed learning_starts="
-                      f"{hp.get('learning_starts', 100)}; the run will make no gradient step", stacklevel=2)
+                      f"{learning_starts}; the run will make no gradient step", stacklevel=2)
     import torch
 
     torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
@@ -378,7 +380,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
         from stable_baselines3.common.vec_env import VecNormalize
 
         venv = VecNormalize.load(str(latest[2]), venv.venv)
-    model = (_load_model(algo, latest[1], venv, device, run, hp.get("learning_starts", 100)) if latest
+    model = (_load_model(algo, latest[1], venv, device, run, learning_starts) if latest
              else _new_model(algo, config, venv, run))
     run.mkdir(parents=True, exist_ok=True)
     _write_config(run, config, resume)
@@ -415,7 +417,7 @@ def _check_resumable(run: Path, total: int, resume: bool):
     return latest
 
 
-def _load_model(algo: str, path: Path, venv, device: str, run: Path, learning_starts: int = 100):
+def _load_model(algo: str, path: Path, venv, device: str, run: Path, learning_starts: int):
     import stable_baselines3 as sb3
 
     try:
@@ -431,10 +433,9 @@ def _load_model(algo: str, path: Path, venv, device: str, run: Path, learning_st
         # transitions before the first update, as a new run does, rather than draw each batch from the
         # buffer's first few transitions. Neither keeps a tuned agent: resumed so on a changed training
         # mix, the shipped PAP SAC's curve went 0.41° → 2.97° RMS in 100k steps (3.47° without the refill)
-        warmup = int(learning_starts)
-        warnings.warn(f"{algo}: no replay buffer beside {path}; collecting {warmup} transitions before the "
-                      f"first update", stacklevel=3)
-        model.learning_starts = int(model.num_timesteps) + warmup
+        warnings.warn(f"{algo}: no replay buffer beside {path}; collecting {learning_starts} transitions before "
+                      f"the first update", stacklevel=3)
+        model.learning_starts = int(model.num_timesteps) + learning_starts
     return model
 
 
