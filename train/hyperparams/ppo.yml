@@ -129,6 +129,10 @@ robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2, n_timesteps: 2000000
 # nominal_mix): seed 0 3.43° / 8.71° / 0 and 2.76° / 4.55° / 0, seed 1 stopped at 1.25M (curve 7.24° / 21.8°), the
 # shipped run resumed 2M → 2.5M 1.26° / 0.48° / 1.0 and 0.76° / 0.47° / 1.0 (not shipped): its joint 0 pays for
 # the free joint's swing (3.3° RMS in phase 0, the residual's 0.12°)
+# (per joint at nominal conditions: joint 0 3.6° RMS in phase 0 and 1.7° in phase 1, while joint 1 swings and
+# then returns through 350°; H∞ 0.43° and 0.03°). Also not shipped: the shipped run resumed 2M → 4M (nominal RMS
+# 1.87° at 2.25M, 1.57° at 2.5M, 6.06° / 9.62° / 0 at 4M), the learning rate annealed to 0 over 2M
+# (experiments/precision_ab lr_anneal: 2.33° / 2.59° / 0) and seed 2 (2.59° / 2.22° / 0, randomized 1.71° / 1.10° / 0.3)
 # (the same wide networks on PAP and PPA, 2M: nominal 9.65° / 17.4° / 0 and 6.96° / 25.3° / 0, far worse than [64, 64])
 robustarms/UArmII-AAP-v1:
   <<: *passive
