@@ -91,8 +91,12 @@ robustarms/UArmII-APP-v1:
 # PAP and APP resumed from the shipped agents with a quarter of the episodes at nominal conditions
 # (experiments/precision_ab sac_nominal_mix, nominal_fraction 0.25; the shipped folders keep no replay buffer):
 # both lost their precision within 100k steps (curve PAP 0.41° → 3.47° RMS, 2.97° with a 5000-step refill,
-# nominal 1.29° at +300k; APP 0.44° → 2.00°, 5.17° with the refill); not shipped, not tried from scratch
-robustarms/UArmII-PAP-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.6, n_timesteps: 2000000}
+# nominal 1.29° at +300k; APP 0.44° → 2.00°, 5.17° with the refill); not shipped. PAP from scratch with it, 2M
+# (sac_nominal_mix, seed 0; shipped): nominal 0.156° / 0.145° / 1.0, randomized 0.174° / 0.589° / 1.0 (the
+# entry without it: 0.65° / 0.63° / 1.0 and 0.33° / 0.41° / 1.0; at 1.3M 0.57° / 0.38° / 1.0, at 1.64M 0.29° /
+# 0.34° / 1.0); APP from scratch not tried (1.5M with [256, 256] takes about 2.5 hours here)
+robustarms/UArmII-PAP-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.6, n_timesteps: 2000000,
+                           nominal_fraction: 0.25}
 # PPA-v1: the same, range 0.8, 1M (sac_passive_fine): nominal 0.18° / 0.19° / 1.0, randomized 0.20° / 0.14° / 1.0
 # (at 500k, on the curve's 3 episodes: 0.59° / 2.96°)
 robustarms/UArmII-PPA-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.8}
