@@ -134,11 +134,18 @@ robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2, n_timesteps: 2000000
 # 1.87° at 2.25M, 1.57° at 2.5M, 6.06° / 9.62° / 0 at 4M), the learning rate annealed to 0 over 2M
 # (experiments/precision_ab lr_anneal: 2.33° / 2.59° / 0) and seed 2 (2.59° / 2.22° / 0, randomized 1.71° / 1.10° / 0.3)
 # (the same wide networks on PAP and PPA, 2M: nominal 9.65° / 17.4° / 0 and 6.96° / 25.3° / 0, far worse than [64, 64])
+# Both precision terms ten times as steep carried AAP (experiments/precision_ab, 2M, seed 0; nominal and randomized):
+# abs_weight 0.03 (abs3_wide) 0.84° / 0.42° / 1.0 and 0.35° / 0.26° / 1.0 (joint 0 in phase 0 3.6° → 0.50°, joint 1
+# in phase 1 0.20° → 1.22°); abs_weight 0.1 (abs10_wide) 0.38° / 1.59° / 0 and 0.15° / 0.60° / 0.9 (the braked
+# passive joint, charged a tenth as much, placed 1.34° off); abs_weight and locked_weight 0.1 (abs10_locked10_wide):
+# seed 0 0.37° / 0.51° / 1.0 and 0.19° / 0.31° / 1.0, seed 1 0.24° / 0.31° / 1.0 and 0.14° / 0.056° / 1.0 (shipped:
+# `robustarms train --algo ppo --env robustarms/UArmII-AAP-v1 --seed 1`; the better of the two seeds run)
 robustarms/UArmII-AAP-v1:
   <<: *passive
   action_scale: 0.6
   n_timesteps: 2000000
   policy_kwargs: {net_arch: [256, 256], log_std_init: -1.0}
+  reward: {abs_weight: 0.1, locked_weight: 0.1}
   # the residual-ppo (500k, --timesteps 500000) was trained before the wide networks: it keeps [64, 64]
   residual: &residual64 {features: error_integral, normalize_obs: true, reward: {}, nominal_fraction: 0.0,
                          policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}}

@@ -1,0 +1,30 @@
+# precision A/B candidate 'abs10_locked10_wide': action_range_locked_wide.yml (AAP's shipped PPO) with both
+# precision terms ten times as steep (abs_weight 0.1, locked_weight 0.1): abs10_wide (abs_weight alone) left
+# the braked passive joint 1.59° off at nominal conditions, its placement now charged a tenth as much as
+# the controlled joints' error
+default:
+  policy: MlpPolicy
+  normalize_reward: true
+  n_timesteps: 500000
+  action_scale: 0.1
+  residual_scale: 0.02
+  n_envs: 4
+  n_steps: 1024
+  batch_size: 256
+  n_epochs: 10
+  learning_rate: 0.0003
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs:
+    net_arch:
+    - 256
+    - 256
+    log_std_init: -1.0
+  features: error_fine
+  normalize_obs: true
+  reward:
+    abs_weight: 0.1
+    locked_weight: 0.1
+robustarms/UArmII-AAP-v1: {action_scale: 0.6}
