@@ -146,7 +146,7 @@ SHIPPED_SEED0 = {
     ("UArmII-APP-v1", "residual-ppo"): (0.572221, 0.404266), ("UArmII-PPA-v1", "residual-ppo"): (0.63615, 0.523492),
     ("UArmII-AAA-v1", "sac"): (0.361773, 0.465952), ("UArmII-AAP-v1", "ppo"): (0.137751, 0.048795),
     ("UArmII-PAA-v1", "ppo"): (0.180015, 0.0479598), ("UArmII-APP-v1", "ppo"): (0.186491, 0.250177),
-    ("UArmII-PPA-v1", "ppo"): (0.223981, 0.845434), ("UArmII-APA-v1", "sac"): (0.291174, 0.498419),
+    ("UArmII-PPA-v1", "ppo"): (0.0857949, 0.038723), ("UArmII-APA-v1", "sac"): (0.291174, 0.498419),
     ("UArmII-PAP-v1", "sac"): (0.169466, 0.524092),
     ("UArmII-PPA-v1", "sac"): (0.185496, 0.0951898),
     ("UArmII-PAA-v1", "sac"): (0.20429, 0.331218),

@@ -173,4 +173,8 @@ robustarms/UArmII-APP-v1:
 robustarms/UArmII-PAA-v1: {<<: *passive, action_scale: 0.3, n_timesteps: 4000000}
 # PPA-v1, 4M: nominal 0.22° / 0.57° / 1.0, randomized 0.24° / 0.99° / 0.4; at 2M 0.58° / 1.28° / 0 and
 # 0.52° / 0.44° / 1.0 (AAA's recipe at 0.1 and 500k before: nominal 2.67° / 11.6° / 0, leaderboard 1.80° / 7.53° / 0)
-robustarms/UArmII-PPA-v1: {<<: *passive, action_scale: 0.8, n_timesteps: 4000000}
+# With both precision terms ten times as steep (abs_weight and locked_weight 0.1, what carried AAP; experiments/
+# precision_ab action_range_locked_prec10, the one change, seed 0): 4M nominal 0.175° / 0.065° / 1.0, randomized
+# 0.090° / 0.026° / 1.0 (shipped); at 2M 0.174° / 0.079° / 1.0 and 0.155° / 0.080° / 1.0
+robustarms/UArmII-PPA-v1: {<<: *passive, action_scale: 0.8, n_timesteps: 4000000,
+                           reward: {abs_weight: 0.1, locked_weight: 0.1}}
