@@ -104,7 +104,9 @@ robustarms/SCARA-v1:
 # action_range_locked, seeds 100–109; nominal and randomized RMS / final / success):
 #   PAP, 6M: 0.39° / 0.95° / 1.0 and 0.41° / 1.31° / 0.1 (longer training met the nominal band and lost
 #   randomized finals); 4M: 0.50° / 1.91° / 0 and 0.54° / 0.74° / 0.8; 2M: 1.00° / 3.22° / 0 and 0.87° / 2.74° / 0
-#   (the raw 1.5M agent before: nominal 5.28° / 12.9° / 0, leaderboard 4.14° / 10.1° / 0)
+#   (the raw 1.5M agent before: nominal 5.28° / 12.9° / 0, leaderboard 4.14° / 10.1° / 0). Both precision terms
+#   ten times as steep (0.1, what carried AAP and PPA; action_range_locked_prec10, 4M): 14.2° / 18.0° / 0 and 14.1° /
+#   14.1° / 0 (the curve 17.8° at 1M, 5.8° at 2.5M, 13.0° at 4M; not shipped)
 robustarms/UArmII-PAP-v1: &passive
   features: error_fine
   normalize_obs: true
