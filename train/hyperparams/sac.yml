@@ -94,7 +94,9 @@ robustarms/UArmII-APP-v1:
 # nominal 1.29° at +300k; APP 0.44° → 2.00°, 5.17° with the refill); not shipped. PAP from scratch with it, 2M
 # (sac_nominal_mix, seed 0; shipped): nominal 0.156° / 0.145° / 1.0, randomized 0.174° / 0.589° / 1.0 (the
 # entry without it: 0.65° / 0.63° / 1.0 and 0.33° / 0.41° / 1.0; at 1.3M 0.57° / 0.38° / 1.0, at 1.64M 0.29° /
-# 0.34° / 1.0); APP from scratch not tried (1.5M with [256, 256] takes about 2.5 hours here)
+# 0.34° / 1.0); APP from scratch with it, 1.5M (sac_nominal_mix, seed 0; 2.2 hours here): nominal 1.60° / 5.19° /
+# 0, randomized 2.62° / 4.89° / 0 (at 1.4M 2.39° / 11.8° / 0 and 0.91° / 0.97° / 0.3; the curve 1.03° / 0.71° there):
+# worse than the entry without it (1.07° / 0.79° / 1.0), not shipped
 robustarms/UArmII-PAP-v1: {<<: *sac_passive, target_entropy: -3.0, action_scale: 0.6, n_timesteps: 2000000,
                            nominal_fraction: 0.25}
 # PPA-v1: the same, range 0.8, 1M (sac_passive_fine): nominal 0.18° / 0.19° / 1.0, randomized 0.20° / 0.14° / 1.0
