@@ -137,7 +137,7 @@ def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_p
 SCARA_SHORT = {"duration": 10.0}
 SHIPPED_SEED0 = {
     ("UArmII-AAA-v1", "ppo"): (0.139951, 0.177719), ("UArmII-AAA-v1", "residual-ppo"): (0.0566303, 0.0192728),
-    ("UArmII-AAA-v1", "robust-residual-ppo"): (0.671612, 1.61719), ("UArmII-APA-v1", "ppo"): (0.319455, 0.390514),
+    ("UArmII-AAA-v1", "robust-residual-ppo"): (0.671612, 1.61719), ("UArmII-APA-v1", "ppo"): (0.0718286, 0.0381605),
     ("UArmII-APA-v1", "residual-ppo"): (0.0345916, 0.0363989), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
     ("UArmII-PAP-v1", "ppo"): (0.405912, 1.30252), ("UArmII-PAP-v1", "residual-ppo"): (0.202733, 0.31642),
     ("UArmII-PAP-v1", "robust-residual-ppo"): (0.713359, 0.736739), ("SCARA-v1", "ppo"): (16.2936, 1.09100),

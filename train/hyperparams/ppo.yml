@@ -118,7 +118,11 @@ robustarms/UArmII-PAP-v1: &passive
 # and 0.31° / 0.29° / 1.0 (shipped: `robustarms train --algo ppo --env robustarms/UArmII-APA-v1 --seed 2`).
 # Seed 0 at 3M: 0.85° / 0.61° nominal. The raw 1.5M agent before: 1.82° / 2.58° / 0; AAA's recipe alone at
 # 0.1 and 500k: 3.11° / 17.6° / 0
-robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2, n_timesteps: 2000000}
+# With both precision terms ten times as steep (abs_weight and locked_weight 0.1, what carried AAP;
+# action_range_locked_prec10, the one change, seed 2): nominal 0.078° / 0.009° / 1.0, randomized 0.071° / 0.045° / 1.0
+# (shipped; one seed)
+robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2, n_timesteps: 2000000,
+                           reward: {abs_weight: 0.1, locked_weight: 0.1}}
 # AAP and APP v1 took AAA's recipe until the wide networks below: it measured better than the error features they
 # had (randomized RMS 2.33° / 10.7° against 8.61° / 14.9°; finals 13.9° / 11.8° against 26.6° / 12.3°), still never
 # within 1°. The passive recipe with [64, 64] did worse on them (2M steps, randomized RMS / final: AAP 3.48° / 16.3°
