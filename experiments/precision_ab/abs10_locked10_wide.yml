@@ -1,4 +1,4 @@
-# precision A/B candidate 'abs10_locked10_wide': action_range_locked_wide.yml (AAP's shipped PPO) with both
+# precision A/B candidate 'abs10_locked10_wide': action_range_locked_wide.yml (AAP's PPO then shipped) with both
 # precision terms ten times as steep (abs_weight 0.1, locked_weight 0.1): abs10_wide (abs_weight alone) left
 # the braked passive joint 1.59° off at nominal conditions, its placement now charged a tenth as much as
 # the controlled joints' error

@@ -1,4 +1,4 @@
-# precision A/B candidate 'abs3_wide': action_range_locked_wide.yml (AAP's shipped PPO) with the constant-slope
+# precision A/B candidate 'abs3_wide': action_range_locked_wide.yml (AAP's PPO then shipped) with the constant-slope
 # error term three times as steep (abs_weight 0.03): AAP's error is joint 0's while joint 1 swings the
 # passive joint (3.6° RMS in phase 0), where the 0.01 slope may be too weak against the env's e² reward
 default:

@@ -2,8 +2,8 @@
 # sac_passive_fine_wide.yml on APP) with a quarter of the training episodes at the nominal command's conditions
 # (nominal_fraction 0.25: load 0, no disturbance), where those agents track worst (PAP 0.65° RMS at load 0,
 # 0.28° at 1.0; APP 1.07° at 0, 0.41° at 0.05; no disturbance). Used to continue the shipped runs
-# (--resume from their 2M and 1.5M steps: both lost their precision), then on PAP from scratch (2M, about
-# 1.7 hours here: the shipped PAP SAC)
+# (--resume from their 2M and 1.5M steps: both lost their precision), then from scratch on PAP (2M, about
+# 1.7 hours here: the shipped PAP SAC) and APP (1.5M, 2.2 hours: 1.60° / 5.19° / 0 nominal, not shipped)
 default:
   policy: MlpPolicy
   normalize_reward: true

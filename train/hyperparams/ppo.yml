@@ -128,15 +128,15 @@ robustarms/UArmII-APA-v1: {<<: *passive, action_scale: 0.2, n_timesteps: 2000000
 # within 1°. The passive recipe with [64, 64] did worse on them (2M steps, randomized RMS / final: AAP 3.48° / 16.3°
 # at 0.6, APP 11.9° / 44.5° at 1.0), and so did γ 0.999 with it on AAP (19.8° / 30.3°)
 # AAP-v1: the passive recipe (range 0.6, 2M) with networks four times as wide, [256, 256]
-# (experiments/precision_ab action_range_locked_wide): nominal 1.51° / 0.65° / 1.0, randomized 0.81° / 0.25° /
+# (experiments/precision_ab action_range_locked_wide; shipped until the steeper terms below): nominal 1.51° / 0.65° / 1.0, randomized 0.81° / 0.25° /
 # 1.0 — with [64, 64] the same ended 18.9°, 18.2° and 4.06° off on seeds 0, 1, 2 (its free joint swung 65°
 # where H∞ swings 170°), and AAA's recipe (shipped before) 2.73° / 16.0° / 0. Seed 1 (not shipped): 2.30° /
 # 0.51° / 1.0 and 1.59° / 2.29° / 0.1. With nominal_fraction 0.25 (what carried APP, below; experiments/precision_ab
-# nominal_mix): seed 0 3.43° / 8.71° / 0 and 2.76° / 4.55° / 0, seed 1 stopped at 1.25M (curve 7.24° / 21.8°), the
-# shipped run resumed 2M → 2.5M 1.26° / 0.48° / 1.0 and 0.76° / 0.47° / 1.0 (not shipped): its joint 0 pays for
+# nominal_mix): seed 0 3.43° / 8.71° / 0 and 2.76° / 4.55° / 0, seed 1 stopped at 1.25M (curve 7.24° / 21.8°), that
+# run resumed 2M → 2.5M 1.26° / 0.48° / 1.0 and 0.76° / 0.47° / 1.0 (not shipped): its joint 0 pays for
 # the free joint's swing (3.3° RMS in phase 0, the residual's 0.12°)
 # (per joint at nominal conditions: joint 0 3.6° RMS in phase 0 and 1.7° in phase 1, while joint 1 swings and
-# then returns through 350°; H∞ 0.43° and 0.03°). Also not shipped: the shipped run resumed 2M → 4M (nominal RMS
+# then returns through 350°; H∞ 0.43° and 0.03°). Also not shipped: that run resumed 2M → 4M (nominal RMS
 # 1.87° at 2.25M, 1.57° at 2.5M, 6.06° / 9.62° / 0 at 4M), the learning rate annealed to 0 over 2M
 # (experiments/precision_ab lr_anneal: 2.33° / 2.59° / 0) and seed 2 (2.59° / 2.22° / 0, randomized 1.71° / 1.10° / 0.3)
 # (the same wide networks on PAP and PPA, 2M: nominal 9.65° / 17.4° / 0 and 6.96° / 25.3° / 0, far worse than [64, 64])
