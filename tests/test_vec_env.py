@@ -63,6 +63,23 @@ def test_nominal_episodes_are_the_same_on_the_batched_env_as_on_single_envs():
     assert len(loads) == 24 and 6 <= nominal <= 18  # binomial(24, 0.5): 12 ± 2.4
 
 
+ROBUST = {"probability": 0.5, "adversary_fraction": 0.25}
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"vec_env": "subproc"}, r"vec_env must be auto, dummy or batched, found 'subproc'"),
+    ({"vec_env": "batched", "action_repeat": 2}, r"action_repeat 2 needs single envs .*found vec_env='batched'"),
+    ({"robust": ROBUST, "nominal_fraction": 0.25}, r"nominal_fraction 0.25 cannot be used with robust randomization"),
+    ({"stagger": True}, r"stagger needs the batched env: .*n_envs=1"),
+    ({"stagger": True, "robust": ROBUST, "n_envs": 2}, r"stagger needs the batched env: .*robust=True"),
+])
+def test_make_train_env_refuses_what_its_envs_cannot_do(kwargs, message):
+    """Called directly (as the tests and scripts do, not through ``plan``): each refusal names the setting."""
+    kwargs = {"n_envs": 1, **kwargs}
+    with pytest.raises(ValueError, match=message):
+        make_train_env("robustarms/UArmII-AAA-v1", kwargs.pop("n_envs"), 0, None, 1.0, env_kwargs=SHORT, **kwargs)
+
+
 def test_divergence_ends_like_dummy_vec_env():
     kw = {"max_speed": 3.0, "disturbance": "none"}
     assert _lockstep("robustarms/SCARA-v1", 2, 120, env_kwargs=kw) >= 2
