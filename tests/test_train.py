@@ -140,7 +140,7 @@ SHIPPED_SEED0 = {
     ("UArmII-AAA-v1", "robust-residual-ppo"): (0.671612, 1.61719), ("UArmII-APA-v1", "ppo"): (0.0718286, 0.0381605),
     ("UArmII-APA-v1", "residual-ppo"): (0.0345916, 0.0363989), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
     ("UArmII-PAP-v1", "ppo"): (0.405912, 1.30252), ("UArmII-PAP-v1", "residual-ppo"): (0.202733, 0.31642),
-    ("UArmII-PAP-v1", "robust-residual-ppo"): (0.713359, 0.736739), ("SCARA-v1", "ppo"): (16.2936, 1.09100),
+    ("UArmII-PAP-v1", "robust-residual-ppo"): (0.615683, 0.150794), ("SCARA-v1", "ppo"): (16.2936, 1.09100),
     ("SCARA-v1", "residual-ppo"): (8.4891, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.47838, 0.0389986),
     ("UArmII-AAP-v1", "residual-ppo"): (0.153617, 0.0994326), ("UArmII-PAA-v1", "residual-ppo"): (0.0542374, 0.0491407),
     ("UArmII-APP-v1", "residual-ppo"): (0.572221, 0.404266), ("UArmII-PPA-v1", "residual-ppo"): (0.63615, 0.523492),

@@ -34,6 +34,9 @@ default:
   # the robust kind (robustarms train --robust): randomized plant and perturbations in half the draws,
   # the worst-case search as an adversary every 200k steps for a quarter of the episodes
   robust: {probability: 0.5, adversary_every: 200000, adversary_fraction: 0.25, population: 8, iterations: 2}
+  # (shipped with --timesteps 500000, PAP-v1's with 250000: longer, its learning curve drifts off the nominal
+  # load, final 0.43° at 250k, 1.28° at 500k, 2.25° at 2M; leaderboard robustness 0.833 at 250k, 0.056 at 500k.
+  # Without the adversary, adversary_fraction 0 (experiments/robust_ab/no_adversary.yml), 1M: 0.556)
 # Precision A/B (experiments/precision_ab, 500k steps, seed 0, 10 seeded episodes; README "Training"):
 # on AAA-v1 the error features with observation normalisation raised the success rate under the env's
 # randomization from 0.6 to 0.9 (final 1.25° → 0.75°; RMS 1.17° → 1.56°); on PAP-v1 nothing helped
