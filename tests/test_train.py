@@ -145,12 +145,13 @@ SHIPPED_SEED0 = {
     ("UArmII-AAP-v1", "residual-ppo"): (0.153617, 0.0994326), ("UArmII-PAA-v1", "residual-ppo"): (0.0542374, 0.0491407),
     ("UArmII-APP-v1", "residual-ppo"): (0.572221, 0.404266), ("UArmII-PPA-v1", "residual-ppo"): (0.63615, 0.523492),
     ("UArmII-AAA-v1", "sac"): (0.361773, 0.465952), ("UArmII-AAP-v1", "ppo"): (0.137751, 0.048795),
+    ("UArmII-AAP-v1", "sac"): (0.378836, 0.55695),
     ("UArmII-PAA-v1", "ppo"): (0.180015, 0.0479598), ("UArmII-APP-v1", "ppo"): (0.186491, 0.250177),
     ("UArmII-PPA-v1", "ppo"): (0.0857949, 0.038723), ("UArmII-APA-v1", "sac"): (0.291174, 0.498419),
     ("UArmII-PAP-v1", "sac"): (0.169466, 0.524092),
     ("UArmII-PPA-v1", "sac"): (0.185496, 0.0951898),
     ("UArmII-PAA-v1", "sac"): (0.20429, 0.331218),
-    ("UArmII-APP-v1", "sac"): (0.450238, 0.619791),
+    ("UArmII-APP-v1", "sac"): (0.321654, 0.206141),
     ("SCARA-v1", "sac"): (15.6122, 1.45151),
 }
 
@@ -212,7 +213,7 @@ def test_shipped_agents_reproduce_their_pinned_numbers(env_id):
 # ids whose ppo.yml entry widens the plain action range past the default 0.1, so that the agent can apply
 # the torque the analytic laws move the passive joints with (at 0.1 every plain agent sat on its bound)
 WIDENED = [("ppo", f"robustarms/UArmII-{c}-v1") for c in ("AAP", "PAA", "APA", "APP", "PAP", "PPA")] + [
-    ("sac", f"robustarms/UArmII-{c}-v1") for c in ("PAA", "APA", "APP", "PAP", "PPA")]
+    ("sac", f"robustarms/UArmII-{c}-v1") for c in ("AAP", "PAA", "APA", "APP", "PAP", "PPA")]
 
 
 @pytest.mark.parametrize("algo, env_id", WIDENED)

@@ -58,10 +58,6 @@ robustarms/UArmII-AAA-v1:
   features: error_fine
   normalize_obs: true
   reward: {abs_weight: 0.01}
-# AAP-v1 keeps its v0 entry (no v1 SAC shipped): the passive recipe with [256, 256] networks (below, APP's),
-# range 0.6, 1M: nominal 9.43° / 16.6° / 0, randomized 9.38° / 13.6° / 0 (experiments/precision_ab
-# sac_passive_fine_wide; the curve's 3 episodes 7.6° / 14.4° at 1M, no better than at 500k)
-robustarms/UArmII-AAP-v1: *uarmii_aap
 # APA-v1 and PAP-v1: AAA's recipe plus PPO's passive one (the locked-joint term, ppo.yml's widened action range),
 # APA 1M, PAP 2M (experiments/precision_ab sac_passive_fine: 500k, then --resume --timesteps 1000000, PAP then
 # 1500000 and 2000000). Nominal and randomized RMS / final / success, seeds 100–109: APA 0.31° / 0.63° / 1.0 and
@@ -81,13 +77,35 @@ robustarms/UArmII-APA-v1: &sac_passive
 robustarms/UArmII-PAA-v1: {<<: *sac_passive, action_scale: 0.3, n_timesteps: 2000000}
 # APP-v1: the same with [256, 256] networks (what carried plain PPO here; experiments/precision_ab
 # sac_passive_fine_wide), range 1.0, 1.5M (1M, then --resume --timesteps 1500000): nominal 1.07° / 0.79° / 1.0,
-# randomized 0.46° / 0.58° / 1.0 (at 1M 2.48° / 12.3° / 0 and 0.82° / 1.67° / 0)
+# randomized 0.46° / 0.58° / 1.0 (at 1M 2.48° / 12.3° / 0 and 0.82° / 1.67° / 0; shipped until the steeper terms below)
+# Both precision terms ten times as steep (reward abs_weight and locked_weight 0.1, what carried plain PPO on
+# AAP; experiments/precision_ab sac_passive_fine_wide_prec10, 1.5M planned, seed 0; seeds 100–109, nominal and
+# randomized RMS / final / success): 600k 1.44° / 0.24° / 1.0 and 0.375° / 0.123° / 1.0; 700k 0.99° / 2.29° / 0
+# and 0.29° / 0.13° / 1.0; 800k 0.34° / 0.20° / 1.0 and 0.51° / 0.76° / 0.7; 900k 0.43° / 0.89° / 1.0 and 0.84° /
+# 0.35° / 1.0; 1M 0.58° / 0.36° / 1.0 and 0.51° / 1.31° / 0.2; 1.1M 0.49° / 0.14° / 1.0 and 0.34° / 0.21° / 1.0
+# (shipped: the run's 1.1M checkpoint, where the session stopped it; train.json says so). It swings from one
+# 100k to the next
 robustarms/UArmII-APP-v1:
   <<: *sac_passive
   target_entropy: -3.0
   action_scale: 1.0
   n_timesteps: 1500000
   policy_kwargs: {net_arch: [256, 256]}
+  reward: {abs_weight: 0.1, locked_weight: 0.1}
+# AAP-v1: APP's recipe (the passive one with [256, 256] networks and both precision terms at 0.1) at range 0.6,
+# target entropy −6. With the terms at 0.01, 1M (experiments/precision_ab sac_passive_fine_wide; not shipped):
+# nominal 9.43° / 16.6° / 0, randomized 9.38° / 13.6° / 0 (the curve's 3 episodes 7.6° / 14.4° at 1M, no better
+# than at 500k). At 0.1 (sac_passive_fine_wide_prec10, 1.5M planned, seed 0): 800k 1.99° / 5.05° / 0 and 1.20° /
+# 3.56° / 0; 900k 0.95° / 2.26° / 0 and 0.49° / 1.15° / 0.6; 1M 0.70° / 2.24° / 0 and 0.77° / 0.78° / 0.9; 1.1M
+# 0.56° / 2.20° / 0 and 0.42° / 0.63° / 1.0 (shipped: the run's 1.1M checkpoint, where the session stopped it;
+# at nominal conditions it ends 2.2° off, outside the band: the target missed)
+robustarms/UArmII-AAP-v1:
+  <<: *sac_passive
+  target_entropy: -6.0
+  action_scale: 0.6
+  n_timesteps: 1500000
+  policy_kwargs: {net_arch: [256, 256]}
+  reward: {abs_weight: 0.1, locked_weight: 0.1}
 # PAP and APP resumed from the shipped agents with a quarter of the episodes at nominal conditions
 # (experiments/precision_ab sac_nominal_mix, nominal_fraction 0.25; the shipped folders keep no replay buffer):
 # both lost their precision within 100k steps (curve PAP 0.41° → 3.47° RMS, 2.97° with a 5000-step refill,

@@ -11,11 +11,13 @@ normalize_reward: true
 normalize_obs: true
 features: error_fine
 progress_input: true
+action_repeat: 1
+nominal_fraction: 0.0
 reward:
-  abs_weight: 0.01
+  abs_weight: 0.1
   bonus_weight: 0.0
   bonus_width_deg: 1.0
-  locked_weight: 0.01
+  locked_weight: 0.1
 robust: null
 env_kwargs: {}
 scale: 1.0
