@@ -27,7 +27,7 @@ default:
   target_entropy: -9.0   # three active joints
   policy_kwargs:
     net_arch: [64, 64]
-robustarms/UArmII-AAP-v0: &uarmii_aap
+robustarms/UArmII-AAP-v0:
   target_entropy: -6.0
 robustarms/UArmII-APA-v0: &uarmii_apa
   target_entropy: -6.0
