@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import robustarms  # noqa: F401
+from robustarms.baselines import sb3_predict
 from robustarms.baselines.agent_inputs import AgentInputs, AgentPolicy
 from robustarms.envs.batched import BatchedArmEnv
 
@@ -130,9 +131,12 @@ def test_an_agent_with_features_and_normalised_observations_acts_alike_in_traini
         raw_env = raw_env.venv
     for _ in range(20):
         raw = raw_env._obs.copy()
-        a_train = compose(None, raw, model.predict(seen, deterministic=True)[0], 0.1)
+        # the same inputs give bitwise the same float64 action; SB3's float32 one to its rounding
+        a_train = compose(None, raw, sb3_predict.predict(model, seen, True)[0], 0.1)
         a_eval, _ = loaded.predict(raw)
         np.testing.assert_array_equal(a_eval, a_train)
+        np.testing.assert_allclose(a_eval, compose(None, raw, model.predict(seen, deterministic=True)[0], 0.1),
+                                   rtol=1e-5, atol=1e-6)
         seen, *_ = venv.step(model.predict(seen, deterministic=True)[0])
 
 
@@ -150,29 +154,79 @@ def test_predict_refuses_a_nan_observation():
         AgentPolicy(Model(), AgentInputs(3, "error")).predict(obs)
 
 
-@pytest.mark.parametrize("algo", ["PPO", "SAC", "TD3"])
-def test_the_fast_predict_is_bitwise_sb3_s_predict(algo):
+def _sb3_model(algo):
     import stable_baselines3 as sb3
-
-    from robustarms.baselines import sb3_predict
 
     env = gym.make("robustarms/UArmII-APA-v1")
     kw = {"n_steps": 64} if algo == "PPO" else {"buffer_size": 100}
     model = getattr(sb3, algo)("MlpPolicy", env, seed=0, device="cpu", policy_kwargs={"net_arch": [8]}, **kw)
-    obs = np.random.default_rng(0).normal(0, 3, (5, env.observation_space.shape[0]))
+    return model, np.random.default_rng(0).normal(0, 3, (5, env.observation_space.shape[0]))
+
+
+@pytest.mark.parametrize("algo", ["PPO", "SAC", "TD3"])
+def test_the_fast_predict_is_sb3_s_predict(algo):
+    """Stochastic actions bitwise SB3's; deterministic ones SB3's to float32's rounding (they are computed
+    in float64: the next test)."""
+    import torch
+
+    from robustarms.baselines import sb3_predict
+
+    model, obs = _sb3_model(algo)
     for deterministic in (True, False):
         model.policy.set_training_mode(True)  # as during training: the fast path sets eval mode itself
         for x in (obs, obs[0]):
-            import torch
-
             torch.manual_seed(1)
             want, _ = model.predict(x, deterministic=deterministic)
             torch.manual_seed(1)
             got, _ = sb3_predict.predict(model, x, deterministic)
             assert got.shape == want.shape and got.dtype == want.dtype
-            np.testing.assert_array_equal(got, want)
+            if deterministic:
+                np.testing.assert_allclose(got, want, rtol=1e-5, atol=1e-6)
+            else:
+                np.testing.assert_array_equal(got, want)
     with pytest.raises(ValueError, match="observation"):  # a mis-shaped observation gets SB3's own error
         sb3_predict.predict(model, obs[:, :5])
+
+
+def _numpy_mlp(layers, x, last=None):
+    """A Sequential of Linear and ReLU/Tanh layers (or one Linear), in numpy float64."""
+    from torch import nn
+
+    for m in (layers if isinstance(layers, nn.Sequential) else [layers]):
+        if isinstance(m, nn.Linear):
+            x = x @ m.weight.detach().numpy().astype(np.float64).T + m.bias.detach().numpy().astype(np.float64)
+        else:
+            x = np.tanh(x) if isinstance(m, nn.Tanh) else np.maximum(x, 0.0)
+    return x
+
+
+@pytest.mark.parametrize("algo", ["PPO", "SAC", "TD3"])
+def test_deterministic_actions_are_the_network_in_float64(algo):
+    """The deterministic action is the network evaluated in float64 (numpy's, to 1e-12), and predict
+    returns it rounded to float32: what makes a seeded episode score the same on CPUs whose float32
+    kernels round differently (sb3_predict.deterministic_action_float64)."""
+    import torch
+
+    from robustarms.baselines import sb3_predict
+
+    model, obs = _sb3_model(algo)
+    p = model.policy
+    x = obs.astype(np.float32)
+    if algo == "PPO":
+        want = _numpy_mlp(p.action_net, _numpy_mlp(p.mlp_extractor.policy_net, x.astype(np.float64)))
+    elif algo == "SAC":
+        want = np.tanh(_numpy_mlp(p.actor.mu, _numpy_mlp(p.actor.latent_pi, x.astype(np.float64))))
+    else:
+        want = _numpy_mlp(p.actor.mu, x.astype(np.float64))
+    with torch.no_grad():
+        f64 = sb3_predict.deterministic_action_float64(p, torch.as_tensor(x)).numpy()
+        f32 = p._predict(torch.as_tensor(x), deterministic=True).numpy()
+    assert f64.dtype == np.float64
+    np.testing.assert_allclose(f64, want, rtol=1e-12, atol=1e-14)  # float32 arithmetic is off by ~1e-7
+    assert np.abs(f32 - want).max() > 1e-12  # which this test tells apart
+    a = f64.astype(np.float32)
+    a = p.unscale_action(a) if p.squash_output else np.clip(a, p.action_space.low, p.action_space.high)
+    np.testing.assert_array_equal(sb3_predict.predict(model, x, True)[0], a)
 
 
 def test_fine_error_features_are_tanh_of_the_error_over_half_a_degree():
@@ -210,8 +264,8 @@ def test_an_agent_deciding_every_k_steps_acts_alike_in_training_and_through_load
     obs, _ = env.reset(seed=7)  # the training env's instance 0
     for _ in range(12):
         np.testing.assert_array_equal(venv.get_original_obs()[0, :len(obs)], obs.astype(np.float32))
-        decided = model.predict(seen[:1], deterministic=True)[0]  # a batch of one, as the plain env's: BLAS
-        for _ in range(3):                                            # rounds by the batch's size
+        decided = sb3_predict.predict(model, seen[:1], True)[0]  # a batch of one, as the plain env's: BLAS
+        for _ in range(3):                                       # rounds by the batch's size
             a_eval, _ = loaded.predict(obs)
             np.testing.assert_array_equal(a_eval, compose(None, obs, decided[0], 0.1))
             obs, *_ = env.step(a_eval)
