@@ -53,11 +53,12 @@ def test_smoke_training_writes_a_loadable_run(tmp_path, algo, residual):
     # the loaded policy is the saved network composed as trained: clip(base + scale · learned)
     import stable_baselines3 as sb3
 
-    from robustarms.baselines import make_policy
+    from robustarms.baselines import make_policy, sb3_predict
 
     env = gym.make(AAA)
     obs = np.stack([env.reset(seed=s)[0] for s in range(3)])
-    learned, _ = getattr(sb3, algo.upper()).load(run / "model.zip", device="cpu").predict(obs, deterministic=True)
+    model = getattr(sb3, algo.upper()).load(run / "model.zip", device="cpu")
+    learned, _ = sb3_predict.predict(model, obs, True)  # SB3's own to float32's rounding (test_agent_inputs)
     scale = json.loads((run / "residual.json").read_text())["scale"] if (run / "residual.json").exists() else 1.0
     base = make_policy(residual, env).predict(obs)[0] if residual else 0.0
     np.testing.assert_array_equal(policy.predict(obs)[0],
