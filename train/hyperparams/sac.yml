@@ -97,15 +97,22 @@ robustarms/UArmII-APP-v1:
 # nominal 9.43° / 16.6° / 0, randomized 9.38° / 13.6° / 0 (the curve's 3 episodes 7.6° / 14.4° at 1M, no better
 # than at 500k). At 0.1 (sac_passive_fine_wide_prec10, 1.5M planned, seed 0): 800k 1.99° / 5.05° / 0 and 1.20° /
 # 3.56° / 0; 900k 0.95° / 2.26° / 0 and 0.49° / 1.15° / 0.6; 1M 0.70° / 2.24° / 0 and 0.77° / 0.78° / 0.9; 1.1M
-# 0.56° / 2.20° / 0 and 0.42° / 0.63° / 1.0 (shipped: the run's 1.1M checkpoint, where the session stopped it;
-# at nominal conditions it ends 2.2° off, outside the band: the target missed)
+# 0.56° / 2.20° / 0 and 0.42° / 0.63° / 1.0 (shipped until the steeper locked term below: the run's 1.1M
+# checkpoint; at nominal conditions it ended 2.2° off, joint 2 placed 2.0° off at the end of phase 0 and held there
+# by its brake; float64 actions: 0.72° / 2.23° / 0). The locked-joint term three times as steep again
+# (locked_weight 0.3, the one change; sac_prec10_locked30, 1.5M planned, seed 0, float64 actions, another
+# machine): 600k 5.04° / 2.66° / 0 and 3.54° / 0.80° / 0.9; 700k 3.49° / 0.61° / 1.0 and 5.08° / 0.60° / 1.0;
+# 800k 2.41° / 0.80° / 1.0 and 1.20° / 0.60° / 1.0; 900k 0.98° / 1.07° / 0 and 0.82° / 0.38° / 1.0; 1M 0.45° /
+# 0.19° / 1.0 and 0.41° / 0.11° / 1.0 (shipped: the run's 1M checkpoint, the first that met the target, where the
+# session stopped it; train.json says so). A quarter of the episodes at nominal conditions instead
+# (sac_prec10_nominal_mix, nominal_fraction 0.25, beside it): 900k 0.97° / 2.17° / 0, 1M 1.26° / 0.79° / 1.0
 robustarms/UArmII-AAP-v1:
   <<: *sac_passive
   target_entropy: -6.0
   action_scale: 0.6
   n_timesteps: 1500000
   policy_kwargs: {net_arch: [256, 256]}
-  reward: {abs_weight: 0.1, locked_weight: 0.1}
+  reward: {abs_weight: 0.1, locked_weight: 0.3}
 # PAP and APP resumed from the shipped agents with a quarter of the episodes at nominal conditions
 # (experiments/precision_ab sac_nominal_mix, nominal_fraction 0.25; the shipped folders keep no replay buffer):
 # both lost their precision within 100k steps (curve PAP 0.41° → 3.47° RMS, 2.97° with a 5000-step refill,

@@ -17,7 +17,7 @@ reward:
   abs_weight: 0.1
   bonus_weight: 0.0
   bonus_width_deg: 1.0
-  locked_weight: 0.1
+  locked_weight: 0.3
 robust: null
 env_kwargs: {}
 scale: 0.6
