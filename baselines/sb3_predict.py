@@ -9,6 +9,7 @@ TD3 MLP policy is its network evaluated in float64 (:func:`deterministic_action_
 SB3's float32 action to float32's rounding (tests/test_agent_inputs.py); a stochastic action, other
 networks or spaces, and a mis-shaped observation go to SB3's own.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -83,7 +84,7 @@ _ELEMENTWISE = ("ReLU", "Tanh", "ELU", "LeakyReLU", "SiLU", "GELU", "Sigmoid", "
 def _flatten(extractor, x):
     from stable_baselines3.common.torch_layers import FlattenExtractor
 
-    return x.reshape(len(x), -1) if type(extractor) is FlattenExtractor and x is not None else None
+    return x.reshape(len(x), -1) if type(extractor) is FlattenExtractor else None
 
 
 def _float64(module, x):

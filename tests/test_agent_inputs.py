@@ -169,8 +169,6 @@ def test_the_fast_predict_is_sb3_s_predict(algo):
     in float64: the next test)."""
     import torch
 
-    from robustarms.baselines import sb3_predict
-
     model, obs = _sb3_model(algo)
     for deterministic in (True, False):
         model.policy.set_training_mode(True)  # as during training: the fast path sets eval mode itself
@@ -188,7 +186,7 @@ def test_the_fast_predict_is_sb3_s_predict(algo):
         sb3_predict.predict(model, obs[:, :5])
 
 
-def _numpy_mlp(layers, x, last=None):
+def _numpy_mlp(layers, x):
     """A Sequential of Linear and ReLU/Tanh layers (or one Linear), in numpy float64."""
     from torch import nn
 
@@ -206,8 +204,6 @@ def test_deterministic_actions_are_the_network_in_float64(algo):
     returns it rounded to float32: what makes a seeded episode score the same on CPUs whose float32
     kernels round differently (sb3_predict.deterministic_action_float64)."""
     import torch
-
-    from robustarms.baselines import sb3_predict
 
     model, obs = _sb3_model(algo)
     p = model.policy
