@@ -78,9 +78,6 @@ def deterministic_action_float64(policy, obs):
     return _float64(actor.mu, features)  # TD3: mu ends in its own tanh
 
 
-_ELEMENTWISE = ("ReLU", "Tanh", "ELU", "LeakyReLU", "SiLU", "GELU", "Sigmoid", "Identity", "Softplus")
-
-
 def _flatten(extractor, x):
     from stable_baselines3.common.torch_layers import FlattenExtractor
 
@@ -102,6 +99,6 @@ def _float64(module, x):
         return x
     if type(module) is nn.Linear:
         return nn.functional.linear(x, module.weight.double(), None if module.bias is None else module.bias.double())
-    if type(module).__name__ in _ELEMENTWISE and type(module).__module__.startswith("torch.nn"):
-        return module(x)
+    if type(module) in (nn.ReLU, nn.Tanh, nn.ELU, nn.LeakyReLU, nn.SiLU, nn.GELU, nn.Sigmoid, nn.Identity, nn.Softplus):
+        return module(x)  # elementwise: the same in any dtype
     return None
