@@ -19,11 +19,10 @@ from gymnasium import spaces
 def predict(model, observation, deterministic: bool = True, state=None, episode_start=None):
     """``model.predict(observation, …)``: for an SB3 model ``(actions, None)`` as described above; any
     other policy (an analytic law, a wrapper with its own ``predict``) is asked itself."""
-    import torch as th
-
     if not hasattr(model, "policy"):  # SB3's signature; a recurrent state only where there is one
         extra = {} if state is None and episode_start is None else {"state": state, "episode_start": episode_start}
         return model.predict(observation, deterministic=deterministic, **extra)
+    import torch as th  # only for an SB3 model: the core install (analytic laws) has no torch
     policy = model.policy
     obs_shape = policy.observation_space.shape
     x = np.array(observation)

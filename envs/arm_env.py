@@ -15,6 +15,9 @@ from dataclasses import dataclass
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from gymnasium.error import ResetNeeded
+
+from robustarms.environment import check_rendering
 
 from .disturbances import make_disturbance
 from .disturbances import paper_joints as joints_of_paper_signals
@@ -72,20 +75,43 @@ class ObsLayout:
         return {k: obs[..., s] for k, s in self.slices.items()}
 
 
-def _number(name: str, value, low: float = 0.0, strict: bool = False) -> float:
-    """``value`` as a finite float ≥ ``low`` (> ``low`` when ``strict``); errors name the argument."""
-    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
-    if not ok or not np.isfinite(value) or value < low or (strict and value == low):
-        rule = f"> {low:g}" if strict else f">= {low:g}"
+# Magnitudes no arm has: refused rather than simulated into overflow or a 28 GiB frame buffer. Each bound is
+# orders of magnitude past the robots' own values (UArm II torques ~1 N·m, SCARA ~10 N·m; speeds ~5 rad/s).
+MAX_WEIGHT = 1e6  # reward weights and the divergence penalty
+MAX_SPEED_BOUND = 1e4  # rad/s, max_speed
+MAX_ANGLE = 2 * math.pi  # rad, |q0| and |setpoint|: one turn either way
+MAX_SCALE = 1e3  # mass, inertia and friction scales
+MAX_TORQUE = 1e4  # N·m, torque limits and disturbance amplitudes
+MAX_PIXELS = 8192  # render width and height
+
+
+def _number(name: str, value, low: float = 0.0, strict: bool = False, high: float = math.inf) -> float:
+    """``value`` (a Python or numpy number, a 0-d array included) as a finite float in [``low``, ``high``]
+    (> ``low`` when ``strict``); a bool or a numeric string is refused. Errors name the argument."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+    if not ok or not np.isfinite(value) or value < low or (strict and value == low) or value > high:
+        rule = (f"> {low:g}" if strict else f">= {low:g}") + (f" and <= {high:g}" if high < math.inf else "")
         raise ValueError(f"{name} must be a finite number {rule}, found {value!r}")
     return float(value)
 
 
+def _at_most(name: str, values, bound: float, unit: str = "") -> None:
+    """Refuse a validated vector with an entry past ``bound`` in magnitude, naming the argument."""
+    if np.any(np.abs(np.asarray(values, float)) > bound):
+        raise ValueError(f"{name}: expected magnitudes <= {bound:g}{unit}, found {np.asarray(values).tolist()}")
+
+
 def _scale(name: str, value, n: int):
     """A mass or inertia scale: positive, a scalar or one per link (a zero mass has no dynamics)."""
-    arr = np.asarray(value, dtype=float) if not isinstance(value, (bool, str)) else np.array(np.nan)
+    try:
+        arr = np.asarray(value, dtype=float) if not isinstance(value, (bool, str)) else np.array(np.nan)
+    except (TypeError, ValueError):
+        arr = np.array(np.nan)
     if arr.ndim not in (0, 1) or (arr.ndim == 1 and arr.shape != (n,)) or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
         raise ValueError(f"{name}: expected a positive scalar or {n} positive values, found {value!r}")
+    _at_most(name, arr, MAX_SCALE)
     return value
 
 
@@ -114,6 +140,8 @@ class ArmEnv(gym.Env):
         self.active = np.asarray(active, bool)
         self.setpoint = joint_vector("setpoint", setpoint, n)
         self.q0 = joint_vector("q0", q0, n)
+        _at_most("setpoint", self.setpoint, MAX_ANGLE, " rad (one turn)")
+        _at_most("q0", self.q0, MAX_ANGLE, " rad (one turn)")
         # a domain's named plan is a function of the set-point and start (PPA's strokes depend on them)
         self.plan: tuple[Phase, ...] = validate_plan(plan(self.setpoint, self.q0) if callable(plan) else plan, self.active)
         if isinstance(load, bool):
@@ -121,15 +149,20 @@ class ArmEnv(gym.Env):
         self.load_range = load_range(load)
         self.scales = dict(mass_scale=_scale("mass_scale", mass_scale, n),
                            inertia_scale=_scale("inertia_scale", inertia_scale, n), friction_scale=friction_scale)
-        nominal_load = _number("nominal_load", nominal_load)
+        # the load the model assumes, a fraction of the rated payload like the plant's load (LoadModel)
+        nominal_load = _number("nominal_load", nominal_load, high=1.0)
         self.plane = plane
         self.plant_params: ArmParams = self.plant_at(self.load_range[0])  # validates scales and plane
+        _at_most("friction_scale", friction_scale, MAX_SCALE)
         self.nominal = NominalModel(robot.plant(float(nominal_load), plane=plane))
         self.nominal_load = float(nominal_load)
         self.torque_limits = joint_vector("torque_limits", robot.torque_limits if torque_limits is None
                                           else torque_limits, n)
         if np.any(self.torque_limits <= 0):
             raise ValueError(f"torque_limits must be > 0, found {self.torque_limits.tolist()}")
+        _at_most("torque_limits", self.torque_limits, MAX_TORQUE, " N·m")
+        if disturbance_amplitude is not None:
+            _at_most("disturbance_amplitude", _number("disturbance_amplitude", disturbance_amplitude), MAX_TORQUE, " N·m")
         timestep, self.frame_skip = self._timing(physics_timestep, frame_skip)
         hold_time = _number("hold_time", hold_time)
         if reference not in REFERENCES:
@@ -137,11 +170,12 @@ class ArmEnv(gym.Env):
         self.reference_mode = reference
         self.paper_joints = joints_of_paper_signals(self.active, paper_joints)
         self.disturbance = self.make_disturbance(disturbance, disturbance_amplitude)
-        self.weights = dict(tracking=_number("tracking_weight", tracking_weight),
-                            velocity=_number("velocity_weight", velocity_weight), torque=_number("torque_weight", torque_weight))
-        self.divergence_penalty = _number("divergence_penalty", divergence_penalty)
-        self.max_speed = _number("max_speed", max_speed, strict=True)
-        self.reset_noise_scale = _number("reset_noise_scale", reset_noise_scale)
+        self.weights = dict(tracking=_number("tracking_weight", tracking_weight, high=MAX_WEIGHT),
+                            velocity=_number("velocity_weight", velocity_weight, high=MAX_WEIGHT),
+                            torque=_number("torque_weight", torque_weight, high=MAX_WEIGHT))
+        self.divergence_penalty = _number("divergence_penalty", divergence_penalty, high=MAX_WEIGHT)
+        self.max_speed = _number("max_speed", max_speed, strict=True, high=MAX_SPEED_BOUND)
+        self.reset_noise_scale = _number("reset_noise_scale", reset_noise_scale, high=MAX_ANGLE)
 
         self.plan_table = PlanTable(self.plan, self.setpoint, n)
         self.duration = float(self.plan_table.end[-1] + hold_time)
@@ -160,12 +194,14 @@ class ArmEnv(gym.Env):
         self.render_mode = render_mode
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, found {render_mode!r}")
+        check_rendering(render_mode)  # an unknown MUJOCO_GL, or a window without a display: refused now
         for name, v in (("width", width), ("height", height)):
-            if not (isinstance(v, (int, np.integer)) and not isinstance(v, bool) and v >= 1):
-                raise ValueError(f"{name} must be an integer >= 1 (pixels), found {v!r}")
+            if not (isinstance(v, (int, np.integer)) and not isinstance(v, bool) and 1 <= v <= MAX_PIXELS):
+                raise ValueError(f"{name} must be an integer in [1, {MAX_PIXELS}] (pixels), found {v!r}")
         self.width, self.height = int(width), int(height)
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
         self._renderer = None
+        self._ended = False  # set by a terminated or truncated step, cleared by reset()
         self._start_episode(self.q0, self.load_range[0], np.zeros((self.episode_steps + 1, n)))
 
     def _timing(self, physics_timestep, frame_skip) -> tuple[float, int]:
@@ -227,8 +263,13 @@ class ArmEnv(gym.Env):
     def draw_episode(self, rng, options: dict, disturbance=None):
         """``(load, q0, w)`` of a new episode drawn from ``rng`` (:func:`~robustarms.envs.task.draw_episode`)
         under reset ``options`` (``load``, ``q0``; ``disturbance`` is resolved by the caller)."""
-        load = load_range(options["load"])[0] if options.get("load") is not None else None
+        load = options.get("load")
+        if load is not None and np.ndim(load) != 0:  # load_range would take a pair's low end silently
+            raise ValueError(f"reset option load must be one number, this episode's load, found {load!r}; the "
+                             f"env's load= keyword takes a (low, high) range to draw from")
+        load = load_range(load)[0] if load is not None else None
         q0 = joint_vector("q0", self.q0 if options.get("q0") is None else options["q0"], self.n)
+        _at_most("q0", q0, MAX_ANGLE, " rad (one turn)")
         return draw_episode(rng, self.load_range, q0, self.reset_noise_scale,
                             self.disturbance if disturbance is None else disturbance, load, self.duration, self.task.times)
 
@@ -293,6 +334,7 @@ class ArmEnv(gym.Env):
         dist = self.make_disturbance(options["disturbance"]) if "disturbance" in options else None
         load, q0, w = self.draw_episode(self.np_random, options, dist)
         self._start_episode(q0, load, w)
+        self._ended = False
         if self.render_mode == "human":
             self.render()
         q, qd = self.physics.q, self.physics.qd
@@ -301,6 +343,9 @@ class ArmEnv(gym.Env):
         return obs[0], self.task.info(zeros, zeros, [False], None, self.task.errors(obs)[0])
 
     def step(self, action):
+        if self._ended:  # Gymnasium does not stop it; past the horizon the task has no reference or disturbance
+            raise ResetNeeded("Cannot call env.step() on an episode that has ended (terminated or truncated); "
+                              "call env.reset() first")
         if np.iscomplexobj(action):
             raise ValueError(f"action must be real, found {action!r}")
         try:
@@ -323,6 +368,7 @@ class ArmEnv(gym.Env):
                                                                   _RUN if stable else ~_RUN, _RUN)
         if self.render_mode == "human":
             self.render()
+        self._ended = bool(diverged[0] or truncated[0])
         return obs[0], float(reward[0]), bool(diverged[0]), bool(truncated[0]), task.info(torque, w, diverged, terms, e)
 
     # --- rendering -------------------------------------------------------------------------------

@@ -45,6 +45,13 @@ _CLOCK = 1.0
 DEFAULT_THREADS: int | None = None
 
 
+MAX_ENVS = 65536  # instances: each holds its episode's disturbance table and a MuJoCo model (~100 kB together)
+
+
+def _is_seed(s) -> bool:
+    return isinstance(s, (int, np.integer)) and not isinstance(s, (bool, np.bool_)) and s >= 0
+
+
 class BatchedArmEnv(VectorEnv):
     """``num_envs`` instances of ``env_id`` (any robustarms id, with its keyword arguments).
 
@@ -78,8 +85,8 @@ class BatchedArmEnv(VectorEnv):
 
     def __init__(self, env_id: str, num_envs: int, threads: int | None = None,
                  instance_kwargs: Sequence[dict] | None = None, **kwargs):
-        if not (isinstance(num_envs, (int, np.integer)) and num_envs >= 1):
-            raise ValueError(f"num_envs must be an integer >= 1, found {num_envs!r}")
+        if not (isinstance(num_envs, (int, np.integer)) and not isinstance(num_envs, bool) and 1 <= num_envs <= MAX_ENVS):
+            raise ValueError(f"num_envs must be an integer in [1, {MAX_ENVS}], found {num_envs!r}")
         self.spec_id, self.kwargs = env_id, dict(kwargs)
         proto = gym.make(env_id, **kwargs).unwrapped
         self.proto = proto
@@ -172,15 +179,15 @@ class BatchedArmEnv(VectorEnv):
         if options is not None and not isinstance(options, dict):
             raise ValueError(f"reset options must be a dict of {', '.join(RESET_OPTIONS)}, reset_mask, found {options!r}")
         options = dict(options or {})
-        mask = np.asarray(options.pop("reset_mask", np.ones(self.num_envs, bool)), bool)
+        mask = self._reset_mask(options.pop("reset_mask", None))
         unknown = set(options) - set(RESET_OPTIONS)
         if unknown:
             raise ValueError(f"unknown reset options {sorted(unknown)}; allowed: {', '.join(RESET_OPTIONS)}, reset_mask")
         idx = np.flatnonzero(mask)
         seeds = [None] * self.num_envs if seed is None else (
-            [seed + i for i in range(self.num_envs)] if np.ndim(seed) == 0 else list(seed))
-        if len(seeds) != self.num_envs:
-            raise ValueError(f"seed: expected an int or {self.num_envs} seeds, found {len(seeds)}")
+            [seed + i for i in range(self.num_envs)] if _is_seed(seed) else list(seed) if np.ndim(seed) == 1 else None)
+        if seeds is None or len(seeds) != self.num_envs or not all(s is None or _is_seed(s) for s in seeds):
+            raise ValueError(f"seed: expected an integer >= 0 or a list of {self.num_envs} of them (or None), found {seed!r}")
         per = lambda key: (options[key] if isinstance(options.get(key), (list, tuple)) and  # noqa: E731
                            len(options[key]) == self.num_envs and key != "q0" else [options.get(key)] * self.num_envs)
         loads, dists, starts = per("load"), per("disturbance"), self._starts(options.get("q0"))
@@ -190,6 +197,16 @@ class BatchedArmEnv(VectorEnv):
         obs = self.task.observation(self.q, self.qd)
         zeros = np.zeros((self.num_envs, self.n))
         return obs, self.task.infos(zeros, zeros, np.zeros(self.num_envs, bool), None, self.task.errors(obs)[0])
+
+    def _reset_mask(self, mask) -> np.ndarray:
+        """The ``reset_mask`` option as (N,) bools (None: every instance), as Gymnasium's vector envs take it;
+        indices or another length are refused (``np.asarray(..., bool)`` would read [0, 2] as [False, True])."""
+        if mask is None:
+            return np.ones(self.num_envs, bool)
+        arr = np.asarray(mask)
+        if arr.dtype != bool or arr.shape != (self.num_envs,):
+            raise ValueError(f"reset_mask: expected {self.num_envs} bools (one per instance), found {mask!r}")
+        return arr
 
     def _starts(self, q0) -> list:
         """One start per instance from the ``q0`` option: shared (None, a scalar or one (n,) vector), or

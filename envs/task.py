@@ -17,6 +17,7 @@ The MuJoCo side (stepping, brakes) stays with the environments: :mod:`.physics` 
 from __future__ import annotations
 
 import numpy as np
+from gymnasium.error import ResetNeeded
 
 from . import task_kernel as kernel
 from .plans import Phase, departure_profile, quintic_profile
@@ -43,8 +44,11 @@ def load_range(load) -> tuple[float, float]:
     """``(low, high)`` of a load given as a number or a pair, with ``0 <= low <= high <= 1``: ε is the
     payload as a fraction of the robot's rated one (``LoadModel``: m_L = ε·mass_max), and above 1 it
     would extrapolate the payload model past what the papers' robots carry."""
+    if isinstance(load, np.ndarray) and load.ndim == 0:
+        load = load[()]
     lo, hi = (load, load) if np.ndim(load) == 0 else tuple(load) if len(load) == 2 else (None, None)
-    if lo is None or not all(isinstance(v, (int, float, np.floating, np.integer)) for v in (lo, hi)):
+    if lo is None or not all(isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, (bool, np.bool_))
+                             for v in (lo, hi)):
         raise ValueError(f"load must be a number or a (low, high) pair, found {load!r}")
     if not (np.isfinite(lo) and np.isfinite(hi)) or lo < 0 or hi < lo or hi > 1:
         raise ValueError(f"load must satisfy 0 <= low <= high <= 1 (ε, a fraction of the rated payload), found {load!r}")
@@ -225,15 +229,23 @@ class Task:
     def controls(self, a: np.ndarray):
         """``(torque, w)`` of float actions (N, n_active), which are clipped to [-1, 1] in place: the
         joint torques (N, n) and each instance's disturbance over the coming control period (N, n).
-        None, with nothing changed, if an action is not finite."""
+        None, with nothing changed, if an action is not finite. An instance whose episode has run past
+        its horizon (stepped on without a reset) raises :class:`gymnasium.error.ResetNeeded`."""
         if not self.compiled:
+            self._check_within_episode(np.any(self.step_count >= self.w.shape[1]))
             if not np.all(np.isfinite(a)):
                 return None
             np.clip(a, -1.0, 1.0, out=a)
             return self.torques(a), self.disturbance_now()
         torque, w = np.empty((self.num, self.n)), np.empty((self.num, self.n))
-        ok = kernel.controls(a, self._active_idx, self._active_limits, self.w, self.step_count, torque, w)
-        return (torque, w) if ok else None
+        status = kernel.controls(a, self._active_idx, self._active_limits, self.w, self.step_count, torque, w)
+        self._check_within_episode(status == kernel.PAST_END)
+        return (torque, w) if status == kernel.OK else None
+
+    def _check_within_episode(self, past_end: bool) -> None:
+        if past_end:
+            raise ResetNeeded(f"an instance's step count {int(self.step_count.max())} is past the episode's "
+                              f"{self.episode_steps} steps: call reset() before stepping an episode that has ended")
 
     def torques(self, a: np.ndarray) -> np.ndarray:
         """Joint torques (N, n) of normalized actions (N, n_active) already clipped to [-1, 1]."""

@@ -28,18 +28,25 @@ except ImportError:  # pragma: no cover - numba is a dependency; without it the 
 AVAILABLE = njit is not None
 # params of outcome(): the reward weights, the divergence bound, the reference mode, the horizon
 W_TRACKING, W_VELOCITY, W_TORQUE, PENALTY, MAX_SPEED, MEASURED, EPISODE_STEPS = range(7)
+# what controls() returns
+OK, NOT_FINITE, PAST_END = range(3)
 # columns of the timing table: phase start (s), duration (s), 1.0 where the profile is a step
 START, DURATION, STEP = range(3)
 
 
-def _controls(a, active_idx, limits, w_table, step_count, torque, w_now) -> bool:
+def _controls(a, active_idx, limits, w_table, step_count, torque, w_now) -> int:
     """Clip the actions (N, n_active) in place, write the joint torques (N, n) and each instance's
-    disturbance row (N, n); False (and nothing written) if an action is not finite."""
+    disturbance row (N, n); returns :data:`OK`, or with nothing written :data:`NOT_FINITE` if an action
+    is not finite, :data:`PAST_END` if an instance's step count is outside its disturbance table (an
+    ended episode stepped without a reset: numba does not check indices, so it would read past the
+    table's end)."""
     N, m = a.shape
     for i in range(N):
+        if step_count[i] < 0 or step_count[i] >= w_table.shape[1]:
+            return PAST_END
         for j in range(m):
             if not np.isfinite(a[i, j]):
-                return False
+                return NOT_FINITE
     n = torque.shape[1]
     for i in range(N):
         for j in range(n):
@@ -49,7 +56,7 @@ def _controls(a, active_idx, limits, w_table, step_count, torque, w_now) -> bool
             x = min(max(a[i, j], -1.0), 1.0)
             a[i, j] = x
             torque[i, active_idx[j]] = x * limits[j]
-    return True
+    return OK
 
 
 def _advance(run, step_count, time, dt, ends):

@@ -40,6 +40,34 @@ def env_kwarg(text: str) -> tuple[str, object]:
         return key, value  # a plain string such as disturbance=paper
 
 
+def kwargs_of(pairs: list[tuple[str, object]]) -> dict:
+    """The ``--env-kwarg`` pairs as keywords; a key given twice is refused (which value was meant?)."""
+    out = {}
+    for key, value in pairs:
+        if key in out:
+            raise ValueError(f"--env-kwarg {key} is given twice ({out[key]!r}, then {value!r}); give it once")
+        out[key] = value
+    return out
+
+
+def names(text: str, what: str, allow_empty: bool = False) -> list[str]:
+    """A comma-separated list of ids or policy names; a name given twice is refused (it would be scored twice
+    into one row). Empty entries are dropped where ``allow_empty`` (the caller refuses an empty list)."""
+    items = [p.strip() for p in text.split(",")]
+    items = [p for p in items if p] if allow_empty else items
+    repeated = sorted({p for p in items if items.count(p) > 1})
+    if repeated:
+        raise ValueError(f"{what} names {', '.join(map(repr, repeated))} more than once; list each once")
+    return items
+
+
+def check_address(backend: str, address: str | None) -> None:
+    """``--address`` is the Ray cluster's: refused with the local backend, which would ignore it."""
+    if address is not None and backend != "ray":
+        raise ValueError(f"--address {address!r} is a Ray cluster address, used only with --backend ray (found "
+                         f"--backend {backend})")
+
+
 def positive_int(text: str) -> int:
     try:
         value = int(text)
@@ -77,6 +105,18 @@ def check_writable(path: str | None, what: str, folder: bool = False) -> None:
         raise ValueError(f"{what} {path!r} cannot be created: {parent!r} is not a writable folder")
 
 
+def check_distinct(outputs: dict[str, str | None], inputs: dict[str, str | None] | None = None) -> None:
+    """Refuse, before any work, two outputs that are one file, or an output that is an input (paths
+    resolved, symlinks followed): writing one would destroy the other. Keys name the options."""
+    resolved = lambda items: [(what, os.path.realpath(p)) for what, p in items if p is not None]  # noqa: E731
+    outs, ins = resolved(outputs.items()), resolved((inputs or {}).items())
+    for i, (what, path) in enumerate(outs):
+        for other, other_path in outs[:i] + ins:
+            if path == other_path:
+                raise ValueError(f"{what} and {other} are the same file ({path}); writing one would destroy the "
+                                 f"other: give them different paths")
+
+
 def _can_create_in(folder: str) -> bool:
     """Whether a file can be made in ``folder`` (tried, not inferred from permissions: root passes
     ``os.access`` on read-only mounts and on /proc)."""
@@ -105,8 +145,8 @@ def cmd_compare(args) -> int:
     from .compare import compare, format_table
 
     check_writable(args.out, "--out", folder=True)
-    res = compare(args.env, [p.strip() for p in args.policies.split(",") if p.strip()], args.episodes, args.seed,
-                  args.out, dict(args.env_kwarg), full=args.full, progress=not args.quiet, force=args.force)
+    res = compare(args.env, names(args.policies, "--policies", allow_empty=True), args.episodes, args.seed,
+                  args.out, kwargs_of(args.env_kwarg), full=args.full, progress=not args.quiet, force=args.force)
     n = args.episodes
     print(f"{args.env}: {n} episode{'s' if n != 1 else ''} per policy, seeds {args.seed}..{args.seed + n - 1}")
     print(format_table(res["rows"]))
@@ -118,7 +158,7 @@ def cmd_eval(args) -> int:
     from .evaluate import evaluate
 
     check_writable(args.json, "--json")
-    row = evaluate(args.env, args.policy, args.episodes, args.seed, dict(args.env_kwarg), worst_case=not args.no_worst_case,
+    row = evaluate(args.env, args.policy, args.episodes, args.seed, kwargs_of(args.env_kwarg), worst_case=not args.no_worst_case,
                    robustness=not args.no_robustness, repetitions=args.repetitions, progress=not args.quiet,
                    force=args.force)
     width = max(len(k) for k in row)
@@ -136,8 +176,11 @@ def cmd_leaderboard(args) -> int:
 
     for path, what in ((args.out, "--out"), (args.markdown, "--markdown"), (args.readme, "--readme")):
         check_writable(path, what)
-    res = run_leaderboard(args.out, args.envs.split(",") if args.envs is not None else None,
-                          args.policies.split(",") if args.policies is not None else None, args.episodes, args.seed,
+    check_distinct({"--out": args.out, "--out's meta file": args.out + ".meta.json", "--markdown": args.markdown,
+                    "--readme": args.readme})
+    check_address(args.backend, args.address)
+    res = run_leaderboard(args.out, names(args.envs, "--envs") if args.envs is not None else None,
+                          names(args.policies, "--policies") if args.policies is not None else None, args.episodes, args.seed,
                           args.repetitions, args.population, args.iterations, args.workers, args.markdown, args.readme,
                           command=command_line(), progress=not args.quiet, backend=args.backend, address=args.address)
     print(f"wrote {args.out} ({len(res['rows'])} rows) in {res['wall_s']:.0f} s with {res['workers']} workers"
@@ -149,6 +192,7 @@ def cmd_bench(args) -> int:
     from .bench import bench
 
     check_writable(args.out, "--out")
+    check_distinct({"--out": args.out}, {"--leaderboard-meta": args.leaderboard_meta})
     out = bench(tiny=args.tiny, leaderboard_meta=args.leaderboard_meta, run_leaderboard=args.run_leaderboard,
                 progress=not args.quiet)
     results.atomic_write(args.out, json.dumps(jsonable(out), indent=2) + "\n")

@@ -15,6 +15,7 @@ import time
 import gymnasium as gym
 
 from robustarms.baselines import policy_names
+from robustarms.extras import require
 
 from . import results
 from .evaluate import check_env_id, evaluate
@@ -47,6 +48,10 @@ def jobs(envs: list[str], policies: list[str] | None, settings: dict) -> list[tu
                 out += [(e, a, settings) for a in shipped_agents(e)]
             elif p in registered or p in shipped_agents(e):
                 out.append((e, p, settings))
+    agents = sorted({p for _, p, _ in out if p not in registered})
+    if agents:
+        require("rl", f"scoring the shipped agents ({', '.join(agents)}; --policies {','.join(policy_names(default=True))} "
+                      f"scores the analytic laws alone)")
     steps = {e: gym.make(e).unwrapped.episode_steps for e in envs}
     out.sort(key=lambda j: -steps[j[0]])
     return out
@@ -79,10 +84,10 @@ def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None,
     if backend == "ray":
         check_ray()
     results.read(out)  # a malformed file is refused before any work
-    if readme is not None:
-        _readme_parts(readme)
     settings = dict(episodes=episodes, seed=seed, repetitions=repetitions, population=population, iterations=iterations)
     todo = jobs(list(E.ENV_IDS) if envs is None else list(envs), policies, settings)
+    if readme is not None:
+        _check_readme_keeps_rows(readme, out, {(e, p) for e, p, _ in todo})
     workers = max(1, min(workers or os.cpu_count() or 1, len(todo)))
     start = time.perf_counter()
     with tqdm(total=len(todo), desc="leaderboard", unit="pair", disable=not progress) as bar:
@@ -111,6 +116,28 @@ def _readme_parts(path: str) -> tuple[str, str]:
         raise ValueError(f"{path}: no {README_BEGIN} … {README_END} markers to put the table between")
     head, rest = text.split(README_BEGIN, 1)
     return head, rest.split(README_END, 1)[1]
+
+
+def readme_rows(path: str) -> set[tuple[str, str]]:
+    """The (env_id, policy) keys of the table between the README's markers."""
+    _, _ = _readme_parts(path)
+    with open(path, encoding="utf-8") as f:
+        table = f.read().split(README_BEGIN, 1)[1].split(README_END, 1)[0]
+    lines = [line for line in table.splitlines() if line.startswith("|")][2:]  # past the header and its rule
+    cells = [[c.strip() for c in line.strip("|").split("|")] for line in lines]
+    return {("robustarms/" + c[0], c[1]) for c in cells if len(c) >= 2}
+
+
+def _check_readme_keeps_rows(readme: str, out: str, new: set) -> None:
+    """Refuse, before any work, a README table that the written one would lose rows of: the table is
+    rewritten from ``out`` alone, so ``out`` (with this run's rows) must hold every row it shows."""
+    kept = {(r["env_id"], r["policy"]) for r in results.read(out)} | new
+    lost = sorted(readme_rows(readme) - kept)
+    if lost:
+        shown = ", ".join(f"{e.split('/')[-1]} {p}" for e, p in lost[:4]) + (" …" if len(lost) > 4 else "")
+        raise ValueError(f"--readme {readme}: its table has {len(lost)} row{'s' if len(lost) != 1 else ''} that {out} "
+                         f"will not hold ({shown}); the table is rewritten from --out alone, so pass the full "
+                         f"leaderboard as --out (its other rows are kept) or leave out --readme")
 
 
 def write_readme_table(path: str, table: str) -> None:

@@ -13,6 +13,7 @@ from robustarms.baselines import make_policy, policy_entry, policy_names, sb3_pr
 from robustarms.baselines.agent_inputs import AgentInputs, AgentPolicy
 from robustarms.baselines.registry import refuse_non_finite
 from robustarms.baselines.residual import ResidualPolicy
+from robustarms.extras import require
 
 SB3_ALGOS = ("PPO", "SAC", "TD3")
 
@@ -96,6 +97,8 @@ def load_policy(name_or_path: str, env, force: bool = False) -> LoadedPolicy:
             raise ValueError(f"{os.path.join(folder, 'inputs.json')} does not describe this model's inputs: {e}") from None
     _check_spaces(model, env, path)
     kind = _read(folder, "kind.txt") or "rl"
+    if kind not in AGENT_KINDS:
+        raise ValueError(f"{os.path.join(folder, 'kind.txt')} says {kind!r}; an agent's kind is one of {', '.join(AGENT_KINDS)}")
     given = _read(folder, "name.txt")
     name = given if shipped else (f"{given}@{os.path.basename(folder)}" if given else os.path.basename(folder) or algo.lower())
     if not name.isprintable() or "," in name:  # it names CSV rows and figure files
@@ -103,32 +106,56 @@ def load_policy(name_or_path: str, env, force: bool = False) -> LoadedPolicy:
                          f"control character; rename the folder or name.txt")
     residual = _read(folder, "residual.json")
     if residual:
-        spec = json.loads(residual)  # base None: a plain agent acting on a fraction of the torque range
+        spec = _residual_spec(os.path.join(folder, "residual.json"), residual)
         model = ResidualPolicy(model, make_policy(spec["base"], env) if spec["base"] else None, spec["scale"])
         kind = "residual" if spec["base"] and kind == "rl" else kind  # a robust residual stays robust
     return LoadedPolicy(model, name, kind)
 
 
+AGENT_KINDS = ("rl", "residual", "robust")  # what kind.txt may say (robustarms train writes one of them)
+
+
+def _residual_spec(path: str, text: str) -> dict:
+    """residual.json: ``{"base": a registered base law or null, "scale": a number}``, refused otherwise."""
+    bases = policy_names(residual_base=True)
+    try:
+        spec = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{path} is not valid JSON ({e})") from None
+    ok = (isinstance(spec, dict) and set(spec) == {"base", "scale"} and (spec["base"] is None or spec["base"] in bases)
+          and isinstance(spec["scale"], (int, float)) and not isinstance(spec["scale"], bool))
+    if not ok:
+        raise ValueError(f"{path}: expected {{\"base\": null or one of {', '.join(bases)}, \"scale\": a number}}, "
+                         f"found {text!r}")
+    return spec
+
+
 def _check_trained_on(folder: str, env_id: str, path: str, force: bool) -> None:
-    text = _read(folder, "config.yml")
-    if text is None or force:
+    """Refuse, unless ``force``, a model whose config.yml names another id, or that has none to say (spaces
+    can fit across configurations: an AAP agent scored on APA ended 721° off)."""
+    if force:
         return
+    text = _read(folder, "config.yml")
     import yaml
 
     try:
-        trained = (yaml.safe_load(text) or {}).get("env_id")
-    except yaml.YAMLError:
-        trained = None
+        config = yaml.safe_load(text) if text is not None else None
+    except yaml.YAMLError as e:
+        raise ValueError(f"{os.path.join(folder, 'config.yml')} is not valid YAML ({' '.join(str(e).split())}); "
+                         f"pass --force (force=True) to evaluate the model anyway") from None
+    trained = config.get("env_id") if isinstance(config, dict) else None
+    if not trained:
+        raise ValueError(f"model {path!r} has no config.yml naming the id it was trained on (robustarms train writes "
+                         f"one); pass --force (force=True) to evaluate it on {env_id} anyway")
     if trained and env_id and trained != env_id:
         raise ValueError(f"model {path!r} was trained on {trained}, not {env_id} (its config.yml says so); "
                          f"pass --force (force=True) to evaluate it there anyway")
 
 
 def _load_sb3(path: str):
-    try:
-        import stable_baselines3 as sb3
-    except ImportError as e:
-        raise ValueError("loading a saved model needs the rl extra: pip install 'robustarms[rl]'") from e
+    require("rl", f"loading the saved model {path!r}")
+    import stable_baselines3 as sb3
+
     hint = _read(os.path.dirname(path), "algo.txt")
     algos = [hint.upper()] if hint else list(SB3_ALGOS)
     errors = []

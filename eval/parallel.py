@@ -49,7 +49,31 @@ def share_cores(threads: int) -> None:
     torch.set_num_threads(threads)
 
 
-def _worker_init(threads: int) -> None:
+def die_with_parent(parent: int) -> None:
+    """End this worker when its parent ends, however it ends (SIGKILL included, where no handler of the
+    parent runs): Linux's parent-death signal, and a thread watching the parent's pid (other systems,
+    and a parent that ended before the signal was set). Without it a killed leaderboard left its
+    workers (~430 MB each) blocked on the pipe for minutes."""
+    import ctypes
+    import threading
+    import time
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, 9)  # PR_SET_PDEATHSIG, SIGKILL
+    except (OSError, AttributeError):  # pragma: no cover - not Linux: the watcher alone
+        pass
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="die-with-parent", daemon=True).start()
+
+
+def _worker_init(threads: int, parent: int) -> None:
+    die_with_parent(parent)
     _ignore_sigint()
     share_cores(threads)
 
@@ -70,7 +94,7 @@ def _local(fn, jobs, workers):
     # spawn, not fork: a forked child inherits mujoco.rollout's thread pool without its threads and hangs
     threads = max(1, (os.cpu_count() or 1) // workers)
     pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=_worker_init,
-                               initargs=(threads,))
+                               initargs=(threads, os.getpid()))
     try:
         for f in as_completed([pool.submit(fn, j) for j in jobs]):
             yield f.result()

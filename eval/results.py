@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import datetime
 import fcntl
 import io
 import math
@@ -44,10 +45,14 @@ def read(path: str) -> list[dict]:
         raise LeaderboardError(f"{path}: a folder, not a leaderboard CSV")
     try:
         with open(path, newline="", encoding="utf-8") as f:
-            rows = list(csv.reader(f))
+            text = f.read()
+        rows = list(csv.reader(io.StringIO(text)))
     except (UnicodeDecodeError, csv.Error) as e:
         raise LeaderboardError(f"{path}: not a text CSV ({type(e).__name__}: {e}); not a leaderboard, not "
                                f"overwriting it") from None
+    if text and not text.endswith("\n"):  # every write ends its last row; a file cut mid-field does not
+        raise LeaderboardError(f"{path}: line {len(rows)} ends without a newline (the file was cut short?); "
+                               f"not overwriting it")
     if not rows:
         raise LeaderboardError(f"{path}: empty file, not a leaderboard (expected the header {','.join(COLUMNS)})")
     header = tuple(RENAMED.get(c, c) for c in rows[0])
@@ -63,12 +68,41 @@ def read(path: str) -> list[dict]:
         if len(r) != len(header):
             raise LeaderboardError(f"{path}: line {i} has {len(r)} fields but the header has {len(header)}; not overwriting it")
         row = dict(zip(header, r, strict=True))
+        _check_row(path, i, row, header)
         key = (row["env_id"], row["policy"])
         if key in seen:
             raise LeaderboardError(f"{path}: line {i} repeats the row for {key}; not overwriting it")
         seen.add(key)
         out.append(row)
     return out
+
+
+NUMBERS = COLUMNS[COLUMNS.index("episodes"):COLUMNS.index("robustness_error_deg") + 1]  # nan/inf allowed
+INTEGERS = ("episodes", "seed")
+
+
+def _check_row(path: str, line: int, row: dict, header: tuple) -> None:
+    """Refuse a row that no leaderboard run writes, naming its line: the header again, an unknown id or
+    kind, a non-number in a numeric column, a time that is not ISO 8601."""
+    where = f"{path}: line {line}"
+    if tuple(row.values()) == header:
+        raise LeaderboardError(f"{where} repeats the header; not overwriting it")
+    if row["env_id"] not in E.ALL_IDS:
+        raise LeaderboardError(f"{where}: unknown env_id {row['env_id']!r}; not overwriting it")
+    if row["kind"] not in KINDS:
+        raise LeaderboardError(f"{where}: kind {row['kind']!r} is not one of {', '.join(KINDS)}; not overwriting it")
+    for c in NUMBERS:
+        try:
+            x = float(row[c])
+        except ValueError:
+            raise LeaderboardError(f"{where}: {c} {row[c]!r} is not a number; not overwriting it") from None
+        if c in INTEGERS and not (math.isfinite(x) and x == int(x) and x >= 0):
+            raise LeaderboardError(f"{where}: {c} {row[c]!r} is not an integer >= 0; not overwriting it")
+    try:
+        datetime.datetime.fromisoformat(row["created_at"])
+    except ValueError:
+        raise LeaderboardError(f"{where}: created_at {row['created_at']!r} is not an ISO 8601 time; "
+                               f"not overwriting it") from None
 
 
 def _with_added(header: tuple, rows: list, missing: list) -> tuple[tuple, list]:
@@ -103,7 +137,10 @@ def _fmt(v) -> str:
 
 
 def atomic_write(path: str, text: str) -> None:
-    folder = os.path.dirname(os.path.abspath(path))
+    """Write ``text`` to ``path`` through a temporary file renamed over it; a symlink is followed, so its
+    target is replaced and the link kept."""
+    path = os.path.realpath(path)
+    folder = os.path.dirname(path)
     os.makedirs(folder, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=os.path.basename(path), dir=folder)
     try:

@@ -14,6 +14,7 @@ robustarms.train.commands.
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 
 from robustarms import __version__
@@ -31,16 +32,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (a ``timeout``, a cancelled job) raised where the program is, as Ctrl-C is: every handler
+    of KeyboardInterrupt (stopping workers, saving a model) runs for it too."""
+
+
+def _raise_terminated(signum, frame):
+    raise Terminated()
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    previous = signal.signal(signal.SIGTERM, _raise_terminated)
     try:
         return args.func(args)
     except ValueError as e:  # bad input: one clear line, no traceback
         print(f"robustarms {args.command}: error: {e}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:  # Ctrl-C: what finished is written (results are merged as they finish)
-        print(f"robustarms {args.command}: interrupted; results finished before it are kept", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:  # Ctrl-C or SIGTERM: what finished is written (results are merged as they finish)
+        how, code = ("terminated", 143) if isinstance(e, Terminated) else ("interrupted", 130)
+        print(f"robustarms {args.command}: {how}; results finished before it are kept", file=sys.stderr)
+        return code
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

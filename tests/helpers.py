@@ -123,3 +123,52 @@ def tracking_summary(ep: dict) -> dict:
     final = np.max(np.abs(ep["q"][-1] - ep["final_targets"]))
     return {"rms_error_deg": float(np.rad2deg(rms)), "max_error_deg": float(np.rad2deg(np.max(np.abs(e)))),
             "final_error_deg": float(np.rad2deg(final)), "diverged": ep["diverged"]}
+
+
+# The CLI in a child process with Ctrl-C working even where this process ignores SIGINT (pytest started as a
+# background job: the child inherits SIG_IGN and Python then installs no KeyboardInterrupt handler).
+CLI_CHILD = ("import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+             "from robustarms.cli import main; sys.exit(main(sys.argv[1:]))")
+
+
+class cli_process:
+    """``with cli_process(argv) as proc:`` — ``robustarms argv`` as a child; killed (with its process
+    group: pool workers included) on leaving the block, however the test ended."""
+
+    def __init__(self, argv: list[str], **popen):
+        self.argv, self.popen = argv, popen
+
+    def __enter__(self):
+        import os
+        import subprocess
+        import sys
+
+        env = {**os.environ, "PYTHONWARNINGS": "ignore", **self.popen.pop("env", {})}
+        self.proc = subprocess.Popen([sys.executable, "-c", CLI_CHILD, *self.argv], stderr=subprocess.PIPE, text=True,
+                                     env=env, start_new_session=True, **self.popen)
+        return self.proc
+
+    def __exit__(self, *exc):
+        import os
+        import signal
+
+        try:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        self.proc.wait()
+        return False
+
+
+def wait_for(condition, what: str, timeout: float = 600.0, every: float = 0.2):
+    """Poll ``condition()`` until it is truthy (returned); a generous ``timeout`` only to end a hung test,
+    never a speed bound."""
+    import time
+
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = condition()
+        if value:
+            return value
+        time.sleep(every)
+    raise AssertionError(f"{what}: not seen within {timeout:.0f} s")

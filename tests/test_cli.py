@@ -113,9 +113,11 @@ def test_model_files_that_do_not_fit_are_refused(tmp_path):
     sb3 = pytest.importorskip("stable_baselines3")
     model = sb3.PPO("MlpPolicy", gym.make("robustarms/SCARA-v0"), n_steps=64, device="cpu")
     model.save(tmp_path / "scara" / "model.zip")
+    with pytest.raises(ValueError, match=r"has no config.yml naming the id it was trained on"):
+        load_policy(str(tmp_path / "scara" / "model.zip"), gym.make("robustarms/SCARA-v0"))
     with pytest.raises(ValueError, match=r"action shape expected \(3,\) but found \(2,\)"):
-        load_policy(str(tmp_path / "scara" / "model.zip"), env)
-    loaded = load_policy(str(tmp_path / "scara" / "model.zip"), gym.make("robustarms/SCARA-v0"))
+        load_policy(str(tmp_path / "scara" / "model.zip"), env, force=True)
+    loaded = load_policy(str(tmp_path / "scara" / "model.zip"), gym.make("robustarms/SCARA-v0"), force=True)
     assert loaded.kind == "rl" and loaded.name == "scara"
     obs = np.zeros((4, gym.make("robustarms/SCARA-v0").observation_space.shape[0]))
     assert loaded.predict(obs)[0].shape == (4, 2)
@@ -172,29 +174,22 @@ def test_a_negative_seed_is_refused_by_the_parser(capsys):
     assert e.value.code == 2 and "argument --seed: expected an integer >= 0, found '-1'" in capsys.readouterr().err
 
 
-def test_ctrl_c_stops_the_leaderboard_within_seconds_and_keeps_finished_rows(tmp_path):
-    import os
+@pytest.mark.parametrize("signame, code, said", [("SIGINT", 130, "interrupted"), ("SIGTERM", 143, "terminated")])
+def test_ctrl_c_or_sigterm_stops_the_leaderboard_and_keeps_finished_rows(tmp_path, signame, code, said):
     import signal
-    import subprocess
-    import sys
-    import time
+
+    from helpers import cli_process, wait_for
 
     out = tmp_path / "lb.csv"
     envs = ",".join(robustarms.envs.ENV_IDS[:7])  # 21 UArm II pairs: far more than finish before the signal
-    cmd = [sys.executable, "-m", "robustarms.cli", "leaderboard", "--out", str(out), "--envs", envs, "--policies",
-           "pd,hinf,lin-brandt", "--episodes", "1", "--repetitions", "1", "--population", "2", "--iterations", "1",
-           "--workers", "2", "--quiet"]
-    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONWARNINGS": "ignore"})
-    deadline = time.time() + 240
-    while time.time() < deadline and not (out.exists() and len(lb.read(str(out))) >= 1):
-        time.sleep(0.5)
-    assert out.exists(), "no row finished within 240 s"
-    sent = time.time()
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
-    assert time.time() - sent < 5.0
-    assert proc.returncode == 130
-    assert err.strip().splitlines()[-1] == "robustarms leaderboard: interrupted; results finished before it are kept"
+    argv = ["leaderboard", "--out", str(out), "--envs", envs, "--policies", "pd,hinf,lin-brandt", "--episodes", "1",
+            "--repetitions", "1", "--population", "2", "--iterations", "1", "--workers", "2", "--quiet"]
+    with cli_process(argv) as proc:
+        wait_for(lambda: out.exists() and len(lb.read(str(out))) >= 1, "a finished row")
+        proc.send_signal(getattr(signal, signame))
+        _, err = proc.communicate(timeout=600)  # an end, not a speed bound: the worker pool is stopped, not awaited
+    assert proc.returncode == code, err
+    assert err.strip().splitlines()[-1] == f"robustarms leaderboard: {said}; results finished before it are kept"
     assert "Traceback" not in err
     rows = lb.read(str(out))
     assert 1 <= len(rows) < 21

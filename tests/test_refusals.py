@@ -17,6 +17,7 @@ from robustarms.cli import main
 
 A, P, S = "robustarms/UArmII-AAA-v1", "robustarms/UArmII-PAP-v1", "robustarms/SCARA-v1"
 NAN, INF = float("nan"), float("inf")
+LB = (__import__("pathlib").Path(__file__).resolve().parents[1] / "leaderboard.csv").read_bytes()
 VALID_KW = r"valid: config, disturbance"
 
 ENV = [  # (id, keywords)
@@ -30,26 +31,26 @@ ENV = [  # (id, keywords)
     ((A, {"friction_scale": ""}), r"friction_scale: expected finite non-negative numbers \(a scalar or 3 values\), found ''"),
     ((A, {"config": "PAP"}), r"config='PAP' contradicts the id, whose configuration is AAA; make robustarms/UArmII-PAP-v1"),
     ((A, {"config": "XYZ"}), r"AAA, AAP, APA, PAA, APP, PAP, PPA"),
-    ((A, {"max_speed": 0}), r"max_speed must be a finite number > 0, found 0"),
-    ((A, {"max_speed": -1}), r"max_speed must be a finite number > 0, found -1"),
-    ((A, {"max_speed": NAN}), r"max_speed must be a finite number > 0, found nan"),
-    ((A, {"max_speed": INF}), r"max_speed must be a finite number > 0, found inf"),
-    ((A, {"max_speed": "abc"}), r"max_speed must be a finite number > 0, found 'abc'"),
-    ((A, {"max_speed": True}), r"max_speed must be a finite number > 0, found True"),
+    ((A, {"max_speed": 0}), r"max_speed must be a finite number > 0 and <= [^,]+, found 0"),
+    ((A, {"max_speed": -1}), r"max_speed must be a finite number > 0 and <= [^,]+, found -1"),
+    ((A, {"max_speed": NAN}), r"max_speed must be a finite number > 0 and <= [^,]+, found nan"),
+    ((A, {"max_speed": INF}), r"max_speed must be a finite number > 0 and <= [^,]+, found inf"),
+    ((A, {"max_speed": "abc"}), r"max_speed must be a finite number > 0 and <= [^,]+, found 'abc'"),
+    ((A, {"max_speed": True}), r"max_speed must be a finite number > 0 and <= [^,]+, found True"),
     ((A, {"hold_time": "x"}), r"hold_time must be a finite number >= 0, found 'x'"),
     ((A, {"hold_time": -1}), r"hold_time must be a finite number >= 0, found -1"),
     ((A, {"hold_time": NAN}), r"hold_time must be a finite number >= 0, found nan"),
-    ((A, {"tracking_weight": -1.0}), r"tracking_weight must be a finite number >= 0, found -1.0"),
-    ((A, {"tracking_weight": "x"}), r"tracking_weight must be a finite number >= 0, found 'x'"),
-    ((A, {"velocity_weight": INF}), r"velocity_weight must be a finite number >= 0, found inf"),
-    ((A, {"velocity_weight": -1}), r"velocity_weight must be a finite number >= 0, found -1"),
-    ((A, {"torque_weight": NAN}), r"torque_weight must be a finite number >= 0, found nan"),
-    ((A, {"torque_weight": True}), r"torque_weight must be a finite number >= 0, found True"),
-    ((A, {"divergence_penalty": -100.0}), r"divergence_penalty must be a finite number >= 0, found -100.0"),
-    ((A, {"divergence_penalty": NAN}), r"divergence_penalty must be a finite number >= 0, found nan"),
-    ((A, {"reset_noise_scale": -0.1}), r"reset_noise_scale must be a finite number >= 0, found -0.1"),
-    ((A, {"reset_noise_scale": INF}), r"reset_noise_scale must be a finite number >= 0, found inf"),
-    ((A, {"reset_noise_scale": "x"}), r"reset_noise_scale must be a finite number >= 0, found 'x'"),
+    ((A, {"tracking_weight": -1.0}), r"tracking_weight must be a finite number >= 0 and <= [^,]+, found -1.0"),
+    ((A, {"tracking_weight": "x"}), r"tracking_weight must be a finite number >= 0 and <= [^,]+, found 'x'"),
+    ((A, {"velocity_weight": INF}), r"velocity_weight must be a finite number >= 0 and <= [^,]+, found inf"),
+    ((A, {"velocity_weight": -1}), r"velocity_weight must be a finite number >= 0 and <= [^,]+, found -1"),
+    ((A, {"torque_weight": NAN}), r"torque_weight must be a finite number >= 0 and <= [^,]+, found nan"),
+    ((A, {"torque_weight": True}), r"torque_weight must be a finite number >= 0 and <= [^,]+, found True"),
+    ((A, {"divergence_penalty": -100.0}), r"divergence_penalty must be a finite number >= 0 and <= [^,]+, found -100.0"),
+    ((A, {"divergence_penalty": NAN}), r"divergence_penalty must be a finite number >= 0 and <= [^,]+, found nan"),
+    ((A, {"reset_noise_scale": -0.1}), r"reset_noise_scale must be a finite number >= 0 and <= [^,]+, found -0.1"),
+    ((A, {"reset_noise_scale": INF}), r"reset_noise_scale must be a finite number >= 0 and <= [^,]+, found inf"),
+    ((A, {"reset_noise_scale": "x"}), r"reset_noise_scale must be a finite number >= 0 and <= [^,]+, found 'x'"),
     ((A, {"load": True}), r"load must be a number or a \(low, high\) pair in \[0, 1\], found True"),
     ((A, {"load": -0.1}), r"load must satisfy 0 <= low <= high <= 1 \(ε, a fraction of the rated payload\), found -0.1"),
     ((A, {"load": 1.5}), r"load must satisfy 0 <= low <= high <= 1 .*found 1.5"),
@@ -82,13 +83,13 @@ ENV = [  # (id, keywords)
     ((A, {"friction_scale": -1}), r"friction_scale: expected finite non-negative values but found \[-1.0"),
     ((A, {"torque_limits": [1, 2]}), r"torque_limits: expected a finite scalar or 3 values but found \[1, 2\]"),
     ((A, {"torque_limits": -1}), r"torque_limits must be > 0, found \[-1.0, -1.0, -1.0\]"),
-    ((A, {"width": 0}), r"width must be an integer >= 1 \(pixels\), found 0"),
-    ((A, {"width": 1.5}), r"width must be an integer >= 1 \(pixels\), found 1.5"),
-    ((A, {"height": -5}), r"height must be an integer >= 1 \(pixels\), found -5"),
-    ((A, {"height": "x"}), r"height must be an integer >= 1 \(pixels\), found 'x'"),
+    ((A, {"width": 0}), r"width must be an integer in \[1, 8192\] \(pixels\), found 0"),
+    ((A, {"width": 1.5}), r"width must be an integer in \[1, 8192\] \(pixels\), found 1.5"),
+    ((A, {"height": -5}), r"height must be an integer in \[1, 8192\] \(pixels\), found -5"),
+    ((A, {"height": "x"}), r"height must be an integer in \[1, 8192\] \(pixels\), found 'x'"),
     ((A, {"render_mode": "human3"}), r"render_mode must be one of \['human', 'rgb_array'\] or None, found 'human3'"),
-    ((S, {"nominal_load": "x"}), r"nominal_load must be a finite number >= 0, found 'x'"),
-    ((S, {"nominal_load": -1}), r"nominal_load must be a finite number >= 0, found -1"),
+    ((S, {"nominal_load": "x"}), r"nominal_load must be a finite number >= 0 and <= [^,]+, found 'x'"),
+    ((S, {"nominal_load": -1}), r"nominal_load must be a finite number >= 0 and <= [^,]+, found -1"),
     ((S, {"duration": 0}), r"duration must be a finite number > 0, found 0"),
     ((S, {"hold_time": "x"}), r"hold_time must be a finite number >= 0, found 'x'"),
     ((A, {"physics_timestep": -0.001}), r"physics_timestep must be a number > 0 \(s\) or None, found -0.001"),
@@ -100,6 +101,30 @@ ENV = [  # (id, keywords)
     ((A, {"reference": "loose"}), r"reference must be one of measured, rest, found 'loose'"),
     ((A, {"paper_joints": "all"}), r"paper_joints must be one of active, ends, found 'all'"),
     ((A, {"paper_joints": 1}), r"paper_joints must be one of active, ends, found 1"),
+    # magnitudes no arm has, and numbers given as bools or strings (issue 32)
+    ((A, {"q0": 1e300}), r"q0: expected magnitudes <= 6.28319 rad \(one turn\)"),
+    ((A, {"q0": [0, 0, 7.0]}), r"q0: expected magnitudes <= 6.28319 rad"),
+    ((A, {"setpoint": -1e9}), r"setpoint: expected magnitudes <= 6.28319 rad"),
+    ((S, {"nominal_load": 1e9}), r"nominal_load must be a finite number >= 0 and <= 1, found 1000000000.0"),
+    ((S, {"nominal_load": 1.5}), r"nominal_load must be a finite number >= 0 and <= 1, found 1.5"),
+    ((S, {"nominal_load": True}), r"nominal_load must be a finite number >= 0 and <= 1, found True"),
+    ((A, {"width": 100000, "render_mode": "rgb_array"}), r"width must be an integer in \[1, 8192\] \(pixels\), found 100000"),
+    ((A, {"height": True}), r"height must be an integer in \[1, 8192\]"),
+    ((A, {"mass_scale": 1e12}), r"mass_scale: expected magnitudes <= 1000"),
+    ((A, {"inertia_scale": [1, 1, 5000]}), r"inertia_scale: expected magnitudes <= 1000"),
+    ((A, {"friction_scale": 1e12}), r"friction_scale: expected magnitudes <= 1000"),
+    ((A, {"torque_limits": 1e12}), r"torque_limits: expected magnitudes <= 10000 N·m"),
+    ((A, {"disturbance_amplitude": 1e12}), r"disturbance_amplitude: expected magnitudes <= 10000 N·m"),
+    ((A, {"disturbance_amplitude": "0.1"}), r"disturbance_amplitude must be a finite number >= 0, found '0.1'"),
+    ((A, {"max_speed": 1e300}), r"max_speed must be a finite number > 0 and <= 10000, found 1e\+300"),
+    ((A, {"max_speed": "3"}), r"max_speed must be a finite number > 0 and <= 10000, found '3'"),
+    ((A, {"tracking_weight": 1e300}), r"tracking_weight must be a finite number >= 0 and <= 1e\+06"),
+    ((A, {"divergence_penalty": 1e12}), r"divergence_penalty must be a finite number >= 0 and <= 1e\+06"),
+    ((A, {"reset_noise_scale": 1e9}), r"reset_noise_scale must be a finite number >= 0 and <= 6.28319"),
+    ((A, {"hold_time": "1"}), r"hold_time must be a finite number >= 0, found '1'"),
+    ((A, {"load": False}), r"load must be a number or a \(low, high\) pair in \[0, 1\], found False"),
+    ((A, {"load": (True, 1)}), r"load must be a number or a \(low, high\) pair, found \(True, 1\)"),
+    ((A, {"load": np.array([0.1, 2.0])}), r"load must satisfy 0 <= low <= high <= 1"),
 ]
 
 RESET = [  # (id, options)
@@ -114,6 +139,10 @@ RESET = [  # (id, options)
     ((A, {"reset_mask": [True]}), r"unknown reset options \['reset_mask'\]"),
     ((A, "notadict"), r"reset options must be a dict of load, q0, disturbance, found 'notadict'"),
     ((A, [("load", 0.5)]), r"reset options must be a dict"),
+    ((A, {"load": (0.2, 0.5)}), r"reset option load must be one number, this episode's load, found \(0.2, 0.5\)"),
+    ((A, {"load": True}), r"load must be a number or a \(low, high\) pair, found True"),
+    ((A, {"q0": 1e300}), r"q0: expected magnitudes <= 6.28319 rad"),
+    ((S, {"q0": [0, -10]}), r"q0: expected magnitudes <= 6.28319 rad"),
 ]
 
 ACTION = [  # (id, action) on a reset single env
@@ -137,6 +166,22 @@ BATCHED = [  # (id, reset options or None, actions or None) on BatchedArmEnv(id,
     ((A, None, np.full((2, 3), 1j)), r"actions must be real"),
     ((A, {"mass": 1}, None), r"unknown reset options \['mass'\]; allowed: load, q0, disturbance, reset_mask"),
     ((A, "x", None), r"reset options must be a dict"),
+    ((A, {"reset_mask": [0, 1]}, None), r"reset_mask: expected 2 bools \(one per instance\), found \[0, 1\]"),
+    ((A, {"reset_mask": [True]}, None), r"reset_mask: expected 2 bools"),
+    ((A, {"reset_mask": "yes"}, None), r"reset_mask: expected 2 bools"),
+    ((A, {"load": [0.2, 0.5, 0.7]}, None), r"reset option load must be one number"),
+    ((A, {"q0": np.full((2, 3), 9.0)}, None), r"q0: expected magnitudes <= 6.28319 rad"),
+]
+
+BATCHED_NEW = [  # BatchedArmEnv(id, num_envs) and its reset seeds
+    ((A, True, None), r"num_envs must be an integer in \[1, 65536\], found True"),
+    ((A, 10**7, None), r"num_envs must be an integer in \[1, 65536\], found 10000000"),
+    ((A, 2.0, None), r"num_envs must be an integer in \[1, 65536\], found 2.0"),
+    ((A, 2, -1), r"seed: expected an integer >= 0 or a list of 2 of them \(or None\), found -1"),
+    ((A, 2, "x"), r"seed: expected an integer >= 0 or a list of 2 of them"),
+    ((A, 2, [0, -3]), r"seed: expected an integer >= 0 or a list of 2 of them"),
+    ((A, 2, [0, 1, 2]), r"seed: expected an integer >= 0 or a list of 2 of them"),
+    ((A, 2, True), r"seed: expected an integer >= 0 or a list of 2 of them"),
 ]
 
 
@@ -189,7 +234,7 @@ HYPERPARAMS = [  # the text of a hyperparameter file for ppo on AAA (None: the f
     ("default: {policy: MlpPolicy, action_noise_std: x}\n", r"hyperparameter action_noise_std must be a number >= 0, found 'x'"),
     ("default: {policy: MlpPolicy, env_kwargs: [1]}\n", r"hyperparameter env_kwargs must be a mapping, found \[1\]"),
     ("default: {policy: MlpPolicy, env_kwargs: {lod: 1}}\n", r"unknown keyword argument 'lod' for UArmIIEnv"),
-    ("default: {policy: MlpPolicy, env_kwargs: {max_speed: -1}}\n", r"max_speed must be a finite number > 0, found -1"),
+    ("default: {policy: MlpPolicy, env_kwargs: {max_speed: -1}}\n", r"max_speed must be a finite number > 0 and <= [^,]+, found -1"),
     ("default: {policy: MlpPolicy, features: errors}\n", r"features must be one of raw, error, error_integral, error_fine, found 'errors'"),
     ("default: {policy: MlpPolicy, reward: {bonus: 1}}\n", r"reward: unknown keys \['bonus'\]; valid: abs_weight"),
     ("default: {policy: MlpPolicy, reward: {abs_weight: -1}}\n", r"reward: abs_weight must be a finite number >= 0, found -1"),
@@ -227,7 +272,7 @@ CLI = [  # argv (exit code 2, the message on stderr)
     (["eval", "--env", A, "--policy", "pd", "--env-kwarg", "=1"], r"--env-kwarg expects key=value with a keyword name, found '=1'"),
     (["eval", "--env", A, "--policy", "pd", "--env-kwarg", "load"], r"--env-kwarg expects key=value, found 'load'"),
     (["eval", "--env", A, "--policy", "pd", "--env-kwarg", "hold_time=x"], r"hold_time must be a finite number >= 0, found 'x'"),
-    (["eval", "--env", A, "--policy", "pd", "--env-kwarg", "max_speed=abc"], r"max_speed must be a finite number > 0, found 'abc'"),
+    (["eval", "--env", A, "--policy", "pd", "--env-kwarg", "max_speed=abc"], r"max_speed must be a finite number > 0 and <= [^,]+, found 'abc'"),
     (["eval", "--env", S, "--policy", "pd", "--env-kwarg", "q0=abc"], r"q0: expected a finite scalar or 2 values but found 'abc'"),
     (["eval", "--env", A, "--policy", "pd", "--seed", "-1"], r"argument --seed: expected an integer >= 0, found '-1'"),
     (["eval", "--env", A, "--policy", "pd", "--seed", "x"], r"argument --seed: expected an integer >= 0, found 'x'"),
@@ -259,7 +304,7 @@ CLI = [  # argv (exit code 2, the message on stderr)
     (["train", "--algo", "ppo", "--env", A, "--timesteps", "-5"], r"argument --timesteps: expected an integer >= 1"),
     (["train", "--algo", "ppo", "--env", A, "--scale", "-1"], r"residual scale must be in \(0, 2\]"),
     (["train", "--algo", "ppo", "--env", A, "--scale", "abc"], r"argument --scale: invalid float value: 'abc'"),
-    (["train", "--algo", "ppo", "--env", A, "--device", "bogus"], r"ppo cannot be built .*device='bogus'"),
+    (["train", "--algo", "ppo", "--env", A, "--device", "bogus"], r"--device must be auto, cpu, cuda, cuda:N or mps, found 'bogus'"),
     (["train", "--algo", "ppo", "--env", A, "--hyperparams", "/nonexistent.yml"], r"hyperparameter file '/nonexistent.yml' does not exist"),
     (["train", "--algo", "ppo", "--env", A, "--residual", "ppo"], r"--residual must name a registered policy \(hinf, lin-brandt, pd\)"),
     (["train", "--algo", "ppo", "--env", A, "--eval-freq", "-1"], r"eval_freq must be an integer >= 0, found -1"),
@@ -270,6 +315,17 @@ CLI = [  # argv (exit code 2, the message on stderr)
     (["sweep", "examples/sweep.yml", "--workers", "0"], r"argument --workers: expected an integer >= 1, found '0'"),
     (["bench", "--out", "/proc/x.json"], r"--out '/proc/x.json' cannot be created"),
     (["nosuch"], r"argument command: invalid choice: 'nosuch'"),
+    (["eval", "--env", A, "--policy", "pd", "--env-kwarg", "load=0.1", "--env-kwarg", "load=0.2"], r"--env-kwarg load is given twice"),
+    (["compare", "--policies", "pd,hinf,pd"], r"--policies names 'pd' more than once"),
+    (["leaderboard", "--envs", f"{A},{S},{A}", "--policies", "pd"], r"--envs names 'robustarms/UArmII-AAA-v1' more than once"),
+    (["leaderboard", "--envs", A, "--policies", "hinf,hinf"], r"--policies names 'hinf' more than once"),
+    (["leaderboard", "--envs", A, "--address", "1.2.3.4:6379"], r"--address '1.2.3.4:6379' is a Ray cluster address, used only with --backend ray"),
+    (["sweep", "examples/sweep.yml", "--address", "h:1"], r"used only with --backend ray \(found --backend local\)"),
+    (["leaderboard", "--envs", A, "--out", "/proc/self/status"], r"/proc/self/status: malformed leaderboard header"),
+    (["leaderboard", "--envs", A, "--out", "a.csv", "--markdown", "a.csv"], r"--markdown and --out are the same file"),
+    (["leaderboard", "--envs", A, "--markdown", "r.md", "--readme", "r.md"], r"--readme and --markdown are the same file"),
+    (["bench", "--out", "m.json", "--leaderboard-meta", "m.json"], r"--out and --leaderboard-meta are the same file"),
+    (["train", "--algo", "ppo", "--env", A, "--device", "cuda:7"], r"--device cuda:7: this machine has"),
 ]
 
 CSV = [  # the bytes of an existing leaderboard file
@@ -277,10 +333,15 @@ CSV = [  # the bytes of an existing leaderboard file
     (b"\x89PNG\r\n\x1a\n\x00\x00\xff\xfe", r"not a text CSV"),
     (b"a,b,c\n1,2,3\n", r"malformed leaderboard header"),
     (b"env_id,policy\nx,y\n", r"malformed leaderboard header"),
+    (LB[:900], r"ends without a newline \(the file was cut short\?\)"),
+    (LB + LB.splitlines(keepends=True)[0], r"line 78 repeats the header"),
+    (LB.replace(b",0.1.0,2026-12-18T12:14:09+00:00", b",0.1.0,yesterday", 1), r"line 2: created_at 'yesterday' is not an ISO 8601 time"),
+    (LB.replace(b"lin-brandt,analytic,10,0,", b"lin-brandt,analytic,1.5,0,", 1), r"line 3: episodes '1.5' is not an integer >= 0"),
+    (LB.replace(b"lin-brandt,analytic,10,0,", b"lin-brandt,analytic,10,True,", 1), r"line 3: seed 'True' is not a number"),
 ]
 
 CASES = ([("env", c, m) for c, m in ENV] + [("reset", c, m) for c, m in RESET] + [("action", c, m) for c, m in ACTION]
-         + [("batched", c, m) for c, m in BATCHED] + [("policy", c, m) for c, m in POLICY]
+         + [("batched", c, m) for c, m in BATCHED] + [("batched_new", c, m) for c, m in BATCHED_NEW] + [("policy", c, m) for c, m in POLICY]
          + [("predict", c, m) for c, m in PREDICT] + [("hyperparams", c, m) for c, m in HYPERPARAMS]
          + [("sweep", c, m) for c, m in SWEEP] + [("cli", c, m) for c, m in CLI] + [("csv", c, m) for c, m in CSV])
 
@@ -309,6 +370,8 @@ def _refuse(kind, case, tmp_path):
         env = BatchedArmEnv(case[0], 2)
         env.reset(seed=[0, 1], options=case[1])
         env.step(case[2])
+    elif kind == "batched_new":
+        BatchedArmEnv(case[0], case[1]).reset(seed=case[2])
     elif kind == "policy":
         target = case[1](tmp_path) if callable(case[1]) else case[1]
         load_policy(str(target), gym.make(case[0]))
@@ -335,7 +398,25 @@ def _refuse(kind, case, tmp_path):
         raise AssertionError(kind)
 
 
-@pytest.mark.parametrize("kind, case, message", CASES, ids=[f"{k}-{i}" for i, (k, _, _) in enumerate(CASES)])
+def _case_id(kind, case) -> str:
+    """A test id that says what the case is: ``env-max_speed=nan``, ``cli-eval --seed -1``."""
+    import re
+
+    if kind in ("env", "reset"):
+        text = case[0].split("/")[-1] + " " + (", ".join(f"{k}={v!r}" for k, v in case[1].items())
+                                               if isinstance(case[1], dict) else repr(case[1]))
+    elif kind == "cli":
+        text = " ".join(a.split("/")[-1] if a.startswith("robustarms/") else a for a in case)
+    elif kind in ("hyperparams", "sweep", "csv"):
+        text = repr(case)[:60]
+    elif callable(getattr(case, "__getitem__", None)) and len(case) > 1 and callable(case[1]):
+        text = case[0].split("/")[-1] + " " + case[1].__name__
+    else:
+        text = repr(case)[:60]
+    return f"{kind}-" + re.sub(r"\s+", " ", re.sub(r"[^\w =.,:'()\[\]{}<>+-]", "", text)).strip()[:70]
+
+
+@pytest.mark.parametrize("kind, case, message", CASES, ids=[_case_id(k, c) for k, c, _ in CASES])
 def test_bad_input_is_refused_with_a_message_naming_it(kind, case, message, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path) if kind != "cli" or "examples/sweep.yml" not in case else None
     if kind == "cli":

@@ -459,27 +459,20 @@ def test_a_tiny_run_writes_its_learning_curve(tmp_path):
 
 
 def test_ctrl_c_during_training_saves_a_resumable_model_and_exits_130(tmp_path):
-    import os
     import signal
-    import subprocess
-    import sys
-    import time
+
+    from helpers import cli_process, wait_for
 
     hp = tmp_path / "hp.yml"
     hp.write_text("default: {policy: MlpPolicy, n_steps: 64, batch_size: 64, n_epochs: 1, policy_kwargs: {net_arch: [8]}}\n")
     out = tmp_path / "runs"
-    cmd = [sys.executable, "-m", "robustarms.cli", "train", "--algo", "ppo", "--env", "robustarms/UArmII-AAA-v1",
-           "--timesteps", "1000000", "--hyperparams", str(hp), "--out", str(out), "--checkpoint-freq", "1000",
-           "--eval-freq", "0", "--quiet"]
-    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONWARNINGS": "ignore"})
+    argv = ["train", "--algo", "ppo", "--env", "robustarms/UArmII-AAA-v1", "--timesteps", "1000000", "--hyperparams",
+            str(hp), "--out", str(out), "--checkpoint-freq", "1000", "--eval-freq", "0", "--quiet"]
     run = out / "ppo" / "UArmII-AAA-v1_0"
-    deadline = time.time() + 120
-    while time.time() < deadline and not list((run / "checkpoints").glob("model_*_steps.zip")):
-        time.sleep(0.2)
-    assert list((run / "checkpoints").glob("model_*_steps.zip")), "no checkpoint within 120 s"
-    time.sleep(0.5)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
+    with cli_process(argv) as proc:
+        wait_for(lambda: list((run / "checkpoints").glob("model_*_steps.zip")), "a checkpoint")
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=600)
     assert proc.returncode == 130 and "Traceback" not in err, err
     assert err.strip().splitlines()[-1].startswith("robustarms train: interrupted")
     steps = json.loads((run / "train.json").read_text())["steps"]

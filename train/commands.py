@@ -4,20 +4,24 @@
 from __future__ import annotations
 
 from robustarms.baselines import policy_names
-from robustarms.eval.commands import HELP, positive_int, seed
+from robustarms.eval.commands import HELP, check_address, positive_int, seed
+from robustarms.extras import require
 
 
 def cmd_train(args) -> int:
+    require("rl", "robustarms train")
     from .train import train
 
     run = train(args.algo, args.env, args.timesteps, args.seed, args.residual, args.scale, args.device, args.out,
                 args.resume, args.checkpoint_freq, args.hyperparams, progress=not args.quiet, eval_freq=args.eval_freq,
-                eval_episodes=args.eval_episodes, robust=args.robust)
+                eval_episodes=args.eval_episodes, robust=args.robust, override=args.override)
     print(f"trained {args.algo}{' residual over ' + args.residual if args.residual else ''} on {args.env}: {run}")
     return 0
 
 
 def cmd_sweep(args) -> int:
+    require("rl", "robustarms sweep")
+    check_address(args.backend, args.address)
     from .sweep import sweep
 
     rows = sweep(args.file, args.backend, args.workers, args.address, progress=not args.quiet, refresh=args.refresh)
@@ -41,7 +45,7 @@ def add_commands(sub) -> None:
     """Add train and sweep to the subparsers ``sub``, and the training speed to ``robustarms bench``."""
     from robustarms.eval.bench import add_section
 
-    from .train import ALGOS
+    from . import ALGOS
 
     add_section("train_steps_per_s", _train_speed)
 
@@ -64,6 +68,9 @@ def add_commands(sub) -> None:
                    help="the robust kind (robust-<algo>): train under randomized plant and perturbations and against "
                         "the worst-case disturbance search (the hyperparameter file's robust: entry)")
     p.add_argument("--resume", action="store_true", help="continue from the last checkpoint to the same total steps")
+    p.add_argument("--override", action="store_true",
+                   help="with --resume: continue with hyperparameters that differ from the run's config.yml (applied "
+                        "to the loaded model and recorded there); without it a changed configuration is refused")
     p.add_argument("--checkpoint-freq", type=positive_int, default=10000, help="env steps between checkpoints")
     p.add_argument("--eval-freq", type=int, default=50000,
                    help="steps between learning-curve points (learning_curve.csv/.png in the run folder; 0: only the end)")

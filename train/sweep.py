@@ -88,7 +88,7 @@ def load_sweep(path: str) -> dict:
     from robustarms.baselines import policy_names
     from robustarms.envs import check_id
 
-    from .train import ALGOS
+    from . import ALGOS
 
     for a in spec["algos"]:
         if a not in ALGOS:
@@ -100,6 +100,11 @@ def load_sweep(path: str) -> dict:
             raise ValueError(f"{path}: {err}") from None
     for s in spec["seeds"]:
         _int(path, "seeds", s, 0)
+    for key in ("algos", "envs", "seeds"):  # a repeat would train two jobs into one run folder
+        repeated = sorted({str(v) for v in spec[key] if spec[key].count(v) > 1})
+        if repeated:
+            raise ValueError(f"{path}: '{key}' repeats {', '.join(repeated)}; each (algo, env, seed) trains one run "
+                             f"folder, so list each once")
     if spec.get("timesteps") is not None:
         _int(path, "timesteps", spec["timesteps"], 1)
     bases = policy_names(residual_base=True)
@@ -113,6 +118,10 @@ def load_sweep(path: str) -> dict:
     spec.setdefault("out", "runs/sweep")
     spec.setdefault("leaderboard", os.path.join(spec["out"], "leaderboard.csv"))
     spec["eval"] = _check_eval(path, spec)
+    from robustarms.eval.commands import check_distinct
+
+    check_distinct({"the sweep's leaderboard": spec["leaderboard"]},
+                   {"the sweep file": path, "its hyperparams file": spec.get("hyperparams")})
     return spec
 
 

@@ -10,6 +10,7 @@ checkpoints, and the run folder ``<out>/<name>/<env>_<seed>/`` holding ``model.z
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import os
@@ -28,6 +29,7 @@ import robustarms.envs as E
 from robustarms.baselines import policy_names
 from robustarms.baselines.agent_inputs import AgentInputs
 
+from . import ALGOS
 from .residual import DEFAULT_SCALE, check_scale
 from .robust import check_robust
 from .shaping import (
@@ -40,7 +42,6 @@ from .shaping import (
     check_reward,
 )
 
-ALGOS = ("ppo", "sac", "td3")
 SB3_LEARNING_STARTS = 100  # SB3's default for SAC and TD3
 HYPERPARAMS = Path(__file__).with_name("hyperparams")
 
@@ -181,9 +182,32 @@ def run_folder(out: str, algo: str, env_id: str, seed: int, residual: str | None
 
 
 def latest_checkpoint(folder: Path) -> Path | None:
-    """The checkpoint with the most steps (``model_<steps>_steps.zip``), or None."""
-    found = [(int(m.group(1)), p) for p in folder.glob("model_*_steps.zip") if (m := re.match(r"model_(\d+)_steps", p.stem))]
-    return max(found)[1] if found else None
+    """The readable checkpoint with the most steps (``model_<steps>_steps.zip``), or None. A newer one
+    that is not a whole zip archive (a write cut short by a crash or a full disk) is passed over with a
+    warning naming it and the one used instead."""
+    found = sorted(((int(m.group(1)), p) for p in folder.glob("model_*_steps.zip")
+                    if (m := re.match(r"model_(\d+)_steps", p.stem))), reverse=True)
+    bad = []
+    for _, p in found:
+        if _readable_zip(p):
+            if bad:
+                warnings.warn(f"checkpoint{'s' if len(bad) > 1 else ''} {', '.join(map(str, bad))} "
+                              f"{'are' if len(bad) > 1 else 'is'} unreadable (cut short?); resuming from {p}", stacklevel=2)
+            return p
+        bad.append(p)
+    if bad:
+        warnings.warn(f"no readable checkpoint in {folder}: {', '.join(map(str, bad))} are unreadable", stacklevel=2)
+    return None
+
+
+def _readable_zip(path: Path) -> bool:
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(path) as z:
+            return z.testzip() is None
+    except (OSError, zipfile.BadZipFile):
+        return False
 
 
 def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, scale: float,
@@ -314,15 +338,31 @@ def _checkpoints(save_freq: int, folder: Path, buffers: bool, vecnormalize: bool
 
     class Checkpoints(CheckpointCallback):
         def _on_step(self) -> bool:
-            ok = super()._on_step()
-            if buffers and self.n_calls % self.save_freq == 0:
+            """SB3's checkpoint, each file written to a temporary name and renamed (a crash mid-write
+            leaves the older checkpoints whole), the model last: a model_<n>_steps.zip implies its
+            buffer and statistics are complete."""
+            if self.n_calls % self.save_freq != 0:
+                return True
+            if buffers and self.model.replay_buffer is not None:
+                _saved(Path(self._checkpoint_path("replay_buffer_", extension="pkl")), self.model.save_replay_buffer)
                 old = sorted(folder.glob("model_replay_buffer_*_steps.pkl"), key=lambda p: int(re.findall(r"\d+", p.stem)[0]))
                 for p in old[:-1]:
                     p.unlink()
-            return ok
+            if vecnormalize and self.model.get_vec_normalize_env() is not None:
+                _saved(Path(self._checkpoint_path("vecnormalize_", extension="pkl")), self.model.get_vec_normalize_env().save)
+            _saved(Path(self._checkpoint_path(extension="zip")), self.model.save)
+            return True
 
     return Checkpoints(save_freq=save_freq, save_path=str(folder), name_prefix="model", save_replay_buffer=buffers,
                        save_vecnormalize=vecnormalize)
+
+
+def _saved(path: Path, save) -> None:
+    """``save(path)`` through a temporary file in the same folder (same suffix: SB3 adds none) renamed over it."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".tmp-{path.name}")
+    save(str(tmp))
+    os.replace(tmp, path)
 
 
 class _Progress:
@@ -349,19 +389,39 @@ class _Progress:
 def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, residual: str | None = None,
           scale: float | None = None, device: str = "auto", out: str = "runs", resume: bool = False,
           checkpoint_freq: int = 10000, hyperparams: str | None = None, progress: bool = True,
-          eval_freq: int = 50000, eval_episodes: int = 3, robust: bool = False) -> Path:
+          eval_freq: int = 50000, eval_episodes: int = 3, robust: bool = False, override: bool = False) -> Path:
     """Train (or resume) one agent; returns its run folder. Every ``eval_freq`` steps (0: only at the
     end) the agent is scored on ``eval_episodes`` fixed seeds into the run's learning curve
     (:mod:`.curves`). Everything is checked before a run folder is made; Ctrl-C saves the model as it
-    is (``model.zip``, a resumable end state) and then stops."""
+    is (``model.zip``, a resumable end state) and then stops.
+
+    The run folder is locked while it trains (:func:`run_lock`): a second process training into it is
+    refused. ``resume`` refuses a configuration that differs from the stored one (the total steps
+    aside) unless ``override``, which applies the new values to the loaded model. A finished run
+    resumed with no new total is reported complete and left as it is."""
     for name, v, low in (("eval_freq", eval_freq, 0), ("eval_episodes", eval_episodes, 1),
                          ("checkpoint_freq", checkpoint_freq, 1)):
         if isinstance(v, bool) or not isinstance(v, int) or v < low:
             raise ValueError(f"{name} must be an integer >= {low}, found {v!r}")
+    check_device(device)
     run = run_folder(out, algo, env_id, seed, residual, robust) if algo in ALGOS else None
     stored = _stored_config(run) if resume and run is not None else None
     config = plan(algo, env_id, timesteps, seed, residual, scale, device, hyperparams, stored, robust)
-    latest = _check_resumable(run, config["timesteps"], resume)
+    with run_lock(run):
+        changed = _check_unchanged(run, stored, config, override) if resume else []
+        latest = _check_resumable(run, config["timesteps"], resume, explicit=timesteps is not None)
+        if resume and timesteps is None and latest[0] >= config["timesteps"]:
+            print(f"{run} is complete: {latest[0]} steps of the {config['timesteps']} planned; nothing to train "
+                  f"(--timesteps N extends it)", file=sys.stderr)
+            return run
+        _say_rounding(config)
+        return _train(run, config, latest, changed if override else [], resume, checkpoint_freq, progress,
+                      eval_freq, eval_episodes)
+
+
+def _train(run: Path, config: dict, latest, override: list[str], resume: bool, checkpoint_freq: int,
+           progress: bool, eval_freq: int, eval_episodes: int) -> Path:
+    algo, env_id, seed, residual, device = (config[k] for k in ("algo", "env_id", "seed", "residual", "device"))
     hp = dict(config["hyperparameters"])
     learning_starts = int(hp.get("learning_starts", SB3_LEARNING_STARTS))  # off-policy runs only
     if algo in ("sac", "td3") and config["timesteps"] <= learning_starts:
@@ -380,8 +440,12 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
         from stable_baselines3.common.vec_env import VecNormalize
 
         venv = VecNormalize.load(str(latest[2]), venv.venv)
-    model = (_load_model(algo, latest[1], venv, device, run, learning_starts) if latest
+    custom = _overrides(config, override)
+    model = (_load_model(algo, latest[1], venv, device, run, learning_starts, custom) if latest
              else _new_model(algo, config, venv, run))
+    for k, v in custom.items():  # config.yml records these: check that the model took them
+        if isinstance(v, (int, float)) and getattr(model, k, v) != v:
+            raise ValueError(f"--override: {algo} did not take {k}={v!r} (it kept {getattr(model, k)!r})")
     run.mkdir(parents=True, exist_ok=True)
     _write_config(run, config, resume)
     done, start = int(model.num_timesteps), time.perf_counter()
@@ -403,13 +467,120 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     return run
 
 
-def _check_resumable(run: Path, total: int, resume: bool):
+def check_device(device: str) -> None:
+    """Refuse a torch device this machine lacks, before any work (torch itself would fall back or fail late)."""
+    if not isinstance(device, str) or not re.fullmatch(r"auto|cpu|cuda(:\d+)?|mps", device):
+        raise ValueError(f"--device must be auto, cpu, cuda, cuda:N or mps, found {device!r}")
+    if device.startswith("cuda") or device == "mps":
+        import torch
+
+        if device == "mps" and not torch.backends.mps.is_available():
+            raise ValueError("--device mps: this torch has no MPS device; use --device cpu or auto")
+        if device.startswith("cuda"):
+            count = torch.cuda.device_count() if torch.cuda.is_available() else 0
+            index = int(device.split(":")[1]) if ":" in device else 0
+            if index >= count:
+                raise ValueError(f"--device {device}: this machine has {count} CUDA device{'s' if count != 1 else ''} "
+                                 f"visible to torch {torch.__version__}; use --device cpu or auto")
+
+
+@contextlib.contextmanager
+def run_lock(run: Path | None):
+    """Hold the run folder's lock while a run trains; a second holder is refused with the holder's pid.
+    The lock is an ``flock`` on a file named after the folder's resolved path in the temporary directory
+    (not in the run folder: nothing is made there before every check has passed), so it covers the
+    processes of one machine. The kernel drops it when the process ends however it ends: no stale lock
+    survives a crash."""
+    if run is None:
+        yield
+        return
+    import fcntl
+    import hashlib
+    import tempfile
+
+    key = hashlib.sha1(os.path.realpath(run).encode()).hexdigest()[:16]
+    folder = Path(tempfile.gettempdir()) / "robustarms-run-locks"
+    folder.mkdir(exist_ok=True)
+    fd = os.open(folder / f"{key}.lock", os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "unknown"
+            raise ValueError(f"{run} is being trained by another process (pid {holder}); wait for it to finish, "
+                             f"or train into another --out or --seed") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        yield
+    finally:
+        os.close(fd)  # closing releases the lock
+
+
+# what --resume may change without --override: the total (to extend a run) and where it runs
+RESUMABLE_CHANGES = {"timesteps", "device"}
+# keys of config.yml that a loaded model cannot take (its network, its own seed) or that no value overrides
+NOT_OVERRIDABLE = {"algo", "env_id", "seed", "residual", "robust", "features", "progress_input", "action_repeat",
+                   "normalize_obs", "normalize_reward", "scale"}
+
+
+def _check_unchanged(run: Path, stored: dict | None, config: dict, override: bool) -> list[str]:
+    """The keys of ``config`` that differ from the resumed run's stored configuration (hyperparameters
+    key by key). Refused unless ``override``; keys no loaded model can take are refused always."""
+    if stored is None:
+        return []
+    from .sweep import _differences
+
+    changed = [k for k in _differences(stored, config) if k not in RESUMABLE_CHANGES]
+    if "hyperparameters" in changed:
+        old, new = stored.get("hyperparameters") or {}, config["hyperparameters"]
+        changed.remove("hyperparameters")
+        changed += [f"hyperparameters.{k}" for k in sorted(set(old) | set(new)) if old.get(k) != new.get(k)]
+    if not changed:
+        return []
+    listed = ", ".join(f"{k} ({_get(stored, k)!r} -> {_get(config, k)!r})" for k in changed)
+    fixed = [k for k in changed if k in NOT_OVERRIDABLE or k == "hyperparameters.policy_kwargs"]
+    if fixed:
+        raise ValueError(f"--resume {run}: {', '.join(fixed)} cannot change in a resumed run (the saved model was "
+                         f"built with the stored values); changed: {listed}; train a new run instead")
+    if not override:
+        raise ValueError(f"--resume {run}: the configuration differs from the stored config.yml: {listed}; pass "
+                         f"--override to continue with the new values, or resume with the stored ones")
+    return changed
+
+
+def _get(config: dict, dotted: str):
+    head, _, key = dotted.partition(".")
+    return (config.get(head) or {}).get(key) if key else config.get(head)
+
+
+def _overrides(config: dict, changed: list[str]) -> dict:
+    """SB3 ``custom_objects`` setting the overridden algorithm hyperparameters on the loaded model
+    (environment-side keys take effect by the env being built from the new configuration)."""
+    hp = schedules(config["hyperparameters"])
+    return {k.split(".", 1)[1]: hp[k.split(".", 1)[1]] for k in changed
+            if k.startswith("hyperparameters.") and k.split(".", 1)[1] in hp}
+
+
+def _say_rounding(config: dict) -> None:
+    """PPO collects whole rollouts of n_steps × n_envs: say so when the total is not a multiple."""
+    if config["algo"] != "ppo":
+        return
+    rollout = int(config["hyperparameters"].get("n_steps", 2048)) * config["n_envs"]
+    total = config["timesteps"]
+    if total % rollout:
+        up = -(-total // rollout) * rollout
+        print(f"ppo: {total} steps round up to {up}, whole rollouts of n_steps x n_envs = {rollout} steps",
+              file=sys.stderr)
+
+
+def _check_resumable(run: Path, total: int, resume: bool, explicit: bool = True):
     """The state to resume from (see :func:`_resume_point`), or None for a new run; refuses what cannot
-    be resumed or would be overwritten."""
+    be resumed or would be overwritten. A total below the steps done is refused only where the user gave
+    it (``explicit``): the stored total of a finished run can be below them (PPO rounds up to whole rollouts)."""
     latest = _resume_point(run) if resume else None
     if resume and latest is None:
         raise ValueError(f"--resume: no checkpoint in {run / 'checkpoints'} and no finished model.zip in {run}")
-    if resume and total < latest[0]:
+    if resume and explicit and total < latest[0]:
         raise ValueError(f"--timesteps {total} is below the {latest[0]} steps {run} has done already; "
                          f"resume to at least {latest[0]}")
     if not resume and (run / "model.zip").exists():
@@ -417,11 +588,12 @@ def _check_resumable(run: Path, total: int, resume: bool):
     return latest
 
 
-def _load_model(algo: str, path: Path, venv, device: str, run: Path, learning_starts: int):
+def _load_model(algo: str, path: Path, venv, device: str, run: Path, learning_starts: int, custom: dict | None = None):
     import stable_baselines3 as sb3
 
     try:
-        model = getattr(sb3, algo.upper()).load(path, env=venv, device=device, tensorboard_log=str(run / "tb"))
+        model = getattr(sb3, algo.upper()).load(path, env=venv, device=device, tensorboard_log=str(run / "tb"),
+                                                custom_objects=custom or None)
     except Exception as e:  # noqa: BLE001 - any failure to read it means it is not usable
         raise ValueError(f"checkpoint {path} is corrupted or unreadable ({type(e).__name__}: {e}); "
                          f"not retraining over it") from e

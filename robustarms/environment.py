@@ -1,0 +1,92 @@
+"""The process environment around the package, settled before its subpackages import MuJoCo and numba.
+
+- **numba's cache.** The compiled kernels are cached (``cache=True``) in ``__pycache__`` beside their
+  source, or else in the user's cache folder. Where neither can be written (a read-only install and no
+  writable HOME) numba refuses to compile at all ("cannot cache function"), so every command failed,
+  ``--help`` included. :func:`settle_numba_cache` then points ``NUMBA_CACHE_DIR`` at a folder under the
+  temporary directory, with a warning; a ``NUMBA_CACHE_DIR`` the user set is kept.
+- **MUJOCO_GL.** MuJoCo reads it when it is imported and raises on a value it does not know, so a typo
+  broke every command, even where nothing renders. :func:`import_mujoco` imports it with rendering
+  disabled in that case; the value is checked where something renders (:func:`check_rendering`).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+import warnings
+
+# MUJOCO_GL values Gymnasium's MuJoCo renderer accepts (it reads the variable at render time)
+GL_BACKENDS = ("egl", "osmesa", "glfw")
+
+
+def _can_create_in(folder: str) -> bool:
+    """Whether a file can be made in ``folder`` or, where it does not exist yet, the folder itself (tried,
+    not inferred from permissions: root passes ``os.access`` on read-only mounts)."""
+    probe = folder
+    while not os.path.exists(probe):
+        probe = os.path.dirname(probe) or "."
+    try:
+        with tempfile.NamedTemporaryFile(dir=probe, prefix=".robustarms-probe-"):
+            return True
+    except OSError:
+        return False
+
+
+def numba_cache_dir(source_dirs: list[str], environ=os.environ) -> str | None:
+    """The ``NUMBA_CACHE_DIR`` to set, or None where numba can cache as it is (the variable is set, a
+    source folder's ``__pycache__`` or the user's cache folder can be written)."""
+    if environ.get("NUMBA_CACHE_DIR"):
+        return None
+    user = os.path.join(environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "numba")
+    if all(_can_create_in(os.path.join(d, "__pycache__")) for d in source_dirs) or _can_create_in(user):
+        return None
+    return os.path.join(tempfile.gettempdir(), f"robustarms-numba-cache-{os.getuid() if hasattr(os, 'getuid') else 0}")
+
+
+def settle_numba_cache(source_dirs: list[str]) -> None:
+    folder = numba_cache_dir(source_dirs)
+    if folder is None:
+        return
+    warnings.warn(f"numba cannot write its cache beside robustarms' kernels ({', '.join(source_dirs)}) or in the "
+                  f"user's cache folder; caching them in {folder} (set NUMBA_CACHE_DIR to choose)", stacklevel=3)
+    os.environ["NUMBA_CACHE_DIR"] = folder
+    if "numba" in sys.modules:  # imported before robustarms: its configuration was read already
+        sys.modules["numba"].config.CACHE_DIR = folder
+
+
+def import_mujoco():
+    """``import mujoco``, with rendering disabled for the import where MUJOCO_GL holds a value MuJoCo
+    rejects (restored after it, so :func:`check_rendering` reports it where it matters)."""
+    if "mujoco" in sys.modules:
+        return sys.modules["mujoco"]
+    value = os.environ.get("MUJOCO_GL")
+    if value is None or value.lower().strip() in GL_BACKENDS + ("", "glx", "disable", "disabled", "off"):
+        import mujoco
+
+        return mujoco
+    os.environ["MUJOCO_GL"] = "disable"
+    try:
+        import mujoco
+    finally:
+        os.environ["MUJOCO_GL"] = value
+    return mujoco
+
+
+def check_rendering(render_mode: str | None) -> None:
+    """Refuse, before any work, a render mode this process cannot serve: an unknown MUJOCO_GL, or
+    ``human`` (a window) with no display to open it on."""
+    if render_mode is None:
+        return
+    gl = os.environ.get("MUJOCO_GL")
+    if gl is not None and gl.lower() not in GL_BACKENDS:
+        raise ValueError(f"render_mode={render_mode!r}: MUJOCO_GL={gl!r} is not one of {', '.join(GL_BACKENDS)} "
+                         f"(egl or osmesa render offscreen)")
+    if render_mode == "human":
+        if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+            raise ValueError("render_mode='human' opens a window, and there is no display (DISPLAY is not set); "
+                             "use render_mode='rgb_array' with MUJOCO_GL=egl to render offscreen")
+        if gl is not None and gl.lower() in ("egl", "osmesa"):
+            raise ValueError(f"render_mode='human' opens a window, which MUJOCO_GL={gl!r} (offscreen) cannot; "
+                             f"unset MUJOCO_GL or set it to glfw")
