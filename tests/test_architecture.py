@@ -16,6 +16,8 @@ from robustarms.eval.leaderboard import jobs
 ROOT = Path(__file__).resolve().parents[1]
 AAA = "robustarms/UArmII-AAA-v0"
 LAYERS = ("envs", "baselines", "eval", "train")  # each may import only those before it
+# modules of the root package that every layer may use: leaves that import no layer themselves
+ROOT_LEAVES = ("robustarms.environment", "robustarms.extras")
 
 
 class ZeroTorque:
@@ -91,13 +93,19 @@ def _imports(path: Path) -> set[str]:
 
 @pytest.mark.parametrize("layer", LAYERS)
 def test_layers_read_in_one_direction(layer):
-    allowed = {f"robustarms.{x}" for x in LAYERS[: LAYERS.index(layer) + 1]}
+    allowed = {f"robustarms.{x}" for x in LAYERS[: LAYERS.index(layer) + 1]} | set(ROOT_LEAVES)
     files = sorted((ROOT / layer).glob("*.py"))
     assert files
     for f in files:
         ours = {m for m in _imports(f) if m.split(".")[0] == "robustarms"}
         bad = {m for m in ours if ".".join(m.split(".")[:2]) not in allowed}
         assert not bad, f"{f.relative_to(ROOT)} imports {sorted(bad)}; {layer}/ may import only {sorted(allowed)}"
+
+
+@pytest.mark.parametrize("leaf", ROOT_LEAVES)
+def test_the_root_package_s_shared_modules_import_no_layer(leaf):
+    ours = {m for m in _imports(ROOT / "robustarms" / f"{leaf.split('.')[1]}.py") if m.split(".")[0] == "robustarms"}
+    assert not ours, f"{leaf} imports {sorted(ours)}: every layer may import it, so it may import none of them"
 
 
 def test_the_import_check_sees_a_forbidden_import(tmp_path):

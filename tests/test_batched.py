@@ -53,7 +53,7 @@ def test_matches_single_envs_on_the_scara_with_a_paper_disturbance():
 def test_an_unstable_state_diverges_alike_on_single_and_batched_envs(env_id):
     """MuJoCo resets a state it finds unstable (|q̇| > 1e10) to q = 0 — on the SCARA that is the target.
     Both envs must end the episode as diverged, with the penalty, not carry on from the reset."""
-    kwargs = dict(max_speed=1e300, disturbance="none")  # the speed bound cannot catch it: only MuJoCo's flag
+    kwargs = dict(max_speed=1e4, disturbance="none")  # the speed bound (its largest value) cannot catch it: only MuJoCo's flag
     single = gym.make(env_id, **kwargs)
     single.reset(seed=0)
     single.unwrapped.data.qvel[:] = 1e160
@@ -98,7 +98,7 @@ def test_per_instance_disturbances_loads_and_partial_reset():
 
 
 def test_bad_input():
-    with pytest.raises(ValueError, match="num_envs must be an integer >= 1"):
+    with pytest.raises(ValueError, match="num_envs must be an integer in \\[1, 65536\\]"):
         BatchedArmEnv("robustarms/UArmII-AAA-v0", 0)
     venv = BatchedArmEnv("robustarms/UArmII-AAA-v0", 2)
     venv.reset(seed=0)

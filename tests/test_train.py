@@ -127,9 +127,14 @@ def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_p
     run = train("sac", AAA, timesteps=400, resume=True, **kw)
     info = json.loads((run / "train.json").read_text())
     assert info["resumed_from"] == 200 and info["steps"] == 400
-    (run / "checkpoints" / "model_400_steps.zip").write_bytes(b"garbage")
+    (run / "checkpoints" / "model_400_steps.zip").write_bytes(b"garbage")  # a checkpoint cut short: passed over
+    with pytest.warns(UserWarning, match=r"model_400_steps.zip is unreadable"):
+        run = train("sac", AAA, timesteps=600, resume=True, **kw)
+    assert json.loads((run / "train.json").read_text())["resumed_from"] == 400  # from the finished model.zip
+    for p in [run / "model.zip", *(run / "checkpoints").glob("model_*_steps.zip")]:
+        p.write_bytes(b"garbage")
     with pytest.raises(ValueError, match="corrupted or unreadable"):
-        train("sac", AAA, timesteps=600, resume=True, **kw)
+        train("sac", AAA, timesteps=800, resume=True, **kw)
 
 
 # Each shipped agent's tracking episode with seed 0 (rms, final error in degrees; the SCARA's on a 10 s
@@ -420,7 +425,7 @@ def yaml_load(path):
     ({}, ", action_repeat: 0", r"hyperparameter action_repeat must be a positive int, found 0"),
     ({}, ", n_envs: 2, stagger: true, action_repeat: 2", r"hyperparameter stagger needs the batched env: .*action_repeat=2"),
     ({}, ", nominal_fraction: 1.5", r"hyperparameter nominal_fraction must be a number in \[0, 1\], found 1.5"),
-    ({"device": "bogus"}, "", r"ppo cannot be built with these hyperparameters .*device='bogus'"),
+    ({"device": "bogus"}, "", r"--device must be auto, cpu, cuda, cuda:N or mps, found 'bogus'"),
 ])
 def test_refused_training_leaves_no_run_folder(tmp_path, kwargs, hp, message):
     f = tmp_path / "hp.yml"
