@@ -73,10 +73,12 @@ class BatchedArmEnv(VectorEnv):
 
     Notes
     -----
-    ``reset(seed, options)``: ``seed`` an int (instance i gets ``seed + i``) or a list; ``options``
-    may hold ``load`` (a number or one per instance), ``q0`` (one start, or one per instance: an
-    (N, n) array or a list with None for the env's own), ``disturbance`` (one spec, or a list of one
-    per instance) and ``reset_mask`` (reset only those instances). ``infos`` hold arrays of
+    ``reset(seed, options)``: ``seed`` an int >= 0 (instance i gets ``seed + i``) or a list of N; ``options``
+    may hold ``load`` (a number, or a list or tuple of exactly N numbers, one per instance: with N = 2 a
+    pair is read so, never as a range; a range is the ``load=`` keyword's), ``q0`` (one start, or one
+    per instance: an (N, n) array or a list with None for the env's own), ``disturbance`` (one spec, or
+    a list of one per instance) and ``reset_mask`` (N bools: reset only those instances; indices are
+    refused). ``infos`` hold arrays of
     ``time, phase, load, disturbance, torque, tracking_error, controlled, locked, diverged`` and the
     reward terms, as the single env's ``info`` with a leading instance axis.
     """
