@@ -11,7 +11,11 @@ acceleration → torque map of :func:`~robustarms.baselines.underactuated.active
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
+
+from robustarms.environment import settle_numba_cache
 
 try:
     from numba import njit
@@ -173,6 +177,7 @@ def _linear_rows(obs, n, model, structure, damping, Gp, Gd):
 
 
 if njit is not None:
+    settle_numba_cache(os.path.dirname(os.path.abspath(__file__)))
     _dynamics, _free_dynamics, _errors, _torques_from, _hinf_torques, _linear_torques = (
         njit(cache=True)(f) for f in (_dynamics, _free_dynamics, _errors, _torques_from, _hinf_torques, _linear_torques))
     _hinf_rows, _linear_rows = (njit(cache=True)(f) for f in (_hinf_rows, _linear_rows))

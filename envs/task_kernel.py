@@ -16,7 +16,11 @@ Without numba (it is a dependency) :data:`AVAILABLE` is False and the task uses 
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
+
+from robustarms.environment import settle_numba_cache
 
 from .plans import departure_profile, quintic_profile
 
@@ -131,6 +135,7 @@ def _outcome(q, qd, a, stable, run, time, step_count, phase, masks, ref, timing,
 
 
 if AVAILABLE:
+    settle_numba_cache(os.path.dirname(os.path.abspath(__file__)))
     _quintic = njit(cache=True)(quintic_profile)
     _departure = njit(cache=True)(departure_profile)
     controls = njit(cache=True)(_controls)

@@ -15,6 +15,7 @@ import os
 import sys
 
 from robustarms.baselines import policy_names
+from robustarms.environment import can_create_in
 
 from . import results
 
@@ -101,7 +102,7 @@ def check_writable(path: str | None, what: str, folder: bool = False) -> None:
     parent = os.path.dirname(os.path.abspath(path))
     while not os.path.exists(parent):
         parent = os.path.dirname(parent)
-    if not os.path.isdir(parent) or not _can_create_in(parent):
+    if not os.path.isdir(parent) or not can_create_in(parent):
         raise ValueError(f"{what} {path!r} cannot be created: {parent!r} is not a writable folder")
 
 
@@ -115,18 +116,6 @@ def check_distinct(outputs: dict[str, str | None], inputs: dict[str, str | None]
             if path == other_path:
                 raise ValueError(f"{what} and {other} are the same file ({path}); writing one would destroy the "
                                  f"other: give them different paths")
-
-
-def _can_create_in(folder: str) -> bool:
-    """Whether a file can be made in ``folder`` (tried, not inferred from permissions: root passes
-    ``os.access`` on read-only mounts and on /proc)."""
-    import tempfile
-
-    try:
-        with tempfile.NamedTemporaryFile(dir=folder, prefix=".robustarms-probe-"):
-            return True
-    except OSError:
-        return False
 
 
 def population(text: str) -> int:

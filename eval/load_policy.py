@@ -147,7 +147,7 @@ def _check_trained_on(folder: str, env_id: str, path: str, force: bool) -> None:
     if not trained:
         raise ValueError(f"model {path!r} has no config.yml naming the id it was trained on (robustarms train writes "
                          f"one); pass --force (force=True) to evaluate it on {env_id} anyway")
-    if trained and env_id and trained != env_id:
+    if env_id and trained != env_id:
         raise ValueError(f"model {path!r} was trained on {trained}, not {env_id} (its config.yml says so); "
                          f"pass --force (force=True) to evaluate it there anyway")
 

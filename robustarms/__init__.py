@@ -12,13 +12,10 @@ from pkgutil import extend_path
 __path__ = extend_path(__path__, __name__)
 
 from importlib import metadata as _metadata  # noqa: E402
-from importlib import util as _util  # noqa: E402
 
 from robustarms import environment as _environment  # noqa: E402
 
-# before any subpackage imports numba or MuJoCo: a cache numba can write, a MUJOCO_GL MuJoCo accepts
-_environment.settle_numba_cache([_util.find_spec(f"robustarms.{d}").submodule_search_locations[0]
-                                 for d in ("envs", "baselines")])
+# before any subpackage imports MuJoCo: a MUJOCO_GL it accepts (numba's cache is settled by each kernel module)
 _environment.import_mujoco()
 
 import robustarms.envs  # noqa: E402,F401  (registers the ids)

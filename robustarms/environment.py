@@ -3,8 +3,9 @@
 - **numba's cache.** The compiled kernels are cached (``cache=True``) in ``__pycache__`` beside their
   source, or else in the user's cache folder. Where neither can be written (a read-only install and no
   writable HOME) numba refuses to compile at all ("cannot cache function"), so every command failed,
-  ``--help`` included. :func:`settle_numba_cache` then points ``NUMBA_CACHE_DIR`` at a folder under the
-  temporary directory, with a warning; a ``NUMBA_CACHE_DIR`` the user set is kept.
+  ``--help`` included. Each kernel module calls :func:`settle_numba_cache` with its own folder before it
+  compiles, which then points ``NUMBA_CACHE_DIR`` at a folder under the temporary directory, with a
+  warning; a ``NUMBA_CACHE_DIR`` the user set is kept.
 - **MUJOCO_GL.** MuJoCo reads it when it is imported and raises on a value it does not know, so a typo
   broke every command, even where nothing renders. :func:`import_mujoco` imports it with rendering
   disabled in that case; the value is checked where something renders (:func:`check_rendering`).
@@ -21,12 +22,14 @@ import warnings
 GL_BACKENDS = ("egl", "osmesa", "glfw")
 
 
-def _can_create_in(folder: str) -> bool:
-    """Whether a file can be made in ``folder`` or, where it does not exist yet, the folder itself (tried,
-    not inferred from permissions: root passes ``os.access`` on read-only mounts)."""
+def can_create_in(folder: str) -> bool:
+    """Whether a file can be made in ``folder`` or, where it does not exist yet, in its nearest existing
+    parent (tried, not inferred from permissions: root passes ``os.access`` on read-only mounts and /proc)."""
     probe = folder
     while not os.path.exists(probe):
         probe = os.path.dirname(probe) or "."
+    if not os.path.isdir(probe):
+        return False
     try:
         with tempfile.NamedTemporaryFile(dir=probe, prefix=".robustarms-probe-"):
             return True
@@ -34,25 +37,26 @@ def _can_create_in(folder: str) -> bool:
         return False
 
 
-def numba_cache_dir(source_dirs: list[str], environ=os.environ) -> str | None:
-    """The ``NUMBA_CACHE_DIR`` to set, or None where numba can cache as it is (the variable is set, a
-    source folder's ``__pycache__`` or the user's cache folder can be written)."""
+def numba_cache_dir(source_dir: str, environ=os.environ) -> str | None:
+    """The ``NUMBA_CACHE_DIR`` to set for kernels in ``source_dir``, or None where numba can cache as it
+    is (the variable is set, the folder's ``__pycache__`` or the user's cache folder can be written)."""
     if environ.get("NUMBA_CACHE_DIR"):
         return None
     user = os.path.join(environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "numba")
-    if all(_can_create_in(os.path.join(d, "__pycache__")) for d in source_dirs) or _can_create_in(user):
+    if can_create_in(os.path.join(source_dir, "__pycache__")) or can_create_in(user):
         return None
     return os.path.join(tempfile.gettempdir(), f"robustarms-numba-cache-{os.getuid() if hasattr(os, 'getuid') else 0}")
 
 
-def settle_numba_cache(source_dirs: list[str]) -> None:
-    folder = numba_cache_dir(source_dirs)
+def settle_numba_cache(source_dir: str) -> None:
+    """Called by a kernel module (with its own folder) before it compiles with ``cache=True``."""
+    folder = numba_cache_dir(source_dir)
     if folder is None:
         return
-    warnings.warn(f"numba cannot write its cache beside robustarms' kernels ({', '.join(source_dirs)}) or in the "
-                  f"user's cache folder; caching them in {folder} (set NUMBA_CACHE_DIR to choose)", stacklevel=3)
+    warnings.warn(f"numba cannot write its cache beside robustarms' kernels ({source_dir}) or in the user's cache "
+                  f"folder; caching them in {folder} (set NUMBA_CACHE_DIR to choose)", stacklevel=2)
     os.environ["NUMBA_CACHE_DIR"] = folder
-    if "numba" in sys.modules:  # imported before robustarms: its configuration was read already
+    if "numba" in sys.modules:  # its configuration was read when it was imported; the cache locator reads this
         sys.modules["numba"].config.CACHE_DIR = folder
 
 

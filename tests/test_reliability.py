@@ -275,10 +275,10 @@ def test_numba_caches_in_a_temp_folder_where_neither_of_its_own_can_be_written()
     from robustarms.environment import numba_cache_dir
 
     unwritable = "/proc/robustarms-test"  # nobody, root included, can create a file under /proc
-    folder = numba_cache_dir([unwritable], {"XDG_CACHE_HOME": unwritable})
+    folder = numba_cache_dir(unwritable, {"XDG_CACHE_HOME": unwritable})
     assert folder is not None and folder.startswith(__import__("tempfile").gettempdir())
-    assert numba_cache_dir([unwritable], {"XDG_CACHE_HOME": unwritable, "NUMBA_CACHE_DIR": "/x"}) is None
-    assert numba_cache_dir([str(ROOT / "envs")], {}) is None
+    assert numba_cache_dir(unwritable, {"XDG_CACHE_HOME": unwritable, "NUMBA_CACHE_DIR": "/x"}) is None
+    assert numba_cache_dir(str(ROOT / "envs"), {}) is None
 
 
 def test_a_bad_mujoco_gl_breaks_only_rendering(tmp_path):
