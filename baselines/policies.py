@@ -10,10 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .hinf_design import hinf_design
+from .hinf_design import hinf_design, hinf_integral_design
+from .integral import ErrorIntegral, saturated
 from .registry import refuse_non_finite
 from .single_obs_kernel import HINF, LINEAR, SingleObsKernel
-from .tuning import hinf_weights, lin_brandt_tuning
+from .tuning import hinf_i_omega, hinf_i_weights, hinf_weights, lin_brandt_tuning, pid_omega
 from .underactuated import PhaseStructure, active_torques
 
 # s⁻¹: z = −k q̇_r in actuation-redundant phases (APA's plan="redundant"). With the paper's z = 0 and its
@@ -27,7 +28,14 @@ class PhasePolicy:
 
     ``null_space_damping`` (s⁻¹, ≥ 0): the damping of the redundant joints' null-space motion in an
     actuation-redundant phase (0: the paper's z = 0); see :func:`active_torques`.
+
+    A law with ``integral_action = True`` keeps ∫q̃ dt per instance (:class:`~.integral.ErrorIntegral`:
+    restarted at episode starts and phase entries, frozen on a row whose torques saturate); ``predict``
+    advances it, ``torques(obs, integral)`` takes it explicitly (None: zero), and ``last_integral`` is
+    the one the last ``predict`` used.
     """
+
+    integral_action = False
 
     def __init__(self, env, null_space_damping: float = NULL_SPACE_DAMPING):
         if not (np.isfinite(null_space_damping) and null_space_damping >= 0):
@@ -38,26 +46,31 @@ class PhasePolicy:
         self.active, self.torque_limits, self.n = np.asarray(u.active), np.asarray(u.torque_limits), u.n
         self.structures = [PhaseStructure(u.n, tuple(self.active), ph.controlled, ph.locked) for ph in u.plan]
         self._kernel = None
+        self.integral = ErrorIntegral(self.layout, u.dt) if self.integral_action else None
+        self.last_integral = None
 
     @classmethod
     def from_env(cls, env, **kwargs):
         return cls(env, **kwargs)
 
-    def acceleration(self, k: int, e, ed, qdd_ref, q, qd, dynamics) -> np.ndarray:
-        """Control acceleration (B, n_c) of phase ``k``'s controlled joints; e = q − q_ref on them.
+    def acceleration(self, k: int, e, ed, qdd_ref, q, qd, dynamics, ie) -> np.ndarray:
+        """Control acceleration (B, n_c) of phase ``k``'s controlled joints; e = q − q_ref on them and
+        ``ie`` its integral (zero for a law without integral action).
 
         ``dynamics`` is ``nominal.dynamics(q, qd, free)``: (M, C, b) on the phase's free joints.
         """
         raise NotImplementedError
 
-    def torques(self, obs) -> np.ndarray:
-        """Joint torques (B, n) or (n,) for observations (B, obs_dim) or (obs_dim,)."""
+    def torques(self, obs, integral=None) -> np.ndarray:
+        """Joint torques (B, n) or (n,) for observations (B, obs_dim) or (obs_dim,) and error integrals
+        of the same leading shape (``integral``, joint-indexed; None: zero)."""
         s = self.layout.split(obs)
         single = np.ndim(obs) == 1
         s = {k: np.atleast_2d(v) for k, v in s.items()}
         phase = np.rint(s["phase"][:, 0]).astype(int)
         if np.any((phase < 0) | (phase >= len(self.plan))):
             raise ValueError(f"observation phase index must be in 0..{len(self.plan) - 1}, found {np.unique(phase)}")
+        integral = np.zeros((len(phase), self.n)) if integral is None else np.atleast_2d(integral)
         tau = np.zeros((len(phase), self.n))
         for k in np.unique(phase):  # a handful of phases, not a loop over the batch
             rows = phase == k
@@ -65,7 +78,7 @@ class PhasePolicy:
             q, qd = s["q"][rows], s["qd"][rows]
             e, ed = q[:, c] - s["q_ref"][rows][:, c], qd[:, c] - s["qd_ref"][rows][:, c]
             dyn = self.nominal.dynamics(q, qd, self.structures[k].free)  # locked joints' q̇ ignored there
-            qdd_c = self.acceleration(k, e, ed, s["qdd_ref"][rows][:, c], q, qd, dyn)
+            qdd_c = self.acceleration(k, e, ed, s["qdd_ref"][rows][:, c], q, qd, dyn, integral[rows][:, c])
             tau[rows] = active_torques(self.nominal, self.structures[k], q, qd, qdd_c, dynamics=dyn,
                                        null_space_damping=self.null_space_damping)
         return tau[0] if single else tau
@@ -75,7 +88,7 @@ class PhasePolicy:
         the law has no compiled form (then one observation takes the numpy path too)."""
         return None
 
-    def _compiled(self, observation):
+    def _compiled(self, observation, integral=None):
         """Torques of one observation or a batch through the compiled kernel, or None where it does not
         apply (then :meth:`torques`, the numpy path, gives them)."""
         if np.ndim(observation) not in (1, 2) or not SingleObsKernel.available:
@@ -88,15 +101,23 @@ class PhasePolicy:
         obs = np.ascontiguousarray(observation, float)
         if obs.shape[-1:] != (self.layout.size,) or len(obs) == 0:
             return None  # the numpy path raises the shape error
-        return self._kernel.torques(obs) if obs.ndim == 1 else self._kernel.torques_batch(obs)
+        integral = np.zeros(obs.shape[:-1] + (self.n,)) if integral is None else np.ascontiguousarray(integral, float)
+        return self._kernel.torques(obs, integral) if obs.ndim == 1 else self._kernel.torques_batch(obs, integral)
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         """SB3's signature: normalized actions of the active joints, clipped to [-1, 1]. A NaN or inf in
         the observation is refused (a law's torques would be NaN, and NaN survives the clip)."""
         refuse_non_finite(observation, f"the {type(self).__name__}")
-        tau = self._compiled(observation)
+        integral = None
+        if self.integral is not None:
+            integral = self.integral.advance(np.atleast_2d(np.asarray(observation, float)))
+            integral = integral[0] if np.ndim(observation) == 1 else integral
+        tau = self._compiled(observation, integral)
         if tau is None:
-            tau = self.torques(observation)
+            tau = self.torques(observation, integral)
+        if self.integral is not None:
+            self.integral.commit(saturated(np.atleast_2d(tau), self.active, self.torque_limits))
+        self.last_integral = integral
         action = np.clip(tau[..., self.active] / self.torque_limits[self.active], -1.0, 1.0)
         return action.astype(np.float32), state
 
@@ -108,11 +129,52 @@ class PDPolicy(PhasePolicy):
         super().__init__(env, null_space_damping)
         self.kp, self.kd = float(kp), float(kd)
 
-    def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics):
+    def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics, ie):
         return qdd_ref - self.kd * ed - self.kp * e
 
     def kernel_law(self):
-        return [(self.kp * np.eye(m), self.kd * np.eye(m)) for m in (len(ph.controlled) for ph in self.plan)], LINEAR
+        return [(self.kp * np.eye(m), self.kd * np.eye(m), np.zeros((m, m)))
+                for m in (len(ph.controlled) for ph in self.plan)], LINEAR
+
+
+class PIDPolicy(PhasePolicy):
+    """Computed-torque PID: q̈_c = q̈_ref − K_d q̃̇ − K_p q̃ − K_i ∫q̃ with the nominal model.
+
+    Gains by pole placement, a triple pole at −ω on every controlled joint: K_d = 3ω, K_p = 3ω²,
+    K_i = ω³ (ω per robot and configuration in :mod:`.tuning`). The integral restarts at each phase
+    entry and episode start and is frozen while a torque saturates (:mod:`.integral`). On the nominal
+    plant a constant torque offset δ leaves no steady error: at rest M0 K_i ∫q̃ balances δ with q̃ = 0.
+
+    Parameters
+    ----------
+    env : gymnasium.Env
+        A robustarms environment.
+    omega : float, optional
+        The closed-loop pole (rad/s); default from :mod:`.tuning`.
+    kp, kd, ki : float, optional
+        Gains that replace the pole-placement ones (s⁻², s⁻¹, s⁻³).
+    """
+
+    integral_action = True
+
+    def __init__(self, env, omega=None, kp=None, kd=None, ki=None, null_space_damping: float = NULL_SPACE_DAMPING):
+        super().__init__(env, null_space_damping)
+        w = pid_omega(env.unwrapped) if omega is None else float(omega)
+        if not (np.isfinite(w) and w > 0):
+            raise ValueError(f"omega must be a finite number > 0 (rad/s), found {omega!r}")
+        self.omega = w
+        self.kp, self.kd, self.ki = (float(3 * w**2 if kp is None else kp), float(3 * w if kd is None else kd),
+                                     float(w**3 if ki is None else ki))
+        for name, g in (("kp", self.kp), ("kd", self.kd), ("ki", self.ki)):
+            if not (np.isfinite(g) and g >= 0):
+                raise ValueError(f"{name} must be a finite number >= 0, found {g!r}")
+
+    def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics, ie):
+        return qdd_ref - self.kd * ed - self.kp * e - self.ki * ie
+
+    def kernel_law(self):
+        return [(self.kp * np.eye(m), self.kd * np.eye(m), self.ki * np.eye(m))
+                for m in (len(ph.controlled) for ph in self.plan)], LINEAR
 
 
 class HInfPolicy(PhasePolicy):
@@ -131,29 +193,43 @@ class HInfPolicy(PhasePolicy):
         configuration's entry of :mod:`.tuning` (the paper's weights on AAA, APA and PAP).
     """
 
+    WEIGHT_NAMES = "(gamma, Q1, Q2, R)"
+
     def __init__(self, env, weights=None, null_space_damping: float = NULL_SPACE_DAMPING):
         super().__init__(env, null_space_damping)
         if weights is None:
-            weights = hinf_weights(env.unwrapped)
+            weights = self.default_weights(env.unwrapped)
         if len(weights) != len(self.plan):
-            raise ValueError(f"weights: expected one (gamma, Q1, Q2, R) per phase ({len(self.plan)}) but found {len(weights)}")
+            raise ValueError(f"weights: expected one {self.WEIGHT_NAMES} per phase ({len(self.plan)}) but found {len(weights)}")
         self.weights = list(weights)
         self.designs = []
-        for ph, (g, q1, q2, r) in zip(self.plan, self.weights, strict=True):
+        for k, (ph, w) in enumerate(zip(self.plan, self.weights, strict=True)):
+            if len(w) != self.WEIGHT_NAMES.count(",") + 1:
+                raise ValueError(f"weights of phase {k}: expected {self.WEIGHT_NAMES} but found {w!r}")
             m = len(ph.controlled)
-            eye = np.eye(m)
-            Q1, Q2, R = (x * eye if np.ndim(x) == 0 else np.asarray(x, float) for x in (q1, q2, r))
-            T0, K = hinf_design(g, Q1, Q2, R)
-            T11, T12 = T0[:m, :m], T0[:m, m:]
-            self.designs.append({"gamma": g, "Q1": Q1, "Q2": Q2, "R": R, "T0": T0, "K": K,
-                                 "T11_inv": np.linalg.inv(T11), "T11": T11, "T12": T12, "R_inv": np.linalg.inv(R)})
+            g, *mats = w
+            mats = [x * np.eye(m) if np.ndim(x) == 0 else np.asarray(x, float) for x in mats]
+            self.designs.append(self._design(m, g, *mats))
 
-    def design_signals(self, obs) -> dict:
-        """The design's signals for a batch of observations (B, obs_dim), all in one phase.
+    def default_weights(self, unwrapped) -> list:
+        return hinf_weights(unwrapped)
 
-        Returns ``phase``, ``e`` and ``ed`` (q̃ and q̃̇ of the controlled joints), ``z1``, ``u`` = −R⁻¹z1,
-        ``qdd_c`` (the commanded acceleration), ``M_cc`` and the design's ``T11``, ``Q`` (of x̃ = [q̃̇; q̃]),
-        ``R`` and ``gamma``: what the H∞ certificate and the L2-gain metric need.
+    @staticmethod
+    def _design(m, g, Q1, Q2, R) -> dict:
+        T0, K = hinf_design(g, Q1, Q2, R)
+        T11, T12 = T0[:m, :m], T0[:m, m:]
+        Q = np.block([[Q1.T @ Q1, np.zeros_like(Q1)], [np.zeros_like(Q2), Q2.T @ Q2]])
+        return {"gamma": g, "R": R, "T0": T0, "K": K, "Q": Q, "T11": T11, "T12": T12, "T13": np.zeros((m, m)),
+                "T11_inv": np.linalg.inv(T11), "R_inv": np.linalg.inv(R)}
+
+    def design_signals(self, obs, integral=None) -> dict:
+        """The design's signals for a batch of observations (B, obs_dim), all in one phase, and their
+        error integrals (B, n) (None: zero; the integral form's ``last_integral`` after ``predict``).
+
+        Returns ``phase``, ``e`` and ``ed`` (q̃ and q̃̇ of the controlled joints), ``x`` (the tracking
+        state x̃ of the design: [q̃̇; q̃], or [q̃̇; q̃; ∫q̃] in the integral form), ``z1``, ``u`` = −R⁻¹z1,
+        ``qdd_c`` (the commanded acceleration), ``M_cc`` and the design's ``T11``, ``Q`` (of x̃), ``R``
+        and ``gamma``: what the H∞ certificate and the L2-gain metric need.
         """
         s = {k: np.atleast_2d(v) for k, v in self.layout.split(obs).items()}
         phases = np.unique(np.rint(s["phase"][:, 0]).astype(int))
@@ -163,27 +239,72 @@ class HInfPolicy(PhasePolicy):
         d, c, free = self.designs[k], list(self.plan[k].controlled), self.structures[k].free
         q, qd = s["q"], s["qd"]
         e, ed = q[:, c] - s["q_ref"][:, c], qd[:, c] - s["qd_ref"][:, c]
+        ie = np.zeros_like(e) if integral is None else np.atleast_2d(integral)[:, c]
         dyn = self.nominal.dynamics(q, qd, free)
         pos = [free.index(j) for j in c]
-        z1 = ed @ d["T11"].T + e @ d["T12"].T
-        Q1, Q2 = d["Q1"], d["Q2"]
-        Q = np.block([[Q1.T @ Q1, np.zeros_like(Q1)], [np.zeros_like(Q2), Q2.T @ Q2]])
-        return {"phase": k, "e": e, "ed": ed, "z1": z1, "u": -z1 @ d["R_inv"].T,
-                "qdd_c": self.acceleration(k, e, ed, s["qdd_ref"][:, c], q, qd, dyn),
-                "M_cc": dyn[0][:, pos][:, :, pos], "T11": d["T11"], "Q": Q, "R": d["R"], "gamma": d["gamma"]}
+        z1 = ed @ d["T11"].T + e @ d["T12"].T + ie @ d["T13"].T
+        x = np.concatenate([ed, e, ie] if len(d["Q"]) == 3 * len(c) else [ed, e], axis=1)
+        return {"phase": k, "e": e, "ed": ed, "x": x, "z1": z1, "u": -z1 @ d["R_inv"].T,
+                "qdd_c": self.acceleration(k, e, ed, s["qdd_ref"][:, c], q, qd, dyn, ie),
+                "M_cc": dyn[0][:, pos][:, :, pos], "T11": d["T11"], "Q": d["Q"], "R": d["R"], "gamma": d["gamma"]}
 
     def kernel_law(self):
-        return [(d["T11"], d["T12"], d["T11_inv"], d["R_inv"], d["T11_inv"] @ d["T12"]) for d in self.designs], HINF
+        return [(d["T11"], d["T12"], d["T11_inv"], d["R_inv"], d["T11_inv"] @ d["T12"], d["T13"],
+                 d["T11_inv"] @ d["T13"]) for d in self.designs], HINF
 
-    def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics):
+    def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics, ie):
         d, c = self.designs[k], list(self.plan[k].controlled)
         free = self.structures[k].free
         pos = [free.index(j) for j in c]
         M = dynamics[0][:, pos][:, :, pos]
         C = dynamics[1][:, pos][:, :, pos]
-        z1 = ed @ d["T11"].T + e @ d["T12"].T
+        z1 = ed @ d["T11"].T + e @ d["T12"].T + ie @ d["T13"].T
         inner = np.linalg.solve(M, (np.einsum("bij,bj->bi", C, z1) + z1 @ d["R_inv"].T)[..., None])[..., 0]
-        return qdd_ref - ed @ (d["T11_inv"] @ d["T12"]).T - inner @ d["T11_inv"].T
+        return qdd_ref - ed @ (d["T11_inv"] @ d["T12"]).T - e @ (d["T11_inv"] @ d["T13"]).T - inner @ d["T11_inv"].T
+
+
+class HInfIntegralPolicy(HInfPolicy):
+    """Chen's H∞ law with integral action: x̃ = [q̃̇; q̃; ∫q̃] (Chen, Lee & Feng's original design).
+
+    z1 = T11 q̃̇ + T12 q̃ + T13 ∫q̃, u = −R⁻¹ z1 and
+    q̈_c = q̈_ref − T11⁻¹(T12 q̃̇ + T13 q̃) − T11⁻¹ M_cc⁻¹ (C_cc z1 − u); the closed loop is again
+    M_cc ż1 + (C_cc + R⁻¹) z1 = d, and at rest under a constant d, z1 = R d is carried by T13 ∫q̃ with
+    q̃ = 0. T0 (3n × 3n) and the conditions: :func:`~.hinf_design.hinf_integral_design`, docs/design.md §5.
+    The integral is kept and restarted as the PID's (:mod:`.integral`).
+
+    Parameters
+    ----------
+    env : gymnasium.Env
+        A robustarms environment.
+    weights : list of (gamma, Q1, Q2, Q3, R), optional
+        One tuple per phase. Default (:func:`~.tuning.hinf_i_weights`): pole placement at the
+        configuration's ω, Q1 = 1, Q2 = √2 ω, Q3 = ω² (a double pole at −ω of the motion on z1 = 0)
+        and R = (ω M0)⁻¹ with M0 the nominal M_cc at the start (z1 decays at ω there), γ = 2 √λmax(R).
+        On a phase with one controlled joint whose M_cc stays constant it is the PID exactly
+        ((s + ω)(s² + 2ωs + ω²) = (s + ω)³).
+    """
+
+    WEIGHT_NAMES = "(gamma, Q1, Q2, Q3, R)"
+    integral_action = True
+
+    def __init__(self, env, weights=None, omega=None, null_space_damping: float = NULL_SPACE_DAMPING):
+        if weights is not None and omega is not None:
+            raise ValueError("hinf-i: give weights or omega (which sets the weights), not both")
+        if omega is not None and not (np.isfinite(omega) and omega > 0):
+            raise ValueError(f"omega must be a finite number > 0 (rad/s), found {omega!r}")
+        self.omega = hinf_i_omega(env.unwrapped) if omega is None else float(omega)
+        super().__init__(env, weights, null_space_damping)
+
+    def default_weights(self, unwrapped) -> list:
+        return hinf_i_weights(unwrapped, self.omega)
+
+    @staticmethod
+    def _design(m, g, Q1, Q2, Q3, R) -> dict:
+        T0, Y = hinf_integral_design(g, Q1, Q2, Q3, R)
+        Z = np.zeros((m, m))
+        Q = np.block([[Q1.T @ Q1, Z, Z], [Z, Q2.T @ Q2, Z], [Z, Z, Q3.T @ Q3]])
+        return {"gamma": g, "R": R, "T0": T0, "K": Y, "Q": Q, "T11": T0[:m, :m], "T12": T0[:m, m:2 * m],
+                "T13": T0[:m, 2 * m:], "T11_inv": np.linalg.inv(T0[:m, :m]), "R_inv": np.linalg.inv(R)}
 
 
 class LinBrandtPolicy(PhasePolicy):
@@ -259,8 +380,8 @@ class LinBrandtPolicy(PhasePolicy):
                 lo[c], hi[c] = np.minimum(lo[c], ph.target), np.maximum(hi[c], ph.target)
         return lo - margin, hi + margin
 
-    def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics):
+    def acceleration(self, k, e, ed, qdd_ref, q, qd, dynamics, ie):
         return qdd_ref - np.concatenate([e, ed], axis=1) @ self.gains[k].T
 
     def kernel_law(self):
-        return [(g[:, :len(g)], g[:, len(g):]) for g in self.gains], LINEAR
+        return [(g[:, :len(g)], g[:, len(g):], np.zeros((len(g), len(g)))) for g in self.gains], LINEAR

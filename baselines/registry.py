@@ -32,6 +32,9 @@ class PolicyEntry:
         Whether ``compare`` and ``leaderboard`` run it when no policies are named.
     residual_base : bool
         Whether an agent may be trained as a residual over it (``train --residual NAME``).
+    defined_on : callable, optional
+        ``defined_on(env_id)``: whether it exists for that id (a tuned law, only where it was tuned);
+        None: every id. The default lists of ``compare`` and ``leaderboard`` leave it out elsewhere.
     """
 
     name: str
@@ -39,13 +42,14 @@ class PolicyEntry:
     kind: str
     default: bool = True
     residual_base: bool = True
+    defined_on: Callable | None = None
 
 
 _REGISTRY: dict[str, PolicyEntry] = {}
 
 
 def register_policy(name: str, factory, kind: str, *, default: bool = True, residual_base: bool = True,
-                    replace: bool = False) -> PolicyEntry:
+                    replace: bool = False, defined_on: Callable | None = None) -> PolicyEntry:
     """Add a policy under ``name``; ``replace=True`` to redefine an existing one."""
     if not isinstance(name, str) or not name or any(c in name for c in ",/\\") or not name.isprintable():
         raise ValueError(f"policy name must be a non-empty printable string without ',', '/' or '\\', found {name!r}")
@@ -55,7 +59,7 @@ def register_policy(name: str, factory, kind: str, *, default: bool = True, resi
         raise ValueError(f"policy {name!r}: the factory must have from_env(env, **kwargs), found {factory!r}")
     if name in _REGISTRY and not replace:
         raise ValueError(f"a policy named {name!r} is registered already; pass replace=True to redefine it")
-    entry = PolicyEntry(name, factory, kind, bool(default), bool(residual_base))
+    entry = PolicyEntry(name, factory, kind, bool(default), bool(residual_base), defined_on)
     _REGISTRY[name] = entry
     return entry
 
@@ -64,10 +68,13 @@ def unregister_policy(name: str) -> None:
     _REGISTRY.pop(name, None)
 
 
-def policy_names(*, default: bool | None = None, residual_base: bool | None = None) -> tuple[str, ...]:
-    """Registered names in registration order, optionally only the default ones or residual bases."""
+def policy_names(*, default: bool | None = None, residual_base: bool | None = None,
+                 env_id: str | None = None) -> tuple[str, ...]:
+    """Registered names in registration order, optionally only the default ones or residual bases, or
+    those defined on ``env_id``."""
     return tuple(e.name for e in _REGISTRY.values()
-                 if (default is None or e.default == default) and (residual_base is None or e.residual_base == residual_base))
+                 if (default is None or e.default == default) and (residual_base is None or e.residual_base == residual_base)
+                 and (env_id is None or e.defined_on is None or e.defined_on(env_id)))
 
 
 def policy_entry(name: str) -> PolicyEntry:

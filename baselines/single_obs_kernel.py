@@ -5,8 +5,10 @@ numpy's per-call overhead (about a hundred small array calls). This kernel compu
 quantities with scalar loops in one compiled call: the body Jacobians and M, ∂M/∂q, C, b of
 :class:`~robustarms.envs.nominal.NominalModel`, the control acceleration of the phase's law, and the
 acceleration → torque map of :func:`~robustarms.baselines.underactuated.active_torques`. The laws:
-``LINEAR`` (q̈_c = q̈_ref − G_p q̃ − G_d q̃̇: PD, Lin–Brandt) and ``HINF`` (Chen's law, see
-:class:`~robustarms.baselines.policies.HInfPolicy`). Tests check it against the numpy path to 1e-12.
+``LINEAR`` (q̈_c = q̈_ref − G_p q̃ − G_d q̃̇ − G_i ∫q̃: PD, PID, Lin–Brandt) and ``HINF`` (Chen's law, with
+the integral term T13 ∫q̃ of its integral form; see :class:`~robustarms.baselines.policies.HInfPolicy`). The
+error integral is the policy's state, passed in per row (zeros for the memoryless laws). Tests check the
+kernel against the numpy path to 1e-12.
 """
 
 from __future__ import annotations
@@ -89,12 +91,13 @@ def _free_dynamics(q, qd, model, free):
     return Mf, Cf, bf
 
 
-def _errors(q, qd, q_ref, qd_ref, qdd_ref, ctrl):
+def _errors(q, qd, q_ref, qd_ref, qdd_ref, integral, ctrl):
     m = len(ctrl)
-    e, ed, ref = np.empty(m), np.empty(m), np.empty(m)
+    e, ed, ref, ie = np.empty(m), np.empty(m), np.empty(m), np.empty(m)
     for i in range(m):
         e[i], ed[i], ref[i] = q[ctrl[i]] - q_ref[ctrl[i]], qd[ctrl[i]] - qd_ref[ctrl[i]], qdd_ref[ctrl[i]]
-    return e, ed, ref
+        ie[i] = integral[ctrl[i]]
+    return e, ed, ref, ie
 
 
 def _torques_from(n, Mf, bf, structure, qdd_c, qd, damping):
@@ -135,44 +138,47 @@ def _torques_from(n, Mf, bf, structure, qdd_c, qd, damping):
     return tau
 
 
-def _hinf_torques(q, qd, q_ref, qd_ref, qdd_ref, model, structure, damping, T11, T12, T11_inv, R_inv, T11_inv_T12):
+def _hinf_torques(q, qd, q_ref, qd_ref, qdd_ref, integral, model, structure, damping, T11, T12, T11_inv, R_inv,
+                  T11_inv_T12, T13, T11_inv_T13):
     free, ctrl, c = structure[0], structure[1], structure[2]
     Mf, Cf, bf = _free_dynamics(q, qd, model, free)
-    e, ed, ref = _errors(q, qd, q_ref, qd_ref, qdd_ref, ctrl)
+    e, ed, ref, ie = _errors(q, qd, q_ref, qd_ref, qdd_ref, integral, ctrl)
     m = len(ctrl)
-    z1 = T11 @ ed + T12 @ e
+    z1 = T11 @ ed + T12 @ e + T13 @ ie
     Mcc, Ccc = np.empty((m, m)), np.empty((m, m))
     for i in range(m):
         for j in range(m):
             Mcc[i, j], Ccc[i, j] = Mf[c[i], c[j]], Cf[c[i], c[j]]
     inner = np.linalg.solve(Mcc, Ccc @ z1 + R_inv @ z1)
-    return _torques_from(len(q), Mf, bf, structure, ref - T11_inv_T12 @ ed - T11_inv @ inner, qd, damping)
+    qdd_c = ref - T11_inv_T12 @ ed - T11_inv_T13 @ e - T11_inv @ inner
+    return _torques_from(len(q), Mf, bf, structure, qdd_c, qd, damping)
 
 
-def _linear_torques(q, qd, q_ref, qd_ref, qdd_ref, model, structure, damping, Gp, Gd):
+def _linear_torques(q, qd, q_ref, qd_ref, qdd_ref, integral, model, structure, damping, Gp, Gd, Gi):
     free, ctrl = structure[0], structure[1]
     Mf, _, bf = _free_dynamics(q, qd, model, free)
-    e, ed, ref = _errors(q, qd, q_ref, qd_ref, qdd_ref, ctrl)
-    return _torques_from(len(q), Mf, bf, structure, ref - Gp @ e - Gd @ ed, qd, damping)
+    e, ed, ref, ie = _errors(q, qd, q_ref, qd_ref, qdd_ref, integral, ctrl)
+    return _torques_from(len(q), Mf, bf, structure, ref - Gp @ e - Gd @ ed - Gi @ ie, qd, damping)
 
 
-def _hinf_rows(obs, n, model, structure, damping, T11, T12, T11_inv, R_inv, T11_inv_T12):
-    """:func:`_hinf_torques` of every row of ``obs`` (B, obs_dim; q, q̇, q_ref, q̇_ref, q̈_ref first)."""
+def _hinf_rows(obs, integral, n, model, structure, damping, T11, T12, T11_inv, R_inv, T11_inv_T12, T13, T11_inv_T13):
+    """:func:`_hinf_torques` of every row of ``obs`` (B, obs_dim; q, q̇, q_ref, q̇_ref, q̈_ref first) and of
+    ``integral`` (B, n)."""
     out = np.empty((obs.shape[0], n))
     for b in range(obs.shape[0]):
         x = obs[b]
-        out[b] = _hinf_torques(x[:n], x[n:2 * n], x[2 * n:3 * n], x[3 * n:4 * n], x[4 * n:5 * n], model, structure,
-                               damping, T11, T12, T11_inv, R_inv, T11_inv_T12)
+        out[b] = _hinf_torques(x[:n], x[n:2 * n], x[2 * n:3 * n], x[3 * n:4 * n], x[4 * n:5 * n], integral[b], model,
+                               structure, damping, T11, T12, T11_inv, R_inv, T11_inv_T12, T13, T11_inv_T13)
     return out
 
 
-def _linear_rows(obs, n, model, structure, damping, Gp, Gd):
-    """:func:`_linear_torques` of every row of ``obs``."""
+def _linear_rows(obs, integral, n, model, structure, damping, Gp, Gd, Gi):
+    """:func:`_linear_torques` of every row of ``obs`` and ``integral``."""
     out = np.empty((obs.shape[0], n))
     for b in range(obs.shape[0]):
         x = obs[b]
-        out[b] = _linear_torques(x[:n], x[n:2 * n], x[2 * n:3 * n], x[3 * n:4 * n], x[4 * n:5 * n], model, structure,
-                                 damping, Gp, Gd)
+        out[b] = _linear_torques(x[:n], x[n:2 * n], x[2 * n:3 * n], x[3 * n:4 * n], x[4 * n:5 * n], integral[b], model,
+                                 structure, damping, Gp, Gd, Gi)
     return out
 
 
@@ -195,27 +201,28 @@ class SingleObsKernel:
         self.mode, self.sl, self.n_phases = int(mode), policy.layout.slices, len(policy.plan)
         self.damping = float(policy.null_space_damping)
 
-    def torques_batch(self, obs: np.ndarray) -> np.ndarray:
-        """Torques (B, n) of observations (B, obs_dim): one compiled call per phase present."""
+    def torques_batch(self, obs: np.ndarray, integral: np.ndarray) -> np.ndarray:
+        """Torques (B, n) of observations (B, obs_dim) and error integrals (B, n): one compiled call per
+        phase present."""
         phase = np.rint(obs[:, self.sl["phase"].start]).astype(int)
         if np.any((phase < 0) | (phase >= self.n_phases)):
             raise ValueError(f"observation phase index must be in 0..{self.n_phases - 1}, found {np.unique(phase)}")
         n = self.sl["q"].stop
         rows_of = _hinf_rows if self.mode == HINF else _linear_rows
         if np.all(phase == phase[0]):  # the common case: every instance in the same phase
-            return rows_of(obs, n, self.model, self.structures[phase[0]], self.damping, *self.laws[phase[0]])
+            return rows_of(obs, integral, n, self.model, self.structures[phase[0]], self.damping, *self.laws[phase[0]])
         tau = np.empty((len(obs), n))
         for k in np.unique(phase):  # a handful of phases, not a loop over the batch
             rows = phase == k
-            tau[rows] = rows_of(np.ascontiguousarray(obs[rows]), n, self.model, self.structures[k], self.damping,
-                                *self.laws[k])
+            tau[rows] = rows_of(np.ascontiguousarray(obs[rows]), np.ascontiguousarray(integral[rows]), n, self.model,
+                                self.structures[k], self.damping, *self.laws[k])
         return tau
 
-    def torques(self, obs: np.ndarray) -> np.ndarray:
+    def torques(self, obs: np.ndarray, integral: np.ndarray) -> np.ndarray:
         s = self.sl
         k = int(round(float(obs[s["phase"]][0])))
         if not 0 <= k < self.n_phases:
             raise ValueError(f"observation phase index must be in 0..{self.n_phases - 1}, found {k}")
         kernel = _hinf_torques if self.mode == HINF else _linear_torques
-        return kernel(obs[s["q"]], obs[s["qd"]], obs[s["q_ref"]], obs[s["qd_ref"]], obs[s["qdd_ref"]],
+        return kernel(obs[s["q"]], obs[s["qd"]], obs[s["q_ref"]], obs[s["qd_ref"]], obs[s["qdd_ref"]], integral,
                       self.model, self.structures[k], self.damping, *self.laws[k])

@@ -8,6 +8,8 @@ robot is a line per table, not a branch in a policy.
 
 from __future__ import annotations
 
+import json
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -82,3 +84,114 @@ def lin_brandt_tuning(unwrapped) -> LinBrandtTuning:
     if name not in LIN_BRANDT:
         raise ValueError(f"no Lin–Brandt tuning for the robot {name!r}; add it to LIN_BRANDT (known: {', '.join(LIN_BRANDT)})")
     return LIN_BRANDT[name]
+
+
+# rad/s: the closed-loop pole of the laws with integral action (PID: a triple pole at −ω; H∞ with integral
+# action: a double pole at −ω on z1 = 0 and z1 decaying at ω). ω = 20 rad/s on the UArm II: its 5 ms control
+# period is 1/10 of 1/ω (10 episodes, seed 0: PID success 1.0 on all seven configurations). On the SCARA the
+# step starts 60° and 30° off with the torques saturated for about a second: the PID at ω = 20 ends within
+# 0.001° (anti-windup on), the integral H∞ at 20 limit-cycles at the limits on 4 seeds of 10 (the C z1 term
+# at a large z1); at 10 it ends within 0.006° on all 10 (15: 1 of 10 diverges). Keyed by (robot,
+# configuration); (robot, None) is the robot's default.
+PID_OMEGA = {("UArmII", None): 20.0, ("SCARA", None): 20.0}
+HINF_I_OMEGA = {("UArmII", None): 20.0, ("SCARA", None): 10.0}
+
+
+def _omega(table: dict, table_name: str, unwrapped) -> float:
+    name, config = tuning_key(unwrapped)
+    for key in ((name, config), (name, None)):
+        if key in table:
+            return table[key]
+    raise ValueError(f"no entry for the robot {name!r} in {table_name}; add one "
+                     f"(known: {', '.join(sorted({k[0] for k in table}))})")
+
+
+def pid_omega(unwrapped) -> float:
+    """The PID's pole ω (rad/s) on this environment (:data:`PID_OMEGA`)."""
+    return _omega(PID_OMEGA, "PID_OMEGA", unwrapped)
+
+
+def hinf_i_omega(unwrapped) -> float:
+    """The integral H∞ law's pole ω (rad/s) on this environment (:data:`HINF_I_OMEGA`)."""
+    return _omega(HINF_I_OMEGA, "HINF_I_OMEGA", unwrapped)
+
+
+def hinf_i_weights(unwrapped, omega: float | None = None) -> list:
+    """(γ, Q1, Q2, Q3, R) of every phase of the integral H∞ law by pole placement at ω: on z1 = 0 the integral obeys Q1 p² + S2 p + Q3 = 0 with S2² = Q2² + 2 Q1 Q3,
+    a double pole at −ω for Q1 = 1, Q2 = √2 ω, Q3 = ω² (ω: :data:`HINF_I_OMEGA`); z1 decays as M_cc⁻¹R⁻¹,
+    at ω at the start for the matrix R = (ω M0)⁻¹, M0 the nominal M_cc at q0; γ = 2 √λmax(R) (R < γ²I).
+
+    Why a matrix: with a scalar R = 1 / (ω m̄) (m̄ the mean eigenvalue of M0) the AAA's lightest direction
+    (eigenvalues of M0 from 0.0027 to 0.32 kg·m²) decays ~10× faster than ω, chatters at the 5 ms period with the torques
+    saturated, and the plan ends 0.85° off (success 0.7); with the matrix R every direction decays at ω."""
+    w = hinf_i_omega(unwrapped) if omega is None else float(omega)
+    u = unwrapped
+    q0 = np.atleast_2d(np.asarray(u.q0, float))
+    out = []
+    for ph in u.plan:
+        free = [j for j in range(u.n) if j not in ph.locked]
+        M = u.nominal.dynamics(q0, np.zeros_like(q0), free)[0][0]
+        pos = [free.index(j) for j in ph.controlled]
+        R = np.linalg.inv(w * M[np.ix_(pos, pos)])
+        R = 0.5 * (R + R.T)
+        out.append((2.0 * float(np.sqrt(np.linalg.eigvalsh(R).max())), 1.0, np.sqrt(2.0) * w, w**2, R))
+    return out
+
+
+@dataclass(frozen=True)
+class AdaptiveTuning:
+    """``omega``: Λ = κ (rad/s) of the Slotine–Li law; ``rate``: Γ = diag(rate) for (m_L, J_L)."""
+
+    omega: float
+    rate: tuple
+
+
+ADAPTIVE = {
+    ("UArmII", None): AdaptiveTuning(omega=20.0, rate=(5.0, 5.0)),
+    ("SCARA", None): AdaptiveTuning(omega=10.0, rate=(5.0, 5.0)),
+}
+
+
+def adaptive_tuning(unwrapped) -> AdaptiveTuning:
+    return _omega(ADAPTIVE, "ADAPTIVE", unwrapped)
+
+
+# Gains found by `robustarms tune` (robustarms.eval.tune) on training seeds within a stated budget of
+# episodes: {"pid-tuned": {env_id: {"key": "omega", "value": …, "budget_episodes": …, …}}, …}. Each tuned
+# law is its own policy (``<law>-tuned``), scored on the leaderboard's seeds like every other row.
+TUNED_PATH = os.path.join(os.path.dirname(os.path.abspath(__file__)), "tuned.json")
+TUNABLE = ("pid", "hinf-i", "adaptive")
+
+
+def read_tuned(path: str) -> dict:
+    """The tuning data in ``path``, checked: one object per tuned policy, one entry per id with key and value."""
+    with open(path, encoding="utf-8") as f:
+        try:
+            data = json.load(f)
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{path}: not valid JSON ({e})") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: expected an object of tuned policies, found {type(data).__name__}")
+    for name, by_id in data.items():
+        if not isinstance(by_id, dict) or not all(isinstance(v, dict) and {"key", "value"} <= set(v) for v in by_id.values()):
+            raise ValueError(f"{path}: {name!r} must map env ids to objects with 'key' and 'value'")
+    return data
+
+
+TUNED = read_tuned(TUNED_PATH) if os.path.exists(TUNED_PATH) else {}
+
+
+def tuned_name(law: str) -> str:
+    return f"{law}-tuned"
+
+
+def tuned_kwargs(law: str, env) -> dict:
+    """The keyword arguments ``robustarms tune`` found for ``law`` on ``env``'s id (made by ``gym.make``)."""
+    spec = getattr(getattr(env, "unwrapped", env), "spec", None) or getattr(env, "spec", None)
+    env_id = getattr(spec, "id", None)
+    entries = TUNED.get(tuned_name(law), {})
+    if env_id not in entries:
+        raise ValueError(f"{tuned_name(law)}: no tuned gains for {env_id!r} (tuned: {', '.join(sorted(entries)) or 'none'}); "
+                         f"run `robustarms tune --env ID --policy {law}`")
+    entry = entries[env_id]
+    return {entry["key"]: float(entry["value"])}

@@ -16,26 +16,28 @@ import numpy as np
 def hinf_certificate(env, policy, seed: int, options=None) -> dict:
     """Integrals of the H∞ inequality over one episode (stopping when the phase changes).
 
-    Returns ``cost`` = ∫(x̃ᵀQx̃ + uᵀRu)dt, ``disturbance`` = ∫dᵀd dt, ``ratio`` = sqrt(cost / disturbance)
-    (the certificate says ratio ≤ γ), ``gamma`` and ``steps``.
+    Works for both forms of the law: x̃ = [q̃̇; q̃] (``hinf``) and [q̃̇; q̃; ∫q̃] (``hinf-i``, whose
+    signals take the integral its ``predict`` used). Returns ``cost`` = ∫(x̃ᵀQx̃ + uᵀRu)dt,
+    ``disturbance`` = ∫dᵀd dt, ``ratio`` = sqrt(cost / disturbance) (the certificate says ratio ≤ γ),
+    ``gamma`` and ``steps``.
     """
     u = env.unwrapped
     obs, _ = env.reset(seed=seed, options=options)
-    dt, cost, dist, steps = u.dt, 0.0, 0.0, 0
-    sig = policy.design_signals(obs)
-    phase, c = sig["phase"], list(u.plan[sig["phase"]].controlled)
+    dt, cost, dist, steps, phase = u.dt, 0.0, 0.0, 0, None
     while True:
         action, _ = policy.predict(obs)
+        sig = policy.design_signals(obs, getattr(policy, "last_integral", None))
+        if phase is None:
+            phase, c = sig["phase"], list(u.plan[sig["phase"]].controlled)
         qd_before = u.physics.qd[c]
         obs, _, terminated, truncated, info = env.step(action)
         delta = (u.physics.qd[c] - qd_before) / dt - sig["qdd_c"][0]
         d = sig["M_cc"][0] @ sig["T11"] @ delta
-        x = np.concatenate([sig["ed"][0], sig["e"][0]])
+        x = sig["x"][0]
         cost += (x @ sig["Q"] @ x + sig["u"][0] @ sig["R"] @ sig["u"][0]) * dt
         dist += float(d @ d) * dt
         steps += 1
         if terminated or truncated or info["phase"] != phase:
             break
-        sig = policy.design_signals(obs)
     return {"cost": cost, "disturbance": dist, "ratio": float(np.sqrt(cost / dist)) if dist > 0 else np.inf,
             "gamma": sig["gamma"], "steps": steps}

@@ -1,4 +1,4 @@
-"""The evaluation subcommands of ``robustarms``: compare, eval, leaderboard, bench.
+"""The evaluation subcommands of ``robustarms``: compare, eval, leaderboard, tune, bench.
 
 :func:`add_commands` adds them to the front door's subparsers (``robustarms.cli``); each ``cmd_*``
 runs one from its parsed arguments and returns the exit code. The argument types here
@@ -134,7 +134,8 @@ def cmd_compare(args) -> int:
     from .compare import compare, format_table
 
     check_writable(args.out, "--out", folder=True)
-    res = compare(args.env, names(args.policies, "--policies", allow_empty=True), args.episodes, args.seed,
+    chosen = args.policies if args.policies is not None else ",".join(policy_names(default=True, env_id=args.env))
+    res = compare(args.env, names(chosen, "--policies", allow_empty=True), args.episodes, args.seed,
                   args.out, kwargs_of(args.env_kwarg), full=args.full, progress=not args.quiet, force=args.force)
     n = args.episodes
     print(f"{args.env}: {n} episode{'s' if n != 1 else ''} per policy, seeds {args.seed}..{args.seed + n - 1}")
@@ -174,6 +175,37 @@ def cmd_leaderboard(args) -> int:
                           command=command_line(), progress=not args.quiet, backend=args.backend, address=args.address)
     print(f"wrote {args.out} ({len(res['rows'])} rows) in {res['wall_s']:.0f} s with {res['workers']} workers"
           + (f"; {args.markdown}" if args.markdown else ""))
+    return 0
+
+
+def cmd_tune(args) -> int:
+    from .tune import SEARCH, store, tune
+
+    envs = names(args.env, "--env")
+    laws = names(args.policy, "--policy")
+    for law in laws:
+        if law not in SEARCH:
+            raise ValueError(f"--policy: no search for {law!r}; tunable: {', '.join(SEARCH)}")
+    if args.out is not None:
+        check_writable(args.out, "--out")
+    from .evaluate import check_env_id
+    from .tune import check_budget
+
+    for e in envs:
+        check_env_id(e)
+    for law in laws:  # every refusal before the first search
+        check_budget(law, args.budget, args.population, args.search_episodes)
+    kwargs = kwargs_of(args.env_kwarg)
+    for e in envs:
+        for law in laws:
+            r = tune(e, law, args.budget, args.population, args.search_episodes, args.seed, kwargs, progress=not args.quiet)
+            if args.out is None:
+                store(r)
+            else:
+                store(r, args.out)
+            print(f"{e} {law}: {r['key']} = {r['value']:.4g} (default {r['default']:.4g}), training return "
+                  f"{r['train_return']:.4g} over seeds {r['train_seeds'][0]}..{r['train_seeds'][1]}, "
+                  f"{r['budget_episodes']} episodes")
     return 0
 
 
@@ -229,15 +261,16 @@ def kwarg_option(p) -> None:
 
 
 def add_commands(sub) -> None:
-    """Add compare, eval, leaderboard and bench to the subparsers ``sub``."""
+    """Add compare, eval, leaderboard, tune and bench to the subparsers ``sub``."""
     from .compare import DEFAULT_ENV
 
     names = ", ".join(policy_names())
     p = sub.add_parser("compare", help="several policies on one environment: table, compare.csv, figures",
                        formatter_class=HELP)
     p.add_argument("--env", default=DEFAULT_ENV, help="environment id")
-    p.add_argument("--policies", default=",".join(policy_names(default=True)),
-                   help=f"comma-separated names ({names}, a shipped agent's) or model paths")
+    p.add_argument("--policies", default=None,
+                   help=f"comma-separated names ({names}, a shipped agent's) or model paths (default: the registry's "
+                        f"defaults defined on --env: {','.join(policy_names(default=True, env_id=DEFAULT_ENV))} on {DEFAULT_ENV})")
     p.add_argument("--out", default="compare",
                    help="output folder; the results go into a subfolder named after the environment")
     p.add_argument("--full", action="store_true", help="add the worst-case L2 gain and the robustness suite")
@@ -275,6 +308,22 @@ def add_commands(sub) -> None:
     p.add_argument("--iterations", type=positive_int, default=3, help="worst-case search: iterations")
     common(p, 10)
     p.set_defaults(func=cmd_leaderboard)
+
+    p = sub.add_parser("tune", help="search a classical law's gain on training seeds within a budget of episodes",
+                       formatter_class=HELP, description=(
+                           "A cross-entropy search over the law's bandwidth ω on training seeds 1000000 onwards (disjoint\n"
+                           "from every seed the leaderboard scores), maximising the environment's return (the agents'\n"
+                           "training objective). The result is stored as tuning data and scored as <law>-tuned."))
+    p.add_argument("--env", required=True, help="environment id(s), comma-separated")
+    p.add_argument("--policy", required=True, help="law(s) to tune, comma-separated: pid, hinf-i, adaptive")
+    p.add_argument("--budget", type=positive_int, default=160, help="episodes the search may spend per (env, law)")
+    p.add_argument("--population", type=positive_int, default=8, help="candidates per iteration")
+    p.add_argument("--search-episodes", type=positive_int, default=5, help="training episodes per candidate")
+    p.add_argument("--seed", type=int, default=0, help="the search's own random seed")
+    p.add_argument("--out", default=None, help="tuning data file (default: the package's baselines/tuned.json)")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    kwarg_option(p)
+    p.set_defaults(func=cmd_tune)
 
     p = sub.add_parser("bench", help="speed against Gymnasium and raw MuJoCo, written to bench.json",
                        formatter_class=HELP)

@@ -33,9 +33,9 @@ def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: i
     tracking errors overlaid). The files of an earlier comparison in that folder (``files.txt``) are
     removed first, so no figure of a policy that is not in this comparison is left beside them.
     ``full`` adds the worst-case L2 gain and the robustness suite. ``policies`` default: the
-    registry's default policies. Returns ``{"rows": [...], "files": [...]}``."""
+    registry's default policies defined on ``env_id``. Returns ``{"rows": [...], "files": [...]}``."""
     check_env_id(env_id)
-    policies = policy_names(default=True) if policies is None else policies
+    policies = policy_names(default=True, env_id=env_id) if policies is None else policies
     episodes = check_episodes(episodes)
     env_kwargs = dict(env_kwargs or {})
     probe = gym.make(env_id, **env_kwargs)

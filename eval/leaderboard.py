@@ -34,6 +34,7 @@ def jobs(envs: list[str], policies: list[str] | None, settings: dict) -> list[tu
     for e in envs:
         check_env_id(e)
     names = list(policy_names(default=True)) + [AGENTS] if policies is None else list(policies)
+    defaults = policies is None  # a default law defined only on some ids (a tuned one) is left out elsewhere
     if not names:
         raise ValueError(f"--policies: expected at least one name ({', '.join(policy_names())}, {AGENTS}, "
                          f"or a shipped agent's name)")
@@ -46,6 +47,8 @@ def jobs(envs: list[str], policies: list[str] | None, settings: dict) -> list[tu
         for p in names:
             if p == AGENTS:
                 out += [(e, a, settings) for a in shipped_agents(e)]
+            elif p in registered and defaults and p not in policy_names(env_id=e):
+                continue
             elif p in registered or p in shipped_agents(e):
                 out.append((e, p, settings))
     agents = sorted({p for _, p, _ in out if p not in registered})

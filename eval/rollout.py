@@ -20,7 +20,8 @@ def rollout_batched(venv, policy, seeds: Sequence[int], options: dict | None = N
     ``options`` are the batched env's reset options (e.g. one ``disturbance`` per instance);
     ``progress`` (tqdm-like, optional) gets ``update(k)`` as k episodes end. The record holds
     ``time, q, qd, q_ref, qd_ref, controlled, torque, disturbance, phase`` of shape (B, T, ...) after
-    each step, ``valid`` (B, T), ``diverged`` (B,), ``final_targets`` (B, n), ``load`` (B,),
+    each step, ``valid`` (B, T), ``reward`` (B, T) (the env's reward, the agents' training signal),
+    ``diverged`` (B,), ``final_targets`` (B, n), ``load`` (B,),
     ``active`` (n,), ``dt`` and ``steps`` (B,). An instance's steps after its episode ends (when the
     vector env autoresets it) are not recorded.
     """
@@ -31,7 +32,7 @@ def rollout_batched(venv, policy, seeds: Sequence[int], options: dict | None = N
     T = base.proto.episode_steps
     rec = {k: np.zeros((B, T, n)) for k in ("q", "qd", "q_ref", "qd_ref", "torque", "disturbance")}
     rec.update(time=np.zeros((B, T)), phase=np.zeros((B, T), int), controlled=np.zeros((B, T, n), bool),
-               valid=np.zeros((B, T), bool))
+               valid=np.zeros((B, T), bool), reward=np.zeros((B, T)))
     obs, _ = venv.reset(seed=list(seeds), options=options)
     final_targets, loads = np.repeat(base.proto.final_targets[None], B, axis=0), base.load.copy()
     running = np.ones(B, bool)
@@ -40,7 +41,7 @@ def rollout_batched(venv, policy, seeds: Sequence[int], options: dict | None = N
         if not running.any():
             break
         actions, _ = policy.predict(obs, deterministic=True)
-        obs, _, terminated, truncated, info = venv.step(actions)
+        obs, reward, terminated, truncated, info = venv.step(actions)
         q_ref, qd_ref, _ = base.reference()
         rows = running if not running.all() else slice(None)  # a slice while all run: 10 masked copies cost 8 % of a step
         for key, value in (("q", base.q), ("qd", base.qd), ("q_ref", q_ref), ("qd_ref", qd_ref), ("torque", info["torque"]),
@@ -48,6 +49,7 @@ def rollout_batched(venv, policy, seeds: Sequence[int], options: dict | None = N
                            ("controlled", info["controlled"])):
             rec[key][rows, k] = value[rows]
         rec["valid"][rows, k] = True
+        rec["reward"][rows, k] = np.asarray(reward)[rows]
         r = running
         steps[r] = k + 1
         ended = r & (terminated | truncated)

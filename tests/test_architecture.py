@@ -57,8 +57,7 @@ def test_a_controller_added_through_the_registry_alone_reaches_every_command(toy
     assert main(["compare", "--env", AAA, "--policies", "toy,pd", "--episodes", "1", "--out", str(tmp_path / "c"),
                  "--quiet"]) == 0
     assert (tmp_path / "c" / AAA.split("/")[-1] / "toy.png").exists() and "toy" in capsys.readouterr().out
-    compare = build_parser().parse_args(["compare"])
-    assert "toy" in compare.policies.split(",")
+    assert "toy" in policy_names(default=True, env_id=AAA)  # compare's default list on an id
     # the leaderboard's policy list
     assert (AAA, "toy", {}) in jobs([AAA], None, {})
 

@@ -46,8 +46,8 @@ def test_pd_acts_with_the_hand_computed_computed_torque_law():
 def test_policy_never_sees_the_true_plant(policy_name):
     # Same observation and declared load range; plants with a different drawn load, masses and
     # disturbance: same action.
-    light = gym.make("robustarms/UArmII-APA-v0", disturbance="none")
-    heavy = gym.make("robustarms/UArmII-APA-v0", mass_scale=1.2, friction_scale=0.8, disturbance="paper")
+    light = gym.make("robustarms/UArmII-APA-v1", disturbance="none")
+    heavy = gym.make("robustarms/UArmII-APA-v1", mass_scale=1.2, friction_scale=0.8, disturbance="paper")
     heavy.reset(seed=5, options={"load": 1.0})
     obs, _ = light.reset(seed=0, options={"load": 0.0})
     for _ in range(30):
@@ -63,6 +63,8 @@ def test_compiled_single_observation_path_equals_the_batched_numpy_path(env_id, 
     # states along a closed-loop episode (every phase, brakes engaged and released) and off it
     env = gym.make(env_id)
     policy = make_policy(policy_name, env)
+    if policy.kernel_law() is None:
+        pytest.skip(f"{policy_name} has no compiled path (its predict is the numpy path)")
     obs, _ = env.reset(seed=1)
     states, done = [obs], False
     while not done:

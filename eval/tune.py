@@ -1,0 +1,125 @@
+"""``robustarms tune``: a classical law's gain searched on a declared budget of training episodes.
+
+The same rules as the agents: the search sees only training seeds (``TUNE_SEED`` upwards, disjoint from
+the leaderboard's 0–9, the worst-case search's ``1000·it + i`` and the robustness suite's 0–1), its
+objective is the agents' training objective (the environment's own return, summed reward per episode,
+averaged over the episodes), and its cost is counted in episodes, as an agent's is in training episodes.
+The scored row (``pid-tuned``, …) is then evaluated on the leaderboard's seeds, which no choice has seen.
+
+Method: a seeded cross-entropy search over log ω (each law has one bandwidth, :data:`SEARCH`):
+``population`` candidates per iteration, each scored on the same ``episodes`` training seeds (common
+random numbers: candidates differ only in their gain), the two best setting the next mean and spread.
+The law's default ω is the first candidate, so the result is never worse than it on the training seeds.
+Budget = population × episodes × iterations episodes.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass
+from datetime import datetime, timezone
+
+import gymnasium as gym
+import numpy as np
+from tqdm.auto import tqdm
+
+from robustarms.baselines import policy_entry
+from robustarms.baselines.tuning import TUNED, TUNED_PATH, read_tuned, tuned_name
+from robustarms.envs.batched import BatchedArmEnv
+
+from .results import atomic_write
+from .rollout import rollout_batched
+
+TUNE_SEED = 1_000_000  # the training seeds of every search: far from every seed the leaderboard uses
+ELITE = 2
+
+
+@dataclass(frozen=True)
+class Search:
+    """What is searched: the law's keyword ``key`` in [low, high] (log scale)."""
+
+    key: str
+    low: float
+    high: float
+
+
+SEARCH = {"pid": Search("omega", 2.0, 80.0), "hinf-i": Search("omega", 2.0, 60.0),
+          "adaptive": Search("omega", 2.0, 60.0)}
+
+
+def check_budget(law: str, budget: int, population: int, episodes: int) -> int:
+    """The iterations that ``budget`` episodes buy, or a ValueError naming what is wrong."""
+    if law not in SEARCH:
+        raise ValueError(f"tune: no search for the policy {law!r}; tunable: {', '.join(SEARCH)}")
+    for name, v in (("budget", budget), ("population", population), ("episodes", episodes)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+            raise ValueError(f"tune: {name} must be an integer >= 1, found {v!r}")
+    if population < ELITE + 1:
+        raise ValueError(f"tune: population must be at least {ELITE + 1} (the {ELITE} best set the next mean), found {population}")
+    if budget < population * episodes:
+        raise ValueError(f"tune: a budget of {budget} episodes buys no iteration of {population} candidates × "
+                         f"{episodes} episodes ({population * episodes}); raise --budget or lower --population/--episodes")
+    return budget // (population * episodes)
+
+
+def episode_return(env_id: str, law: str, value: float, seeds: list[int], env_kwargs: dict) -> float:
+    """Mean over ``seeds`` of the summed reward of ``law`` at ``SEARCH[law].key = value`` (one batched rollout)."""
+    venv = BatchedArmEnv(env_id, len(seeds), **env_kwargs)
+    policy = policy_entry(law).factory.from_env(gym.make(env_id, **env_kwargs), **{SEARCH[law].key: value})
+    rec = rollout_batched(venv, policy, seeds)
+    return float(np.mean((rec["reward"] * rec["valid"]).sum(axis=1)))
+
+
+def tune(env_id: str, law: str, budget: int = 160, population: int = 8, episodes: int = 5, seed: int = 0,
+         env_kwargs: dict | None = None, progress: bool = True) -> dict:
+    """The best value of ``SEARCH[law]`` found within ``budget`` training episodes, and the search's record."""
+    from .evaluate import check_env_id
+
+    check_env_id(env_id)
+    iterations = check_budget(law, budget, population, episodes)
+    env_kwargs = dict(env_kwargs or {})
+    space = SEARCH[law]
+    probe = policy_entry(law).factory.from_env(gym.make(env_id, **env_kwargs))
+    default = float(getattr(probe, space.key))
+    seeds = [TUNE_SEED + i for i in range(episodes)]
+    rng = np.random.default_rng(seed)
+    lo, hi = math.log(space.low), math.log(space.high)
+    mean, std = math.log(min(max(default, space.low), space.high)), 0.5
+    history, best = [], {"value": default, "return": -math.inf}
+    with tqdm(total=iterations * population * episodes, desc=f"tune {law} {env_id.split('/')[-1]}", unit="ep",
+              disable=not progress, leave=False) as bar:
+        for it in range(iterations):
+            logs = np.clip(mean + std * rng.standard_normal(population), lo, hi)
+            if it == 0:
+                logs[0] = math.log(default)
+            scores = []
+            for x in logs:
+                scores.append(episode_return(env_id, law, float(math.exp(x)), seeds, env_kwargs))
+                bar.update(episodes)
+            scores = np.where(np.isfinite(scores), scores, -np.inf)
+            order = np.argsort(scores)[::-1]
+            if scores[order[0]] > best["return"]:
+                best = {"value": float(math.exp(logs[order[0]])), "return": float(scores[order[0]])}
+            history.append({"values": np.exp(logs).round(4).tolist(), "returns": np.round(scores, 4).tolist()})
+            top = logs[order[:ELITE]]
+            mean, std = float(top.mean()), float(top.std() + 0.05)
+    return {"env_id": env_id, "policy": law, "key": space.key, "value": best["value"], "train_return": best["return"],
+            "default": default, "budget_episodes": iterations * population * episodes, "population": population,
+            "episodes": episodes, "iterations": iterations, "train_seeds": [seeds[0], seeds[-1]], "search_seed": seed,
+            "objective": "mean summed reward per episode (the environment's own return)", "history": history,
+            "created_at": datetime.now(timezone.utc).isoformat(timespec="seconds")}
+
+
+def store(result: dict, path: str = TUNED_PATH) -> None:
+    """Write one search's result into the tuning data at ``path`` (replacing that (policy, env_id)'s entry,
+    keeping the others); the package's own file is reloaded for this process."""
+    data = read_tuned(path) if os.path.exists(path) else {}
+    data.setdefault(tuned_name(result["policy"]), {})[result["env_id"]] = {
+        k: v for k, v in result.items() if k not in ("env_id", "history")}
+    data = {k: dict(sorted(v.items())) for k, v in sorted(data.items())}
+    atomic_write(path, json.dumps(data, indent=1) + "\n")
+    if os.path.realpath(path) == os.path.realpath(TUNED_PATH):
+        TUNED.clear()
+        TUNED.update(data)
