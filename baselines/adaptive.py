@@ -2,8 +2,8 @@
 
 The payload is a point mass m_L with rotational inertia J_L at the tip (:class:`~robustarms.envs.params.LoadModel`:
 m_L = ε m_max, J_L = j1 ε + j2 ε²). M, C and G are linear in θ = (m_L, J_L) (J_L is quadratic in ε, so θ,
-not ε, is the linear parameter), and the regressor comes from the nominal model itself: the torque of
-the unloaded arm τ₀ and of a unit mass and a unit inertia at the tip give Y = [τ_m − τ₀, τ_J − τ₀].
+not ε, is the linear parameter), and the regressor comes from the nominal model itself: the torques of a unit mass and of a unit inertia
+at the tip, each alone, are Y's columns, and τ = τ₀ + Y θ with τ₀ the unloaded arm's.
 
 In a phase where every free joint is controlled and active (the SCARA; AAA; any phase whose locked
 joints leave only active ones), with s = q̃̇ + Λq̃, q̇_r = q̇_ref − Λq̃, q̈_r = q̈_ref − Λq̃̇:
@@ -33,6 +33,7 @@ from robustarms.envs import NominalModel
 
 from .integral import episode_starts, saturated
 from .policies import NULL_SPACE_DAMPING, PhasePolicy
+from .single_obs_kernel import dynamics_rows
 from .tuning import adaptive_tuning
 from .underactuated import active_torques
 
@@ -62,7 +63,10 @@ class AdaptivePolicy(PhasePolicy):
             raise ValueError(f"rate must be two finite numbers >= 0 (the gains of m_L and J_L), found {rate!r}")
         p, load = self.nominal.params, u.robot.load
         self.mass_max = load.mass_max
-        self.models = [NominalModel(replace(p, load_mass=m, load_inertia=j)) for m, j in ((0, 0), (1, 0), (0, 1))]
+        # the unloaded arm and a unit mass at the tip; a unit inertia J_L turns with every joint, so it adds
+        # J_L 11ᵀ to M and nothing to C or G (one dynamics pass fewer per call)
+        self.models = [NominalModel(replace(p, load_mass=m, load_inertia=0.0)) for m in (0.0, 1.0)]
+        self._arrays = [m.body_arrays() for m in self.models]
         corners = [load.apply(p, e) for e in u.load_range]
         self.low = np.array([corners[0].load_mass, corners[0].load_inertia])
         self.high = np.array([corners[1].load_mass, corners[1].load_inertia])
@@ -80,12 +84,15 @@ class AdaptivePolicy(PhasePolicy):
         return None  # numpy only: the regressor needs three models per state
 
     def _dynamics(self, q, qd, free, theta):
-        """(M, C, b) of the model at θ̂ per row, and the regressor parts of the three models."""
-        parts = [m.dynamics(q, qd, free) for m in self.models]
-        combo = tuple(parts[0][i] + theta[:, 0].reshape(-1, *[1] * (parts[0][i].ndim - 1)) * (parts[1][i] - parts[0][i])
-                      + theta[:, 1].reshape(-1, *[1] * (parts[0][i].ndim - 1)) * (parts[2][i] - parts[0][i])
-                      for i in range(3))
-        return combo, parts
+        """(M, C, b) of the model at θ̂ per row, and (M, C, b) of the unloaded arm, of a unit mass and of a unit
+        inertia at the tip (each alone, the last two without the arm)."""
+        (M0, C0, b0), (M1, C1, b1) = (dynamics_rows(m, q, qd, free, arrays) for m, arrays in zip(self.models, self._arrays))
+        unit_mass = (M1 - M0, C1 - C0, b1 - b0)
+        unit_inertia = (np.ones_like(M0), np.zeros_like(C0), np.zeros_like(b0))
+        m, j = theta[:, 0], theta[:, 1]
+        combo = (M0 + m[:, None, None] * unit_mass[0] + j[:, None, None] * unit_inertia[0],
+                 C0 + m[:, None, None] * unit_mass[1], b0 + m[:, None] * unit_mass[2])
+        return combo, ((M0, C0, b0), unit_mass, unit_inertia)
 
     def _phase_torques(self, k, s, rows, theta):
         """Torques (b, n) of the rows in phase ``k``, and the adaptation step θ̂̇ (b, 2) (zero when held)."""
@@ -107,12 +114,11 @@ class AdaptivePolicy(PhasePolicy):
         qd_r = s["qd_ref"][rows][:, st.free] - w * e
         qdd_r = s["qdd_ref"][rows][:, st.free] - w * ed
 
-        def slotine_li(Mi, Ci, bi):
-            return (np.einsum("bij,bj->bi", Mi, qdd_r) + np.einsum("bij,bj->bi", Ci, qd_r) + bi
-                    - np.einsum("bij,bj->bi", Ci, qd_f))
+        def slotine_li(Mi, Ci, bi):  # M q̈_r + C q̇_r + F q̇ + G, with F q̇ + G = b − C q̇
+            return (np.einsum("bij,bj->bi", Mi, qdd_r) + np.einsum("bij,bj->bi", Ci, qd_r - qd_f) + bi)
 
-        t0, tm, tj = (slotine_li(*p) for p in parts)
-        Y = np.stack([tm - t0, tj - t0], axis=2)  # (b, n_f, 2)
+        t0, ym, yj = (slotine_li(*p) for p in parts)
+        Y = np.stack([ym, yj], axis=2)  # (b, n_f, 2): τ = τ₀ + Y θ
         tau_f = t0 + np.einsum("bik,bk->bi", Y, theta) - w * np.einsum("bij,bj->bi", M, sv)
         tau = np.zeros((len(q), self.n))
         tau[:, st.free] = tau_f

@@ -182,11 +182,30 @@ def _linear_rows(obs, integral, n, model, structure, damping, Gp, Gd, Gi):
     return out
 
 
+def _dynamics_rows(q, qd, model, free):
+    """(M, C, b) on the ``free`` joints of every row of ``q``, ``qd`` (B, n): :meth:`NominalModel.dynamics`."""
+    B, nf = q.shape[0], len(free)
+    M, C, b = np.empty((B, nf, nf)), np.empty((B, nf, nf)), np.empty((B, nf))
+    for i in range(B):
+        M[i], C[i], b[i] = _free_dynamics(q[i], qd[i], model, free)
+    return M, C, b
+
+
 if njit is not None:
     settle_numba_cache(os.path.dirname(os.path.abspath(__file__)))
     _dynamics, _free_dynamics, _errors, _torques_from, _hinf_torques, _linear_torques = (
         njit(cache=True)(f) for f in (_dynamics, _free_dynamics, _errors, _torques_from, _hinf_torques, _linear_torques))
-    _hinf_rows, _linear_rows = (njit(cache=True)(f) for f in (_hinf_rows, _linear_rows))
+    _hinf_rows, _linear_rows, _dynamics_rows = (njit(cache=True)(f) for f in (_hinf_rows, _linear_rows, _dynamics_rows))
+
+
+def dynamics_rows(nominal, q, qd, free, model=None):
+    """``nominal.dynamics(q, qd, free)`` through the compiled kernel (a scalar loop per row; the numpy path
+    where numba is missing). ``model``: ``nominal.body_arrays()`` when the caller keeps it."""
+    if njit is None:
+        return nominal.dynamics(q, qd, free)
+    model = nominal.body_arrays() if model is None else model
+    return _dynamics_rows(np.ascontiguousarray(q, float), np.ascontiguousarray(qd, float), model,
+                          np.asarray(free, np.int64))
 
 
 class SingleObsKernel:

@@ -179,6 +179,8 @@ def cmd_leaderboard(args) -> int:
 
 
 def cmd_tune(args) -> int:
+    import gymnasium as gym
+
     from .tune import SEARCH, store, tune
 
     envs = names(args.env, "--env")
@@ -191,11 +193,12 @@ def cmd_tune(args) -> int:
     from .evaluate import check_env_id
     from .tune import check_budget
 
-    for e in envs:
-        check_env_id(e)
+    kwargs = kwargs_of(args.env_kwarg)
     for law in laws:  # every refusal before the first search
         check_budget(law, args.budget, args.population, args.search_episodes)
-    kwargs = kwargs_of(args.env_kwarg)
+    for e in envs:
+        check_env_id(e)
+        gym.make(e, **kwargs)  # bad keywords fail here
     for e in envs:
         for law in laws:
             r = tune(e, law, args.budget, args.population, args.search_episodes, args.seed, kwargs, progress=not args.quiet)

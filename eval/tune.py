@@ -92,17 +92,18 @@ def tune(env_id: str, law: str, budget: int = 160, population: int = 8, episodes
               disable=not progress, leave=False) as bar:
         for it in range(iterations):
             logs = np.clip(mean + std * rng.standard_normal(population), lo, hi)
+            values = np.exp(logs)
             if it == 0:
-                logs[0] = math.log(default)
+                values[0], logs[0] = default, math.log(default)
             scores = []
-            for x in logs:
-                scores.append(episode_return(env_id, law, float(math.exp(x)), seeds, env_kwargs))
+            for v in values:
+                scores.append(episode_return(env_id, law, float(v), seeds, env_kwargs))
                 bar.update(episodes)
             scores = np.where(np.isfinite(scores), scores, -np.inf)
             order = np.argsort(scores)[::-1]
             if scores[order[0]] > best["return"]:
-                best = {"value": float(math.exp(logs[order[0]])), "return": float(scores[order[0]])}
-            history.append({"values": np.exp(logs).round(4).tolist(), "returns": np.round(scores, 4).tolist()})
+                best = {"value": float(values[order[0]]), "return": float(scores[order[0]])}
+            history.append({"values": values.round(4).tolist(), "returns": np.round(scores, 4).tolist()})
             top = logs[order[:ELITE]]
             mean, std = float(top.mean()), float(top.std() + 0.05)
     return {"env_id": env_id, "policy": law, "key": space.key, "value": best["value"], "train_return": best["return"],

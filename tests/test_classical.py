@@ -225,3 +225,75 @@ def test_adaptive_holds_its_estimate_in_underactuated_phases():
     for _ in range(150):  # within phase 0 (1 s)
         obs, *_ = env.step(policy.predict(obs)[0])
     np.testing.assert_array_equal(policy.theta[0], policy.prior)
+
+
+def test_tune_spends_its_budget_on_training_seeds_and_its_result_is_a_policy(tmp_path, monkeypatch):
+    import json
+
+    from robustarms.cli import main
+    from robustarms.eval import tune as tune_module
+
+    seen = []
+    real = tune_module.episode_return
+
+    def spy(env_id, law, value, seeds, env_kwargs):
+        seen.append((value, tuple(seeds)))
+        return real(env_id, law, value, seeds, env_kwargs)
+
+    monkeypatch.setattr(tune_module, "episode_return", spy)
+    out = tmp_path / "tuned.json"
+    env_id = "robustarms/UArmII-AAA-v1"
+    assert main(["tune", "--env", env_id, "--policy", "pid", "--budget", "13", "--population", "3",
+                 "--search-episodes", "2", "--out", str(out), "--quiet"]) == 0
+    # 13 episodes buy two iterations of 3 candidates × 2 episodes: 12 spent, every one on the training seeds
+    assert len(seen) == 6 and all(s == (tune_module.TUNE_SEED, tune_module.TUNE_SEED + 1) for _, s in seen)
+    assert seen[0][0] == 20.0  # the default ω is the first candidate: the result is never worse on these seeds
+    entry = json.loads(out.read_text())["pid-tuned"][env_id]
+    assert entry["budget_episodes"] == 12 and entry["key"] == "omega" and 2.0 <= entry["value"] <= 80.0
+    best = max(seen, key=lambda v: real(env_id, "pid", v[0], list(v[1]), {}))[0]
+    assert entry["value"] == pytest.approx(best)
+    # a file given with --out is not the package's: the registered pid-tuned is unchanged by it
+    from robustarms.baselines.tuning import TUNED
+
+    assert TUNED.get("pid-tuned", {}).get(env_id, {}).get("created_at") != entry["created_at"]
+
+
+@pytest.mark.parametrize("law", ["pid", "hinf-i", "adaptive"])
+def test_a_tuned_row_is_its_law_at_the_stored_gain(law):
+    from robustarms.baselines.tuning import TUNED
+
+    for env_id, entry in TUNED[f"{law}-tuned"].items():
+        policy = make_policy(f"{law}-tuned", gym.make(env_id))
+        assert policy.omega == entry["value"] and type(policy) is type(make_policy(law, gym.make(env_id)))
+    with pytest.raises(ValueError, match=f"{law}-tuned: no tuned gains for 'robustarms/UArmII-AAA-v0'"):
+        make_policy(f"{law}-tuned", gym.make("robustarms/UArmII-AAA-v0"))
+
+
+def test_adaptive_regressor_is_the_model_built_with_that_payload():
+    # τ₀ + Y θ must be the Slotine–Li torque of the nominal model built with the payload θ = (m_L, J_L)
+    from dataclasses import replace
+
+    from robustarms.envs import NominalModel
+
+    env = gym.make("robustarms/UArmII-AAA-v1")
+    policy = AdaptivePolicy.from_env(env)
+    rng = np.random.default_rng(0)
+    q, qd = rng.uniform(-1, 1, (4, 3)), rng.uniform(-2, 2, (4, 3))
+    theta = np.array([[0.1, 2e-4], [0.25, 1e-3], [0.0, 0.0], [0.2, 0.0]])
+    free = [0, 1, 2]
+    (M, C, b), _ = policy._dynamics(q, qd, free, theta)
+    for i, (m, j) in enumerate(theta):
+        exact = NominalModel(replace(policy.nominal.params, load_mass=m, load_inertia=j)).dynamics(q[i:i + 1], qd[i:i + 1])
+        for got, want in zip((M[i], C[i], b[i]), (exact[0][0], exact[1][0], exact[2][0])):
+            np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize("free", [[0, 1, 2], [1, 2], [0, 2], [2]])
+def test_compiled_dynamics_rows_equal_the_nominal_model(free):
+    from robustarms.baselines.single_obs_kernel import dynamics_rows
+
+    nominal = gym.make("robustarms/UArmII-AAA-v1", plane="vertical").unwrapped.nominal  # gravity included
+    rng = np.random.default_rng(1)
+    q, qd = rng.uniform(-2, 2, (6, 3)), rng.uniform(-3, 3, (6, 3))
+    for got, want in zip(dynamics_rows(nominal, q, qd, free), nominal.dynamics(q, qd, free)):
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-14)

@@ -326,6 +326,13 @@ CLI = [  # argv (exit code 2, the message on stderr)
     (["leaderboard", "--envs", A, "--markdown", "r.md", "--readme", "r.md"], r"--readme and --markdown are the same file"),
     (["bench", "--out", "m.json", "--leaderboard-meta", "m.json"], r"--out and --leaderboard-meta are the same file"),
     (["train", "--algo", "ppo", "--env", A, "--device", "cuda:7"], r"--device cuda:7: this machine has"),
+    (["tune", "--env", A, "--policy", "pd"], r"--policy: no search for 'pd'; tunable: pid, hinf-i, adaptive"),
+    (["tune", "--env", A, "--policy", "pid", "--budget", "30"], r"a budget of 30 episodes buys no iteration of 8 candidates"),
+    (["tune", "--env", A, "--policy", "pid", "--population", "2"], r"population must be at least 3"),
+    (["tune", "--env", "robustarms/UArmII-XYZ-v1", "--policy", "pid"], r"unknown environment 'robustarms/UArmII-XYZ-v1'"),
+    (["tune", "--env", A, "--policy", "pid,pid"], r"--policy names 'pid' more than once"),
+    (["tune", "--env", A, "--policy", "pid", "--out", "/proc/x.json"], r"--out '/proc/x.json' cannot be created"),
+    (["tune", "--env", A, "--policy", "pid", "--env-kwarg", "lod=1"], r"unknown keyword argument 'lod'"),
 ]
 
 CSV = [  # the bytes of an existing leaderboard file
