@@ -5,7 +5,10 @@ import numpy as np
 import pytest
 
 import robustarms.envs as E
-from robustarms.baselines import make_policy, policy_names
+from robustarms.baselines import make_policy, policy_entry, policy_names
+
+# a tuned law is its law at another gain (tests/test_classical.py checks it): the per-id sweeps run the laws once
+LAWS = [n for n in policy_names() if policy_entry(n).defined_on is None]
 
 
 @pytest.mark.parametrize("policy_name", policy_names())
@@ -57,7 +60,7 @@ def test_policy_never_sees_the_true_plant(policy_name):
     np.testing.assert_array_equal(a, b)
 
 
-@pytest.mark.parametrize("policy_name", policy_names())
+@pytest.mark.parametrize("policy_name", LAWS)
 @pytest.mark.parametrize("env_id", E.ENV_IDS)
 def test_compiled_single_observation_path_equals_the_batched_numpy_path(env_id, policy_name):
     # states along a closed-loop episode (every phase, brakes engaged and released) and off it

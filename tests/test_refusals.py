@@ -196,7 +196,7 @@ def _tiny_model_dir(tmp_path, name="run"):
 
 
 POLICY = [  # (env id, name or a callable of tmp_path giving a path)
-    ((A, "magic"), r"unknown policy 'magic'; valid: hinf, lin-brandt, pd, the shipped agents ppo"),
+    ((A, "magic"), r"unknown policy 'magic'; valid: hinf, lin-brandt, pd, pid, hinf-i, adaptive, pid-tuned, hinf-i-tuned, adaptive-tuned, the shipped agents ppo"),
     ((A, ""), r"unknown policy ''; valid"),
     ((A, "HINF"), r"unknown policy 'HINF'"),
     ((A, "missing/model.zip"), r"policy file 'missing/model.zip' does not exist"),
@@ -288,7 +288,7 @@ CLI = [  # argv (exit code 2, the message on stderr)
     (["compare", "--policies", "hinf,lqr"], r"unknown policy 'lqr'"),
     (["compare", "--episodes", "0"], r"argument --episodes: expected an integer >= 1, found '0'"),
     (["compare", "--out", "/proc/cmp"], r"--out '/proc/cmp' cannot be created"),
-    (["leaderboard", "--policies", ""], r"unknown policy ''; valid: hinf, lin-brandt, pd, agents"),
+    (["leaderboard", "--policies", ""], r"unknown policy ''; valid: hinf, lin-brandt, pd, pid, hinf-i, adaptive, pid-tuned, hinf-i-tuned, adaptive-tuned, agents"),
     (["leaderboard", "--policies", "magic"], r"unknown policy 'magic'"),
     (["leaderboard", "--envs", ""], r"unknown environment ''; valid"),
     (["leaderboard", "--envs", "robustarms/Nope-v0"], r"unknown environment 'robustarms/Nope-v0'"),
@@ -306,7 +306,7 @@ CLI = [  # argv (exit code 2, the message on stderr)
     (["train", "--algo", "ppo", "--env", A, "--scale", "abc"], r"argument --scale: invalid float value: 'abc'"),
     (["train", "--algo", "ppo", "--env", A, "--device", "bogus"], r"--device must be auto, cpu, cuda, cuda:N or mps, found 'bogus'"),
     (["train", "--algo", "ppo", "--env", A, "--hyperparams", "/nonexistent.yml"], r"hyperparameter file '/nonexistent.yml' does not exist"),
-    (["train", "--algo", "ppo", "--env", A, "--residual", "ppo"], r"--residual must name a registered policy \(hinf, lin-brandt, pd\)"),
+    (["train", "--algo", "ppo", "--env", A, "--residual", "ppo"], r"--residual must name a registered policy \(hinf, lin-brandt, pd, pid, hinf-i, adaptive\)"),
     (["train", "--algo", "ppo", "--env", A, "--eval-freq", "-1"], r"eval_freq must be an integer >= 0, found -1"),
     (["train", "--algo", "ppo", "--env", A, "--checkpoint-freq", "0"], r"argument --checkpoint-freq: expected an integer >= 1"),
     (["train", "--algo", "ppo", "--env", A, "--eval-episodes", "0"], r"argument --eval-episodes: expected an integer >= 1"),
