@@ -130,12 +130,7 @@ class AdaptivePolicy(PhasePolicy):
         return self._step(obs, theta)[0]
 
     def _step(self, obs, theta):
-        s = self.layout.split(obs)
-        single = np.ndim(obs) == 1
-        s = {k: np.atleast_2d(v) for k, v in s.items()}
-        phase = np.rint(s["phase"][:, 0]).astype(int)
-        if np.any((phase < 0) | (phase >= len(self.plan))):
-            raise ValueError(f"observation phase index must be in 0..{len(self.plan) - 1}, found {np.unique(phase)}")
+        s, phase, single = self._split(obs)
         B = len(phase)
         theta = np.repeat(self.prior[None], B, axis=0) if theta is None else np.atleast_2d(theta)
         tau, rate = np.zeros((B, self.n)), np.zeros((B, 2))

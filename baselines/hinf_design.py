@@ -52,20 +52,10 @@ def hinf_design(gamma: float, Q1, Q2, R, Q12=None) -> tuple[np.ndarray, np.ndarr
     ValueError
         Naming the violated condition: γ > 0, shapes, symmetry of R, R > 0, R < γ²I, K > 0.
     """
-    if not (np.isfinite(gamma) and gamma > 0):
-        raise ValueError(f"gamma must be a finite number > 0, found {gamma!r}")
-    R = _square("R", R)
+    R = _check_gamma_R(gamma, R)
     n = R.shape[0]
     Q1, Q2 = _square("Q1", Q1, n), _square("Q2", Q2, n)
     Q12 = np.zeros((n, n)) if Q12 is None else _square("Q12", Q12, n)
-    if not np.allclose(R, R.T, rtol=1e-12, atol=1e-12):
-        raise ValueError("R must be symmetric")
-    eig_R = np.linalg.eigvalsh(R)
-    if eig_R.min() <= 0:
-        raise ValueError(f"R must be positive definite (smallest eigenvalue {eig_R.min():.4g})")
-    if eig_R.max() >= gamma**2:
-        raise ValueError(f"condition R < γ²I violated: largest eigenvalue of R is {eig_R.max():.4g} "
-                         f">= γ² = {gamma**2:.4g}")
     K = 0.5 * (Q1.T @ Q2 + Q2.T @ Q1) - 0.5 * (Q12.T + Q12)
     eig_K = np.linalg.eigvalsh(0.5 * (K + K.T))
     if not np.allclose(K, K.T) or eig_K.min() <= 0:

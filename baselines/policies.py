@@ -61,15 +61,18 @@ class PhasePolicy:
         """
         raise NotImplementedError
 
-    def torques(self, obs, integral=None) -> np.ndarray:
-        """Joint torques (B, n) or (n,) for observations (B, obs_dim) or (obs_dim,) and error integrals
-        of the same leading shape (``integral``, joint-indexed; None: zero)."""
-        s = self.layout.split(obs)
-        single = np.ndim(obs) == 1
-        s = {k: np.atleast_2d(v) for k, v in s.items()}
+    def _split(self, obs):
+        """The observation's fields as (B, ·) arrays, each row's phase index (checked) and whether it was one."""
+        s = {k: np.atleast_2d(v) for k, v in self.layout.split(obs).items()}
         phase = np.rint(s["phase"][:, 0]).astype(int)
         if np.any((phase < 0) | (phase >= len(self.plan))):
             raise ValueError(f"observation phase index must be in 0..{len(self.plan) - 1}, found {np.unique(phase)}")
+        return s, phase, np.ndim(obs) == 1
+
+    def torques(self, obs, integral=None) -> np.ndarray:
+        """Joint torques (B, n) or (n,) for observations (B, obs_dim) or (obs_dim,) and error integrals
+        of the same leading shape (``integral``, joint-indexed; None: zero)."""
+        s, phase, single = self._split(obs)
         integral = np.zeros((len(phase), self.n)) if integral is None else np.atleast_2d(integral)
         tau = np.zeros((len(phase), self.n))
         for k in np.unique(phase):  # a handful of phases, not a loop over the batch

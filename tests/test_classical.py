@@ -297,3 +297,29 @@ def test_compiled_dynamics_rows_equal_the_nominal_model(free):
     q, qd = rng.uniform(-2, 2, (6, 3)), rng.uniform(-3, 3, (6, 3))
     for got, want in zip(dynamics_rows(nominal, q, qd, free), nominal.dynamics(q, qd, free)):
         np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize("name", ["pid", "adaptive"])
+def test_stateful_laws_act_alike_under_delay_and_lag_in_a_batch_and_in_single_wrapped_envs(name):
+    # the robustness suite's wrappers in front of the law: a delayed (repeated) first observation and a lagged
+    # actuator; one batched policy against one policy per single wrapped env, through an autoreset
+    from robustarms.eval.perturbations import BatchedPerturbations, perturb
+
+    env_id, kwargs = "robustarms/SCARA-v1", {"duration": 2.0}
+    specs = [{"delay": 0.02}, {"lag_tau": 0.01}, {"velocity_std": 0.01, "delay": 0.01}]
+    batched = BatchedPerturbations(BatchedArmEnv(env_id, len(specs), **kwargs), specs)
+    singles = gym.vector.SyncVectorEnv([lambda s=s: perturb(gym.make(env_id, **kwargs), s) for s in specs])
+    b_policy = make_policy(name, gym.make(env_id, **kwargs))
+    s_policies = [make_policy(name, gym.make(env_id, **kwargs)) for _ in specs]
+    ob, _ = batched.reset(seed=3)
+    os_, _ = singles.reset(seed=3)
+    ends = 0
+    for _ in range(gym.make(env_id, **kwargs).unwrapped.episode_steps + 30):
+        a_b, _ = b_policy.predict(ob)
+        a_s = np.stack([p.predict(o)[0] for p, o in zip(s_policies, os_)])
+        np.testing.assert_allclose(a_b, a_s, rtol=1e-6, atol=1e-6)
+        ob, _, term, trunc, _ = batched.step(a_b)
+        os_, *_ = singles.step(a_s)
+        np.testing.assert_allclose(ob, os_, rtol=1e-9, atol=1e-9)
+        ends += int(np.sum(term | trunc))
+    assert ends == len(specs)

@@ -21,6 +21,7 @@ import pytest
 import robustarms  # noqa: F401
 from robustarms.cli import main
 from robustarms.eval import results
+from robustarms.eval.leaderboard import readme_rows
 
 ROOT = Path(__file__).resolve().parents[1]
 A = "robustarms/UArmII-AAA-v1"
@@ -146,7 +147,8 @@ def test_a_subset_leaderboard_cannot_drop_the_readme_s_rows(tmp_path, capsys):
     assert main(["leaderboard", "--envs", A, "--policies", "pd", "--out", str(tmp_path / "fresh.csv"), "--readme",
                  str(readme)]) == 2
     err = capsys.readouterr().err
-    assert "its table has 75 rows that" in err and readme.read_text() == before
+    rows = len(readme_rows(str(ROOT / "README.md")))  # every README row but the one pd row on A that fresh.csv will hold
+    assert f"its table has {rows - 1} rows that" in err and readme.read_text() == before
     assert not (tmp_path / "fresh.csv").exists()
 
 
@@ -206,11 +208,16 @@ def _leaderboard_text() -> str:
     return (ROOT / "leaderboard.csv").read_text(encoding="utf-8")
 
 
+def _line_of(fragment: str) -> int:
+    """The line number of the first line of the shipped leaderboard holding ``fragment``."""
+    return next(i for i, line in enumerate(_leaderboard_text().splitlines(), 1) if fragment in line)
+
+
 @pytest.mark.parametrize("damage, message", [
     (lambda t: t[: len(t) // 2], r"ends without a newline"),
     (lambda t: t + t.splitlines()[0] + "\n", r"repeats the header"),
-    (lambda t: t.replace(",1.25364,", ",fast,", 1), r"line 2: rms_error_deg 'fast' is not a number"),
-    (lambda t: t.replace(",analytic,", ",magic,", 1), r"line 2: kind 'magic' is not one of"),
+    (lambda t: t.replace(",1.25364,", ",fast,", 1), rf"line {_line_of(',1.25364,')}: rms_error_deg 'fast' is not a number"),
+    (lambda t: t.replace(",analytic,", ",magic,", 1), rf"line {_line_of(',analytic,')}: kind 'magic' is not one of"),
     (lambda t: t.replace("robustarms/UArmII-AAA-v1,", "robustarms/Nope-v1,", 1), r"line 2: unknown env_id"),
     (lambda t: t.replace(",10,0,", ",ten,0,", 1), r"line 2: episodes 'ten' is not a number"),
 ])
