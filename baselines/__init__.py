@@ -37,4 +37,5 @@ for _law in TUNABLE:
 
 __all__ = ["hinf_design", "lin_brandt_design", "PAPER_P", "make_policy", "register_policy", "unregister_policy",
            "policy_names", "policy_entry", "PolicyEntry", "KINDS", "HInfPolicy", "LinBrandtPolicy", "PDPolicy",
-           "PIDPolicy", "HInfIntegralPolicy", "AdaptivePolicy", "hinf_integral_design", "PhasePolicy", "ResidualPolicy", "PhaseStructure", "active_torques", "PAPER_WEIGHTS", "DEFAULT_WEIGHTS"]
+           "PIDPolicy", "HInfIntegralPolicy", "AdaptivePolicy", "hinf_integral_design", "PhasePolicy", "ResidualPolicy",
+           "PhaseStructure", "active_torques", "PAPER_WEIGHTS", "DEFAULT_WEIGHTS"]

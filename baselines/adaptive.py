@@ -2,8 +2,8 @@
 
 The payload is a point mass m_L with rotational inertia J_L at the tip (:class:`~robustarms.envs.params.LoadModel`:
 m_L = ε m_max, J_L = j1 ε + j2 ε²). M, C and G are linear in θ = (m_L, J_L) (J_L is quadratic in ε, so θ,
-not ε, is the linear parameter), and the regressor comes from the nominal model itself: the torques of a unit mass and of a unit inertia
-at the tip, each alone, are Y's columns, and τ = τ₀ + Y θ with τ₀ the unloaded arm's.
+not ε, is the linear parameter), and the regressor comes from the nominal model itself: the torques of a unit mass
+and of a unit inertia at the tip, each alone, are Y's columns, and τ = τ₀ + Y θ with τ₀ the unloaded arm's.
 
 In a phase where every free joint is controlled and active (the SCARA; AAA; any phase whose locked
 joints leave only active ones), with s = q̃̇ + Λq̃, q̇_r = q̇_ref − Λq̃, q̈_r = q̈_ref − Λq̃̇:
@@ -86,7 +86,8 @@ class AdaptivePolicy(PhasePolicy):
     def _dynamics(self, q, qd, free, theta):
         """(M, C, b) of the model at θ̂ per row, and (M, C, b) of the unloaded arm, of a unit mass and of a unit
         inertia at the tip (each alone, the last two without the arm)."""
-        (M0, C0, b0), (M1, C1, b1) = (dynamics_rows(m, q, qd, free, arrays) for m, arrays in zip(self.models, self._arrays))
+        (M0, C0, b0), (M1, C1, b1) = (dynamics_rows(m, q, qd, free, arrays)
+                                      for m, arrays in zip(self.models, self._arrays, strict=True))
         unit_mass = (M1 - M0, C1 - C0, b1 - b0)
         unit_inertia = (np.ones_like(M0), np.zeros_like(C0), np.zeros_like(b0))
         m, j = theta[:, 0], theta[:, 1]

@@ -117,7 +117,8 @@ def hinf_i_omega(unwrapped) -> float:
 
 
 def hinf_i_weights(unwrapped, omega: float | None = None) -> list:
-    """(γ, Q1, Q2, Q3, R) of every phase of the integral H∞ law by pole placement at ω: on z1 = 0 the integral obeys Q1 p² + S2 p + Q3 = 0 with S2² = Q2² + 2 Q1 Q3,
+    """(γ, Q1, Q2, Q3, R) of every phase of the integral H∞ law by pole placement at ω: on z1 = 0 the integral
+    obeys Q1 p² + S2 p + Q3 = 0 with S2² = Q2² + 2 Q1 Q3,
     a double pole at −ω for Q1 = 1, Q2 = √2 ω, Q3 = ω² (ω: :data:`HINF_I_OMEGA`); z1 decays as M_cc⁻¹R⁻¹,
     at ω at the start for the matrix R = (ω M0)⁻¹, M0 the nominal M_cc at q0; γ = 2 √λmax(R) (R < γ²I).
 

@@ -1,4 +1,4 @@
-"""The evaluation subcommands of ``robustarms``: compare, eval, leaderboard, tune, bench.
+"""The evaluation subcommands of ``robustarms``: compare, eval, leaderboard, tune, site, bench.
 
 :func:`add_commands` adds them to the front door's subparsers (``robustarms.cli``); each ``cmd_*``
 runs one from its parsed arguments and returns the exit code. The argument types here
@@ -136,7 +136,8 @@ def cmd_compare(args) -> int:
     check_writable(args.out, "--out", folder=True)
     chosen = args.policies if args.policies is not None else ",".join(policy_names(default=True, env_id=args.env))
     res = compare(args.env, names(chosen, "--policies", allow_empty=True), args.episodes, args.seed,
-                  args.out, kwargs_of(args.env_kwarg), full=args.full, progress=not args.quiet, force=args.force)
+                  args.out, kwargs_of(args.env_kwarg), full=args.full, progress=not args.quiet, force=args.force,
+                  video=args.video, fps=args.fps)
     n = args.episodes
     print(f"{args.env}: {n} episode{'s' if n != 1 else ''} per policy, seeds {args.seed}..{args.seed + n - 1}")
     print(format_table(res["rows"]))
@@ -148,6 +149,14 @@ def cmd_eval(args) -> int:
     from .evaluate import evaluate
 
     check_writable(args.json, "--json")
+    if args.video is not None:
+        from .video import check_fps, check_video
+
+        check_writable(args.video, "--video")
+        if not args.video.endswith(".mp4"):
+            raise ValueError(f"--video names an .mp4 file, found {args.video!r}")
+        check_video()
+        check_fps(args.fps)
     row = evaluate(args.env, args.policy, args.episodes, args.seed, kwargs_of(args.env_kwarg), worst_case=not args.no_worst_case,
                    robustness=not args.no_robustness, repetitions=args.repetitions, progress=not args.quiet,
                    force=args.force)
@@ -157,6 +166,16 @@ def cmd_eval(args) -> int:
             print(f"{k:<{width}}  {v:.6g}" if isinstance(v, float) else f"{k:<{width}}  {v}")
     if args.json:
         results.atomic_write(args.json, json.dumps(jsonable(row), indent=2) + "\n")
+    if args.video is not None:
+        import gymnasium as gym
+
+        from .load_policy import load_policy
+        from .video import record, write_mp4
+
+        kwargs = kwargs_of(args.env_kwarg)
+        policy = load_policy(args.policy, gym.make(args.env, **kwargs), args.force)
+        write_mp4(args.video, record(args.env, policy, args.seed, kwargs, args.fps, title=policy.name), args.fps)
+        print(f"wrote {args.video}")
         print(f"wrote {args.json}")
     return 0
 
@@ -212,6 +231,17 @@ def cmd_tune(args) -> int:
     return 0
 
 
+def cmd_site(args) -> int:
+    from .site import build
+
+    check_writable(args.out, "--out", folder=True)
+    if not os.path.isfile(args.leaderboard):
+        raise ValueError(f"--leaderboard {args.leaderboard!r} is not a file (robustarms leaderboard writes one)")
+    pages = build(args.out, args.leaderboard, args.compare)
+    print(f"wrote {len(pages)} files under {args.out}; open {os.path.join(args.out, 'index.html')} in a browser")
+    return 0
+
+
 def cmd_bench(args) -> int:
     from .bench import bench
 
@@ -264,7 +294,7 @@ def kwarg_option(p) -> None:
 
 
 def add_commands(sub) -> None:
-    """Add compare, eval, leaderboard, tune and bench to the subparsers ``sub``."""
+    """Add compare, eval, leaderboard, tune, site and bench to the subparsers ``sub``."""
     from .compare import DEFAULT_ENV
 
     names = ", ".join(policy_names())
@@ -273,10 +303,14 @@ def add_commands(sub) -> None:
     p.add_argument("--env", default=DEFAULT_ENV, help="environment id")
     p.add_argument("--policies", default=None,
                    help=f"comma-separated names ({names}, a shipped agent's) or model paths (default: the registry's "
-                        f"defaults defined on --env: {','.join(policy_names(default=True, env_id=DEFAULT_ENV))} on {DEFAULT_ENV})")
+                        f"defaults defined on --env: {','.join(policy_names(default=True, env_id=DEFAULT_ENV))} "
+                        f"on {DEFAULT_ENV})")
     p.add_argument("--out", default="compare",
                    help="output folder; the results go into a subfolder named after the environment")
     p.add_argument("--full", action="store_true", help="add the worst-case L2 gain and the robustness suite")
+    p.add_argument("--video", action="store_true",
+                   help="also write <policy>.mp4 of episode --seed and side_by_side.mp4 (needs the video extra)")
+    p.add_argument("--fps", type=float, default=30.0, help="frames per second of the videos")
     force_option(p)
     kwarg_option(p)
     common(p, 5)
@@ -286,6 +320,8 @@ def add_commands(sub) -> None:
     p.add_argument("--env", required=True, help="environment id (e.g. robustarms/UArmII-AAA-v1)")
     p.add_argument("--policy", required=True, help=f"{names}, a shipped agent's name or the path of a saved SB3 model")
     p.add_argument("--json", help="write the metrics to this JSON file")
+    p.add_argument("--video", default=None, metavar="MP4", help="also write episode --seed rendered to this MP4 (video extra)")
+    p.add_argument("--fps", type=float, default=30.0, help="frames per second of --video")
     p.add_argument("--repetitions", type=positive_int, default=2, help="robustness runs per level")
     p.add_argument("--no-worst-case", action="store_true", help="skip the worst-case disturbance search")
     p.add_argument("--no-robustness", action="store_true", help="skip the robustness suite")
@@ -327,6 +363,13 @@ def add_commands(sub) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress output")
     kwarg_option(p)
     p.set_defaults(func=cmd_tune)
+
+    p = sub.add_parser("site", help="a static leaderboard site (sortable table, a page per id and per agent)",
+                       formatter_class=HELP)
+    p.add_argument("--out", default="site", help="the site's folder")
+    p.add_argument("--leaderboard", default="leaderboard.csv", help="the leaderboard CSV (and its .meta.json)")
+    p.add_argument("--compare", default=None, help="a robustarms compare --out folder whose figures and videos to include")
+    p.set_defaults(func=cmd_site)
 
     p = sub.add_parser("bench", help="speed against Gymnasium and raw MuJoCo, written to bench.json",
                        formatter_class=HELP)

@@ -26,15 +26,22 @@ TABLE = ("rms_error_deg", "max_error_deg", "final_error_deg", "settle_time_s", "
 
 def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: int = 0,
             out: str = "compare", env_kwargs: dict | None = None, full: bool = False, progress: bool = True,
-            force: bool = False) -> dict:
+            force: bool = False, video: bool = False, fps: float = 30.0) -> dict:
     """Run every policy on episodes with seeds ``seed, …, seed + episodes − 1``; write, into
     ``out/<env>/`` (``compare/UArmII-AAA-v1/``), ``compare.csv``, ``<policy>.png`` (episode ``seed``:
     positions and references, velocities, torques, disturbances, phases marked) and ``errors.png`` (the
     tracking errors overlaid). The files of an earlier comparison in that folder (``files.txt``) are
     removed first, so no figure of a policy that is not in this comparison is left beside them.
     ``full`` adds the worst-case L2 gain and the robustness suite. ``policies`` default: the
-    registry's default policies defined on ``env_id``. Returns ``{"rows": [...], "files": [...]}``."""
+    registry's default policies defined on ``env_id``. ``video`` adds ``<policy>.mp4`` (episode ``seed``
+    rendered, :mod:`.video`) and, with several policies, ``side_by_side.mp4``. Returns
+    ``{"rows": [...], "files": [...]}``."""
     check_env_id(env_id)
+    if video:
+        from .video import check_fps, check_video
+
+        check_video()
+        fps = check_fps(fps)
     policies = policy_names(default=True, env_id=env_id) if policies is None else policies
     episodes = check_episodes(episodes)
     env_kwargs = dict(env_kwargs or {})
@@ -59,11 +66,30 @@ def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: i
                                     os.path.join(out, f"{_safe(pol.name)}.png"), plan=probe.unwrapped.plan))
     files.append(error_figure(records, 0, f"{env_id.split('/')[-1]}: tracking error, seed {seed}",
                               os.path.join(out, "errors.png"), plan=probe.unwrapped.plan))
+    if video:
+        files += _videos(env_id, loaded, seed, env_kwargs, out, fps, progress)
     csv_path = os.path.join(out, "compare.csv")
     results.atomic_write(csv_path, results.to_csv(rows))
     files.insert(0, csv_path)
     results.atomic_write(os.path.join(out, "files.txt"), "".join(os.path.basename(f) + "\n" for f in files))
     return {"rows": rows, "files": files}
+
+
+def _videos(env_id: str, loaded, seed: int, env_kwargs: dict, out: str, fps: float, progress: bool) -> list[str]:
+    """One MP4 per policy of episode ``seed``, and all of them tiled in ``side_by_side.mp4``."""
+    from .video import grid, record, write_mp4
+
+    steps = gym.make(env_id, **env_kwargs).unwrapped.episode_steps
+    videos, files = {}, []
+    with tqdm(total=steps * len(loaded), desc="video", unit="step", disable=not progress, leave=False) as bar:
+        for pol in loaded:
+            videos[pol.name] = record(env_id, pol, seed, env_kwargs, fps, title=pol.name, progress=bar)
+            files.append(os.path.join(out, f"{_safe(pol.name)}.mp4"))
+            write_mp4(files[-1], videos[pol.name], fps)
+    if len(videos) > 1:
+        files.append(os.path.join(out, "side_by_side.mp4"))
+        write_mp4(files[-1], grid(videos), fps)
+    return files
 
 
 def _remove_earlier(out: str) -> None:

@@ -57,7 +57,8 @@ def check_budget(law: str, budget: int, population: int, episodes: int) -> int:
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
             raise ValueError(f"tune: {name} must be an integer >= 1, found {v!r}")
     if population < ELITE + 1:
-        raise ValueError(f"tune: population must be at least {ELITE + 1} (the {ELITE} best set the next mean), found {population}")
+        raise ValueError(f"tune: population must be at least {ELITE + 1} (the {ELITE} best set the next mean), "
+                         f"found {population}")
     if budget < population * episodes:
         raise ValueError(f"tune: a budget of {budget} episodes buys no iteration of {population} candidates × "
                          f"{episodes} episodes ({population * episodes}); raise --budget or lower --population/--episodes")

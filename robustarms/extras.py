@@ -8,6 +8,7 @@ what                                               extra            modules
 =================================================  ===============  ================================
 ``train``, ``sweep``, loading an agent (.zip)      ``rl``           stable_baselines3, torch
 ``--backend ray``                                  ``distributed``  ray
+``compare --video``, ``eval --video``              ``video``        imageio_ffmpeg (ships ffmpeg)
 =================================================  ===============  ================================
 """
 
@@ -15,7 +16,7 @@ from __future__ import annotations
 
 import importlib.util
 
-EXTRAS = {"rl": ("stable_baselines3", "torch"), "distributed": ("ray",)}
+EXTRAS = {"rl": ("stable_baselines3", "torch"), "distributed": ("ray",), "video": ("imageio_ffmpeg",)}
 
 
 def missing(extra: str) -> list[str]:

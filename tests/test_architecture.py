@@ -10,7 +10,7 @@ import pytest
 
 import robustarms
 from robustarms.baselines import policy_names, register_policy, unregister_policy
-from robustarms.cli import build_parser, main
+from robustarms.cli import main
 from robustarms.eval.leaderboard import jobs
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -85,7 +85,7 @@ def test_stateful_laws_act_alike_in_a_batch_and_in_single_envs_across_autoreset(
         a_b, _ = b_policy.predict(ob)
         used = max(used, float(np.abs(b_policy.theta - b_policy.prior).max() if name == "adaptive"
                                else np.abs(b_policy.last_integral).max()))
-        a_s = np.stack([p.predict(o)[0] for p, o in zip(s_policies, os_)])
+        a_s = np.stack([p.predict(o)[0] for p, o in zip(s_policies, os_, strict=True)])
         np.testing.assert_allclose(a_b, a_s, rtol=1e-6, atol=1e-6)
         ob, _, term, trunc, info = batched.step(a_b)
         os_, _, *_ = singles.step(a_s)
@@ -284,7 +284,7 @@ def test_adaptive_regressor_is_the_model_built_with_that_payload():
     (M, C, b), _ = policy._dynamics(q, qd, free, theta)
     for i, (m, j) in enumerate(theta):
         exact = NominalModel(replace(policy.nominal.params, load_mass=m, load_inertia=j)).dynamics(q[i:i + 1], qd[i:i + 1])
-        for got, want in zip((M[i], C[i], b[i]), (exact[0][0], exact[1][0], exact[2][0])):
+        for got, want in zip((M[i], C[i], b[i]), (exact[0][0], exact[1][0], exact[2][0]), strict=True):
             np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-14)
 
 
@@ -295,7 +295,7 @@ def test_compiled_dynamics_rows_equal_the_nominal_model(free):
     nominal = gym.make("robustarms/UArmII-AAA-v1", plane="vertical").unwrapped.nominal  # gravity included
     rng = np.random.default_rng(1)
     q, qd = rng.uniform(-2, 2, (6, 3)), rng.uniform(-3, 3, (6, 3))
-    for got, want in zip(dynamics_rows(nominal, q, qd, free), nominal.dynamics(q, qd, free)):
+    for got, want in zip(dynamics_rows(nominal, q, qd, free), nominal.dynamics(q, qd, free), strict=True):
         np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-14)
 
 
@@ -316,7 +316,7 @@ def test_stateful_laws_act_alike_under_delay_and_lag_in_a_batch_and_in_single_wr
     ends = 0
     for _ in range(gym.make(env_id, **kwargs).unwrapped.episode_steps + 30):
         a_b, _ = b_policy.predict(ob)
-        a_s = np.stack([p.predict(o)[0] for p, o in zip(s_policies, os_)])
+        a_s = np.stack([p.predict(o)[0] for p, o in zip(s_policies, os_, strict=True)])
         np.testing.assert_allclose(a_b, a_s, rtol=1e-6, atol=1e-6)
         ob, _, term, trunc, _ = batched.step(a_b)
         os_, *_ = singles.step(a_s)

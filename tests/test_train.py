@@ -31,7 +31,8 @@ def test_hyperparameter_lookup_rules(tmp_path):
         load_hyperparams("dqn", AAA)
     with pytest.raises(ValueError, match="unknown environment .robustarms/Nope-v0.; valid: robustarms/UArmII-AAA-v1"):
         train("sac", "robustarms/Nope-v0", timesteps=10, out=str(tmp_path), progress=False)
-    with pytest.raises(ValueError, match=r"--residual must name a registered policy \(hinf, lin-brandt, pd, pid, hinf-i, adaptive\), found .sac."):
+    with pytest.raises(ValueError, match=r"--residual must name a registered policy "
+                                         r"\(hinf, lin-brandt, pd, pid, hinf-i, adaptive\), found .sac."):
         train("sac", AAA, timesteps=10, residual="sac", out=str(tmp_path), progress=False)
 
 
