@@ -166,18 +166,27 @@ def cmd_eval(args) -> int:
             print(f"{k:<{width}}  {v:.6g}" if isinstance(v, float) else f"{k:<{width}}  {v}")
     if args.json:
         results.atomic_write(args.json, json.dumps(jsonable(row), indent=2) + "\n")
-    if args.video is not None:
-        import gymnasium as gym
-
-        from .load_policy import load_policy
-        from .video import record, write_mp4
-
-        kwargs = kwargs_of(args.env_kwarg)
-        policy = load_policy(args.policy, gym.make(args.env, **kwargs), args.force)
-        write_mp4(args.video, record(args.env, policy, args.seed, kwargs, args.fps, title=policy.name), args.fps)
-        print(f"wrote {args.video}")
         print(f"wrote {args.json}")
+    if args.video is not None:
+        _eval_video(args)
     return 0
+
+
+def _eval_video(args) -> None:
+    """``eval --video``: episode ``--seed`` of the policy rendered to an MP4, with a progress bar."""
+    import gymnasium as gym
+    from tqdm.auto import tqdm
+
+    from .load_policy import load_policy
+    from .video import record, write_mp4
+
+    kwargs = kwargs_of(args.env_kwarg)
+    env = gym.make(args.env, **kwargs)
+    policy = load_policy(args.policy, env, args.force)
+    with tqdm(total=env.unwrapped.episode_steps, desc="video", unit="step", disable=args.quiet, leave=False) as bar:
+        frames = record(args.env, policy, args.seed, kwargs, args.fps, title=policy.name, progress=bar)
+    write_mp4(args.video, frames, args.fps)
+    print(f"wrote {args.video}")
 
 
 def cmd_leaderboard(args) -> int:

@@ -95,3 +95,9 @@ def test_video_without_the_extra_names_the_install_line(monkeypatch, capsys, tmp
     assert main(["compare", "--policies", "pd", "--video", "--out", str(tmp_path / "c"), "--quiet"]) == 2
     assert "needs the video extra (imageio_ffmpeg not installed): pip install 'robustarms[video]'" in capsys.readouterr().err
     assert not (tmp_path / "c").exists()
+
+
+def test_video_without_offscreen_rendering_is_refused_before_any_episode(monkeypatch, capsys, tmp_path):
+    monkeypatch.setenv("MUJOCO_GL", "nope")
+    assert main(["eval", "--env", AAA, "--policy", "pd", "--video", str(tmp_path / "x.mp4")]) == 2
+    assert "MUJOCO_GL='nope' is not one of" in capsys.readouterr().err and not any(tmp_path.iterdir())
