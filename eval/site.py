@@ -26,7 +26,8 @@ from . import results
 from .load_policy import models_folder, shipped_agents
 from .robustness import CATEGORY_COLUMNS
 
-HEADLINE = results.MD_COLUMNS
+# every column of the CSV but its bookkeeping (version and created_at stay in the CSV)
+HEADLINE = tuple(c for c in results.COLUMNS if c not in ("version", "created_at"))
 ASSETS = {"site.css": """
 body { font: 14px/1.45 system-ui, sans-serif; margin: 1.5em auto; max-width: 1500px; color: #222; }
 table { border-collapse: collapse; width: 100%; }
@@ -36,7 +37,8 @@ td:nth-child(-n+3), th:nth-child(-n+3) { text-align: left; }
 th.sorted-asc::after { content: " \\25B2"; } th.sorted-desc::after { content: " \\25BC"; }
 tr.classical td:nth-child(2) { font-weight: 600; }
 img, video { max-width: 100%; } .figures img { max-width: 48%; margin: 1%; }
-nav a { margin-right: 1em; } .filters { margin: 1em 0; } code { background: #f3f3f3; padding: 0 3px; }
+.scroll { overflow-x: auto; } nav a { margin-right: 1em; } .filters { margin: 1em 0; }
+code { background: #f3f3f3; padding: 0 3px; }
 """, "site.js": r"""
 // Sort and filter the leaderboard table; report what loaded into <body data-*> for the browser test.
 (function () {
@@ -128,7 +130,8 @@ def _table(rows: list[dict], depth: int, agents: dict) -> str:
         cls = "classical" if r["kind"] in ("analytic", "baseline") else "learned"
         lines.append(f"<tr class={cls} data-id='{short}' data-kind='{r['kind']}' "
                      f"data-key='{short}/{html.escape(name)}'>{''.join(cells)}</tr>")
-    return f"<table id=board><thead><tr>{head}</tr></thead><tbody>\n" + "\n".join(lines) + "\n</tbody></table>"
+    return (f"<div class=scroll><table id=board><thead><tr>{head}</tr></thead><tbody>\n" + "\n".join(lines)
+            + "\n</tbody></table></div>")
 
 
 def _index(rows, agents, meta) -> str:

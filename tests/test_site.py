@@ -77,6 +77,15 @@ def test_the_table_has_one_row_per_leaderboard_row_and_sorts(site):
     # pid 0.083° RMS before ppo 0.145°; descending reverses it
     assert a["order"] == "UArmII-AAA-v1/pid|UArmII-AAA-v1/ppo" and d["order"] == "UArmII-AAA-v1/ppo|UArmII-AAA-v1/pid"
     assert a["broken-images"] == "0" and not _console_errors(log)
+    # a screenshot of the index, for a person to look at (docs/site_index.png is the full leaderboard's)
+    shot = site / "index.png"
+    subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--window-size=1200,600",
+                    f"--screenshot={shot}", url], capture_output=True, timeout=120)
+    import numpy as np
+    from PIL import Image
+
+    image = Image.open(shot)
+    assert image.size == (1200, 600) and len(np.unique(np.asarray(image.convert("L")))) > 10  # not a blank page
 
 
 @needs_browser
