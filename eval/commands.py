@@ -16,6 +16,7 @@ import sys
 
 from robustarms.baselines import policy_names
 from robustarms.environment import can_create_in
+from robustarms.seeds import TEST, VALIDATION
 
 from . import results
 
@@ -234,8 +235,8 @@ def cmd_tune(args) -> int:
                 store(r)
             else:
                 store(r, args.out)
-            print(f"{e} {law}: {r['key']} = {r['value']:.4g} (default {r['default']:.4g}), training return "
-                  f"{r['train_return']:.4g} over seeds {r['train_seeds'][0]}..{r['train_seeds'][1]}, "
+            print(f"{e} {law}: {r['key']} = {r['value']:.4g} (default {r['default']:.4g}), return "
+                  f"{r['validation_return']:.4g} over validation seeds {r['validation_seeds'][0]}..{r['validation_seeds'][1]}, "
                   f"{r['budget_episodes']} episodes")
     return 0
 
@@ -291,9 +292,10 @@ def force_option(p) -> None:
                    help="evaluate a saved agent on an environment other than the one its config.yml names")
 
 
-def common(p, episodes: int) -> None:
+def common(p, episodes: int, first_seed: int = 0, seed_help: str = "") -> None:
     p.add_argument("--episodes", type=positive_int, default=episodes, help="episodes per policy")
-    p.add_argument("--seed", type=seed, default=0, help="seed of the first episode (episode i uses seed + i)")
+    p.add_argument("--seed", type=seed, default=first_seed,
+                   help=f"seed of the first episode (episode i uses seed + i){seed_help}")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
@@ -336,7 +338,8 @@ def add_commands(sub) -> None:
     p.add_argument("--no-robustness", action="store_true", help="skip the robustness suite")
     force_option(p)
     kwarg_option(p)
-    common(p, 10)
+    common(p, 10, VALIDATION.start, "; the default is the validation range, where choices are made (docs/seeds.md: "
+                                    f"the leaderboard scores the test range from {TEST.start})")
     p.set_defaults(func=cmd_eval)
 
     p = sub.add_parser("leaderboard", help="every environment × every policy into a CSV", formatter_class=HELP)
@@ -354,19 +357,21 @@ def add_commands(sub) -> None:
     p.add_argument("--repetitions", type=positive_int, default=2, help="robustness runs per level")
     p.add_argument("--population", type=population, default=8, help="worst-case search: candidates per iteration")
     p.add_argument("--iterations", type=positive_int, default=3, help="worst-case search: iterations")
-    common(p, 10)
+    common(p, 30, TEST.start, f"; every seed a row uses must lie in the test range [{TEST.start}, {TEST.stop}), "
+                              "which no choice has seen (docs/seeds.md)")
     p.set_defaults(func=cmd_leaderboard)
 
-    p = sub.add_parser("tune", help="search a classical law's gain on training seeds within a budget of episodes",
+    p = sub.add_parser("tune", help="search a classical law's gain on validation seeds within a budget of episodes",
                        formatter_class=HELP, description=(
-                           "A cross-entropy search over the law's bandwidth ω on training seeds 1000000 onwards (disjoint\n"
-                           "from every seed the leaderboard scores), maximising the environment's return (the agents'\n"
-                           "training objective). The result is stored as tuning data and scored as <law>-tuned."))
+                           f"A cross-entropy search over the law's bandwidth ω on validation seeds {VALIDATION.start} onwards\n"
+                           "(disjoint from the test seeds the leaderboard scores; docs/seeds.md), maximising the\n"
+                           "environment's return (the agents' training objective). The result is stored as tuning\n"
+                           "data and scored as <law>-tuned."))
     p.add_argument("--env", required=True, help="environment id(s), comma-separated")
     p.add_argument("--policy", required=True, help="law(s) to tune, comma-separated: pid, hinf-i, adaptive")
     p.add_argument("--budget", type=positive_int, default=160, help="episodes the search may spend per (env, law)")
     p.add_argument("--population", type=positive_int, default=8, help="candidates per iteration")
-    p.add_argument("--search-episodes", type=positive_int, default=5, help="training episodes per candidate")
+    p.add_argument("--search-episodes", type=positive_int, default=5, help="validation episodes per candidate")
     p.add_argument("--seed", type=int, default=0, help="the search's own random seed")
     p.add_argument("--out", default=None, help="tuning data file (default: the package's baselines/tuned.json)")
     p.add_argument("--quiet", action="store_true", help="no progress output")

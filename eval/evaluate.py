@@ -11,9 +11,11 @@ from tqdm.auto import tqdm
 import robustarms.envs as E
 from robustarms.envs.batched import BatchedArmEnv
 
+from .intervals import INTERVAL_METRICS, episode_intervals
 from .load_policy import load_policy
 from .metrics import aggregate, disturbance_gain, episode_metrics
 from .provenance import utc_now, version
+from .results import AGENT_KINDS
 from .robustness import CATEGORY_COLUMNS, robustness_suite, suite_size
 from .rollout import rollout_batched
 from .worst_case import on_reference_start, worst_case_gain
@@ -27,6 +29,14 @@ def check_episodes(episodes) -> int:
     if isinstance(episodes, bool) or not isinstance(episodes, (int, np.integer)) or episodes < 1:
         raise ValueError(f"episodes must be an integer >= 1, found {episodes!r}")
     return int(episodes)
+
+
+def seeds_used(seed: int, episodes: int, population: int = 8, iterations: int = 3, repetitions: int = 2,
+               worst_case: bool = True, robustness: bool = True) -> tuple[int, int]:
+    """The first and last episode seed :func:`evaluate` resets with: the tracking episodes ``seed + i``,
+    the worst-case search's ``seed + 1000·it + i``, the robustness suite's ``seed + r``."""
+    spans = [episodes, repetitions if robustness else 1, 1000 * (iterations - 1) + population if worst_case else 1]
+    return seed, seed + max(spans) - 1
 
 
 def l2_gain_nominal(venv, policy, seeds) -> float:
@@ -53,7 +63,14 @@ def take(rec: dict, rows: slice) -> dict:
 
 
 def tracking_and_l2(env_id: str, policy, seeds, env_kwargs: dict, progress=None) -> tuple[dict, float]:
-    """The tracking episodes' record and :func:`l2_gain_nominal` from ONE batch: the tracking episodes,
+    """:func:`tracking_and_gains` with the largest gain (:func:`l2_gain_nominal`)."""
+    tracking, gains = tracking_and_gains(env_id, policy, seeds, env_kwargs, progress)
+    return tracking, _largest(gains)
+
+
+def tracking_and_gains(env_id: str, policy, seeds, env_kwargs: dict, progress=None) -> tuple[dict, np.ndarray]:
+    """The tracking episodes' record and each seed's disturbance gain (:func:`l2_gain_nominal`'s
+    episodes) from ONE batch: the tracking episodes,
     the same seeds on the nominal load started on the reference, and those without w, side by side
     (each instance is what it would be in a batch of its own: the same numbers as three batches, in
     one loop)."""
@@ -67,7 +84,7 @@ def tracking_and_l2(env_id: str, policy, seeds, env_kwargs: dict, progress=None)
     rec = rollout_batched(venv, policy, list(seeds) * 3, options, progress)
     venv.close()
     tracking, disturbed, calm = (take(rec, slice(k * E, (k + 1) * E)) for k in range(3))
-    return tracking, _largest(disturbance_gain(disturbed, calm))
+    return tracking, disturbance_gain(disturbed, calm)
 
 
 def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kwargs: dict | None = None,
@@ -80,8 +97,13 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
     nominal load started on the reference (:func:`l2_gain_nominal`);
     ``l2_gain_worst`` comes from :func:`worst_case_gain` (``population × iterations`` episodes) and the
     robustness columns from :func:`robustness_suite` (``repetitions`` per level). Skipped parts are NaN.
-    Returns a dict with the leaderboard's columns plus ``gamma`` (the H∞ design's largest γ) and
-    ``robustness_detail``.
+    Every headline number gets its 95 % interval, ``<metric>_lo`` and ``<metric>_hi``
+    (:func:`~robustarms.eval.intervals.episode_intervals` over the tracking episodes; the robustness
+    suite's over its episodes, stratified by category; ``l2_gain_worst``'s NaN: a search's best find is
+    not an average of random episodes).
+    Returns a dict with the leaderboard's columns plus ``gamma`` (the H∞ design's largest γ),
+    ``robustness_detail``, ``per_episode`` (the tracking episodes' metrics, ``l2_gain`` the disturbance
+    gain of the same seed) and ``robustness_episodes`` (the suite's successes and final errors).
     """
     check_env_id(env_id)
     episodes = check_episodes(episodes)
@@ -92,9 +114,10 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
     with tqdm(total=total, desc=f"{env_id.split('/')[-1]} {pol.name}", unit="ep", disable=not progress,
               leave=False) as bar:
         seeds = [seed + i for i in range(episodes)]
-        tracking, gain = tracking_and_l2(env_id, pol, seeds, env_kwargs, progress=bar)
-        row = aggregate(episode_metrics(tracking))
-        row["l2_gain"] = gain
+        tracking, gains = tracking_and_gains(env_id, pol, seeds, env_kwargs, progress=bar)
+        per_episode = {**episode_metrics(tracking), "l2_gain": gains}  # episode i's gain: seed i, nominal load
+        row = aggregate(per_episode)
+        spans = episode_intervals(per_episode, seed)
         # the environment's own random draws are bounded disturbances too: the worst case is at least their gain
         row["l2_gain_worst"] = (max(worst_case_gain(env_id, pol, env_kwargs, population=population, iterations=iterations,
                                                     seed=seed, progress=bar)["gain"], row["l2_gain"])
@@ -102,8 +125,14 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
         rob = robustness_suite(env_id, pol, env_kwargs, repetitions, seed, progress=bar) if robustness else {}
     for c in ("robustness_score",) + CATEGORY_COLUMNS + ("robustness_error_deg",):
         row[c] = rob.get(c, math.nan)
+    spans.update(rob.get("intervals", {}))  # l2_gain_worst: one search's best find, no interval of its own
+    for c in INTERVAL_METRICS:
+        row[f"{c}_lo"], row[f"{c}_hi"] = spans.get(c, (math.nan, math.nan))
+    learned = pol.kind in AGENT_KINDS  # one model is one training seed: a preview until its recipe's seeds are in
+    row["n_seeds"], row["preview"] = int(learned), int(learned)
     designs = getattr(pol.policy, "designs", None)
     return {"env_id": env_id, "policy": pol.name, "kind": pol.kind, "seed": int(seed), **row,
             "version": version(), "created_at": utc_now(),
             "gamma": max(d["gamma"] for d in designs) if designs else None,
-            "robustness_detail": rob.get("robustness_detail")}
+            "robustness_detail": rob.get("robustness_detail"), "per_episode": per_episode,
+            "robustness_episodes": rob.get("episodes")}

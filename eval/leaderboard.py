@@ -16,9 +16,10 @@ import gymnasium as gym
 
 from robustarms.baselines import policy_names
 from robustarms.extras import require
+from robustarms.seeds import TEST
 
 from . import results
-from .evaluate import check_env_id, evaluate
+from .evaluate import check_env_id, evaluate, seeds_used
 from .load_policy import shipped_agents
 from .parallel import BACKENDS, check_ray, run_jobs
 from .provenance import machine
@@ -66,7 +67,7 @@ def _evaluate_job(job) -> dict:
 
 
 def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None, policies: list[str] | None = None,
-                    episodes: int = 10, seed: int = 0, repetitions: int = 2, population: int = 8, iterations: int = 3,
+                    episodes: int = 30, seed: int = TEST.start, repetitions: int = 2, population: int = 8, iterations: int = 3,
                     workers: int | None = None, markdown: str | None = None, readme: str | None = None,
                     command: str | None = None, progress: bool = True, backend: str = "local",
                     address: str | None = None) -> dict:
@@ -87,6 +88,7 @@ def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None,
     if backend == "ray":
         check_ray()
     results.read(out)  # a malformed file is refused before any work
+    TEST.check(*seeds_used(seed, episodes, population, iterations, repetitions), "the leaderboard")
     settings = dict(episodes=episodes, seed=seed, repetitions=repetitions, population=population, iterations=iterations)
     todo = jobs(list(E.ENV_IDS) if envs is None else list(envs), policies, settings)
     if readme is not None:
@@ -96,19 +98,33 @@ def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None,
     with tqdm(total=len(todo), desc="leaderboard", unit="pair", disable=not progress) as bar:
         for row in run_jobs(_evaluate_job, todo, backend, workers, address):
             row["episodes"] = episodes
-            results.update(out, [{k: v for k, v in row.items() if k in results.COLUMNS}], markdown)
+            results.update(out, [{k: v for k, v in row.items() if k in results.WRITTEN}], markdown)
             bar.update(1)
             bar.set_postfix_str(f"{row['env_id'].split('/')[-1]} {row['policy']}")
     rows = results.read(out)
     wall = time.perf_counter() - start
     if envs is None and policies is None:
+        first, last = seeds_used(seed, episodes, population, iterations, repetitions)
         meta = {"wall_s": wall, "workers": workers, "pairs": len(todo), "rows": len(rows), "machine": machine(),
+                "seeds": {"range": TEST.name, "range_bounds": [TEST.start, TEST.stop - 1], "used": [first, last],
+                          "tracking_episodes": [seed, seed + episodes - 1], "protocol": "docs/seeds.md"},
+                "episodes": episodes, "seeds_per_row": seeds_per_row(rows),
                 "command": command or f"robustarms leaderboard --out {out}",
                 "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
         results.atomic_write(out + ".meta.json", json.dumps(meta, indent=2) + "\n")
     if readme:
         write_readme_table(readme, results.to_markdown(rows))
     return {"rows": rows, "wall_s": wall, "workers": workers, "pairs": len(todo)}
+
+
+def seeds_per_row(rows: list[dict]) -> dict[str, dict[str, int]]:
+    """Per learned policy name, per id: the training seeds behind its row (1 and ``preview``: one shipped
+    model; a recipe: its ``n_seeds``)."""
+    out: dict[str, dict[str, int]] = {}
+    for r in rows:
+        if r["kind"] in results.AGENT_KINDS:
+            out.setdefault(r["policy"], {})[r["env_id"]] = int(float(r["n_seeds"]))
+    return out
 
 
 def _readme_parts(path: str) -> tuple[str, str]:

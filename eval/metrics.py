@@ -126,20 +126,32 @@ def episode_metrics(rec: dict, tolerance_deg: float = SUCCESS_TOLERANCE_DEG) -> 
     }
 
 
-def aggregate(per_episode: dict[str, np.ndarray]) -> dict[str, float]:
-    """Over episodes: means, except ``max_error_deg`` and ``l2_gain`` (the largest episode's value) and
-    ``settle_time_s`` (mean over the successful episodes, NaN if none)."""
+def reduce_episodes(per_episode: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The row's numbers over the last (episode) axis, batch first: arrays ``(..., E)`` give ``(...)``
+    (a bootstrap passes its resamples as ``(R, E)``). Means, except ``max_error_deg`` and ``l2_gain``
+    (the largest episode's value; NaN gains left out) and ``settle_time_s`` (mean over the successful
+    episodes, NaN if none)."""
     m = per_episode
     ok = m["success"].astype(bool)
-    gains = m["l2_gain"][~np.isnan(m["l2_gain"])]
+    gains = m["l2_gain"]
+    has_gain = ~np.isnan(gains)
+    n_ok = ok.sum(axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        settle = np.where(n_ok > 0, np.sum(np.where(ok, m["settle_time_s"], 0.0), axis=-1) / n_ok, np.nan)
     return {
-        "episodes": int(len(ok)),
-        "rms_error_deg": float(np.mean(m["rms_error_deg"])),
-        "max_error_deg": float(np.max(m["max_error_deg"])),
-        "final_error_deg": float(np.mean(m["final_error_deg"])),
-        "settle_time_s": float(np.mean(m["settle_time_s"][ok])) if ok.any() else float("nan"),
-        "success_rate": float(np.mean(ok)),
-        "torque_rms": float(np.mean(m["torque_rms"])),
-        "control_energy": float(np.mean(m["control_energy"])),
-        "l2_gain": float(np.max(gains)) if len(gains) else float("nan"),
+        "rms_error_deg": np.mean(m["rms_error_deg"], axis=-1),
+        "max_error_deg": np.max(m["max_error_deg"], axis=-1),
+        "final_error_deg": np.mean(m["final_error_deg"], axis=-1),
+        "settle_time_s": settle,
+        "success_rate": np.mean(ok, axis=-1),
+        "torque_rms": np.mean(m["torque_rms"], axis=-1),
+        "control_energy": np.mean(m["control_energy"], axis=-1),
+        "l2_gain": np.where(has_gain.any(axis=-1), np.max(np.where(has_gain, gains, -np.inf), axis=-1), np.nan),
     }
+
+
+def aggregate(per_episode: dict[str, np.ndarray]) -> dict[str, float]:
+    """A row's numbers over the episodes of ``per_episode`` (each of shape (E,)): :func:`reduce_episodes`
+    as floats, with ``episodes``."""
+    return {"episodes": int(len(per_episode["success"])),
+            **{k: float(v) for k, v in reduce_episodes(per_episode).items()}}

@@ -21,15 +21,32 @@ import tempfile
 
 import robustarms.envs as E
 from robustarms.baselines import KINDS as POLICY_KINDS
+from robustarms.seeds import RECIPE_SEEDS
 
+from .intervals import INTERVAL_METRICS
 from .robustness import CATEGORY_COLUMNS
 
 COLUMNS = ("env_id", "policy", "kind", "episodes", "seed", "rms_error_deg", "max_error_deg", "final_error_deg",
            "settle_time_s", "success_rate", "torque_rms", "control_energy", "l2_gain", "l2_gain_worst",
            "robustness_score", *CATEGORY_COLUMNS, "robustness_error_deg", "version", "created_at")
-ADDED = {"robustness_error_deg": "nan"}  # columns files written before them lack, with the value they read as
 AGENT_KINDS = ("rl", "residual", "robust")
 KINDS = POLICY_KINDS + AGENT_KINDS
+# After the documented columns: each headline number's 95 % interval (docs/seeds.md), then the seeds
+# behind the row: ``n_seeds`` (training seeds: 0 for a law nothing was trained for) and ``preview``
+# (1: a learned row from fewer than RECIPE_SEEDS seeds, shown as a single-seed preview, not a recipe).
+SPAN_COLUMNS = tuple(f"{m}_{end}" for m in INTERVAL_METRICS for end in ("lo", "hi"))
+SEED_COLUMNS = ("n_seeds", "preview")
+WRITTEN = COLUMNS + SPAN_COLUMNS + SEED_COLUMNS  # what a leaderboard run writes; a user's own columns follow
+
+
+def _learned(kind: str) -> bool:
+    return kind in AGENT_KINDS
+
+
+# columns files written before them lack, with the value they read as (a function of the row's kind):
+# a learned row of an older file was one training seed, so it reads as a preview
+ADDED = {"robustness_error_deg": lambda kind: "nan", **{c: (lambda kind: "nan") for c in SPAN_COLUMNS},
+         "n_seeds": lambda kind: "1" if _learned(kind) else "0", "preview": lambda kind: "1" if _learned(kind) else "0"}
 RENAMED = {"robustness_perturbation": "robustness_torque_pulses"}  # old column name → new
 
 
@@ -57,7 +74,7 @@ def read(path: str) -> list[dict]:
         raise LeaderboardError(f"{path}: empty file, not a leaderboard (expected the header {','.join(COLUMNS)})")
     header = tuple(RENAMED.get(c, c) for c in rows[0])
     missing = [c for c in ADDED if c not in header]
-    legacy = tuple(c for c in COLUMNS if c not in missing)
+    legacy = tuple(c for c in WRITTEN if c not in missing)
     if missing and header[: len(legacy)] == legacy:  # an older layout: the added columns read as their default
         header, rows = _with_added(header, rows, missing)
     if header[: len(COLUMNS)] != COLUMNS:
@@ -77,8 +94,8 @@ def read(path: str) -> list[dict]:
     return out
 
 
-NUMBERS = COLUMNS[COLUMNS.index("episodes"):COLUMNS.index("robustness_error_deg") + 1]  # nan/inf allowed
-INTEGERS = ("episodes", "seed")
+NUMBERS = COLUMNS[COLUMNS.index("episodes"):COLUMNS.index("robustness_error_deg") + 1] + SPAN_COLUMNS + SEED_COLUMNS
+INTEGERS = ("episodes", "seed", "n_seeds", "preview")  # the others may be nan or inf
 
 
 def _check_row(path: str, line: int, row: dict, header: tuple) -> None:
@@ -98,6 +115,11 @@ def _check_row(path: str, line: int, row: dict, header: tuple) -> None:
             raise LeaderboardError(f"{where}: {c} {row[c]!r} is not a number; not overwriting it") from None
         if c in INTEGERS and not (math.isfinite(x) and x == int(x) and x >= 0):
             raise LeaderboardError(f"{where}: {c} {row[c]!r} is not an integer >= 0; not overwriting it")
+    if row["preview"] not in ("0", "1"):
+        raise LeaderboardError(f"{where}: preview {row['preview']!r} is not 0 or 1; not overwriting it")
+    problem = recipe_problem(row)
+    if problem:
+        raise LeaderboardError(f"{where}: {problem}; not overwriting it")
     try:
         datetime.datetime.fromisoformat(row["created_at"])
     except ValueError:
@@ -105,14 +127,31 @@ def _check_row(path: str, line: int, row: dict, header: tuple) -> None:
                                f"not overwriting it") from None
 
 
+def complete(row: dict) -> dict:
+    """``row`` with every written column it lacks at the value an older file reads it as (:data:`ADDED`)."""
+    return {**{c: ADDED[c](row["kind"]) for c in WRITTEN if c not in row and c in ADDED}, **row}
+
+
+def recipe_problem(row: dict) -> str | None:
+    """Why ``row`` cannot stand in a leaderboard as it is (None if it can): a learned row is a recipe
+    over at least RECIPE_SEEDS training seeds, or a row marked ``preview``."""
+    if _learned(row["kind"]) and int(float(row["n_seeds"])) < RECIPE_SEEDS and str(row["preview"]) not in ("1", "True"):
+        return (f"the learned row {row['policy']!r} ({row['kind']}) has n_seeds {row['n_seeds']}: a learned row is a "
+                f"recipe over >= {RECIPE_SEEDS} training seeds (docs/seeds.md), or is marked preview = 1 (a "
+                f"single-seed preview)")
+    return None
+
+
 def _with_added(header: tuple, rows: list, missing: list) -> tuple[tuple, list]:
-    at = {c: COLUMNS.index(c) for c in missing}
+    at = {c: WRITTEN.index(c) for c in missing}
+    kind = header.index("kind")
     new_header, new_rows = list(header), [list(r) for r in rows[1:]]
+    whole = [len(r) == len(header) for r in new_rows]  # ragged rows are reported below, as they are
     for c in missing:
         new_header.insert(at[c], c)
-        for r in new_rows:
-            if len(r) == len(header):  # ragged rows are reported below, as they are
-                r.insert(at[c], ADDED[c])
+        for r, ok in zip(new_rows, whole, strict=True):
+            if ok:
+                r.insert(at[c], ADDED[c](r[kind]))
     return tuple(new_header), [new_header] + new_rows
 
 
@@ -125,6 +164,10 @@ def merge(old: list[dict], new: list[dict]) -> list[dict]:
             raise ValueError(f"leaderboard row for {(r.get('env_id'), r.get('policy'))} lacks the columns {missing}")
         if r["kind"] not in KINDS:
             raise ValueError(f"kind must be one of {KINDS}, found {r['kind']!r}")
+        r = complete(r)
+        problem = recipe_problem(r)
+        if problem:
+            raise ValueError(f"leaderboard row for {(r['env_id'], r['policy'])}: {problem}; nothing written")
         rows[(r["env_id"], r["policy"])] = r
     order = {e: i for i, e in enumerate(E.ALL_IDS)}
     return sorted(rows.values(), key=lambda r: (order.get(r["env_id"], len(order)), r["env_id"], r["policy"]))
@@ -159,12 +202,13 @@ def atomic_write(path: str, text: str) -> None:
 
 
 def to_csv(rows: list[dict]) -> str:
-    extra = [c for r in rows for c in r if c not in COLUMNS]
-    header = list(COLUMNS) + list(dict.fromkeys(extra))
+    extra = [c for r in rows for c in r if c not in WRITTEN]
+    header = list(WRITTEN) + list(dict.fromkeys(extra))
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(header)
     for r in rows:
+        r = complete(r) if "kind" in r else r
         cells = [_fmt(r.get(c)) for c in header]
         bad = [(c, v) for c, v in zip(header, cells, strict=True) if isinstance(v, str) and not v.isprintable()]
         if bad:  # a \r or \n in a cell writes a CSV that reading refuses
@@ -173,20 +217,32 @@ def to_csv(rows: list[dict]) -> str:
     return buf.getvalue()
 
 
-MD_COLUMNS = ("env_id", "policy", "kind", "rms_error_deg", "max_error_deg", "final_error_deg", "success_rate",
+MD_COLUMNS = ("env_id", "policy", "kind", "seeds", "rms_error_deg", "max_error_deg", "final_error_deg", "success_rate",
               "l2_gain", "l2_gain_worst", "robustness_score", "robustness_error_deg")
 
 
-def to_markdown(rows: list[dict]) -> str:
-    def cell(v):
-        try:
-            x = float(v)
-        except (TypeError, ValueError):
-            return str(v).replace("robustarms/", "")
-        return "–" if math.isnan(x) else f"{x:.3g}"
+def _number(v) -> str:
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        return str(v).replace("robustarms/", "")
+    return "–" if math.isnan(x) else f"{x:.3g}"
 
+
+def md_cell(row: dict, column: str) -> str:
+    """A Markdown cell: a number with its 95 % interval where the row has one (``0.145 [0.12, 0.17]``);
+    ``seeds``: the training seeds behind the row (``1 (preview)``, ``–`` for a law nothing was trained for)."""
+    if column == "seeds":
+        n = int(float(row.get("n_seeds", 0) or 0))
+        return "–" if n == 0 else f"{n}" + (" (preview)" if str(row.get("preview")) in ("1", "True") else "")
+    value = _number(row.get(column, ""))
+    lo, hi = (_number(row.get(f"{column}_{end}", "nan")) for end in ("lo", "hi"))
+    return value if "–" in (value, lo, hi) else f"{value} [{lo}, {hi}]"
+
+
+def to_markdown(rows: list[dict]) -> str:
     lines = ["| " + " | ".join(MD_COLUMNS) + " |", "|" + "---|" * len(MD_COLUMNS)]
-    lines += ["| " + " | ".join(cell(r.get(c, "")) for c in MD_COLUMNS) + " |" for r in rows]
+    lines += ["| " + " | ".join(md_cell(r, c) for c in MD_COLUMNS) + " |" for r in rows]
     return "\n".join(lines) + "\n"
 
 

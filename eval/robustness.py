@@ -24,6 +24,7 @@ import numpy as np
 
 from robustarms.envs.batched import BatchedArmEnv
 
+from .intervals import suite_intervals
 from .metrics import episode_metrics
 from .perturbations import WRAPPERS, BatchedPerturbations
 from .rollout import rollout_batched
@@ -83,7 +84,9 @@ def category_batch(env_id: str, settings, repetitions: int, env_kwargs: dict, th
 
 def robustness_suite(env_id: str, policy, env_kwargs: dict | None = None, repetitions: int = 2, seed: int = 0,
                      progress=None) -> dict:
-    """Scores per category (``robustness_<category>``), ``robustness_score`` and the per-setting successes.
+    """Scores per category (``robustness_<category>``), ``robustness_score``, ``robustness_error_deg``,
+    the per-setting successes (``robustness_detail``), the 95 % intervals of the two summary numbers
+    (``intervals``, :func:`~robustarms.eval.intervals.suite_intervals`) and the episodes (``episodes``).
 
     Every setting runs ``repetitions`` episodes (seeds ``seed``, ``seed + 1``, …) on the nominal load
     with ``disturbance="none"`` unless the category sets them — all settings of all categories side by
@@ -103,8 +106,9 @@ def robustness_suite(env_id: str, policy, env_kwargs: dict | None = None, repeti
     m = episode_metrics(rollout_batched(venv, policy, seeds, progress=progress))
     venv.close()
     finals = np.where(m["diverged"], np.inf, m["final_error_deg"])
-    out, detail, at = {}, {}, 0
+    out, detail, at, sizes = {}, {}, 0, []
     for cat, settings in zip(CATEGORIES, per_cat, strict=True):
+        sizes.append(len(settings) * repetitions)
         ok = m["success"][at:at + len(settings) * repetitions]
         at += len(settings) * repetitions
         out[cat.column] = float(np.mean(ok))
@@ -113,6 +117,8 @@ def robustness_suite(env_id: str, policy, env_kwargs: dict | None = None, repeti
     out["robustness_score"] = float(np.mean([out[c] for c in CATEGORY_COLUMNS]))
     out["robustness_error_deg"] = float(np.median(finals))
     out["robustness_detail"] = detail
+    out["intervals"] = suite_intervals(m["success"], finals, sizes, seed)
+    out["episodes"] = {"success": m["success"], "final_error_deg": finals, "sizes": sizes}
     return out
 
 

@@ -1,15 +1,16 @@
-"""``robustarms tune``: a classical law's gain searched on a declared budget of training episodes.
+"""``robustarms tune``: a classical law's gain searched on a declared budget of validation episodes.
 
-The same rules as the agents: the search sees only training seeds (``TUNE_SEED`` upwards, disjoint from
-the leaderboard's 0–9, the worst-case search's ``1000·it + i`` and the robustness suite's 0–1), its
+The same rules as the agents (docs/seeds.md): a gain is a choice, so the search sees only validation
+seeds (the first of :data:`robustarms.seeds.VALIDATION`, disjoint from the test seeds of the
+leaderboard), its
 objective is the agents' training objective (the environment's own return, summed reward per episode,
 averaged over the episodes), and its cost is counted in episodes, as an agent's is in training episodes.
 The scored row (``pid-tuned``, …) is then evaluated on the leaderboard's seeds, which no choice has seen.
 
 Method: a seeded cross-entropy search over log ω (each law has one bandwidth, :data:`SEARCH`):
-``population`` candidates per iteration, each scored on the same ``episodes`` training seeds (common
+``population`` candidates per iteration, each scored on the same ``episodes`` validation seeds (common
 random numbers: candidates differ only in their gain), the two best setting the next mean and spread.
-The law's default ω is the first candidate, so the result is never worse than it on the training seeds.
+The law's default ω is the first candidate, so the result is never worse than it on those seeds.
 Budget = population × episodes × iterations episodes.
 """
 
@@ -28,11 +29,11 @@ from tqdm.auto import tqdm
 from robustarms.baselines import policy_entry
 from robustarms.baselines.tuning import TUNED, TUNED_PATH, read_tuned, tuned_name
 from robustarms.envs.batched import BatchedArmEnv
+from robustarms.seeds import VALIDATION
 
 from .results import atomic_write
 from .rollout import rollout_batched
 
-TUNE_SEED = 1_000_000  # the training seeds of every search: far from every seed the leaderboard uses
 ELITE = 2
 
 
@@ -75,7 +76,7 @@ def episode_return(env_id: str, law: str, value: float, seeds: list[int], env_kw
 
 def tune(env_id: str, law: str, budget: int = 160, population: int = 8, episodes: int = 5, seed: int = 0,
          env_kwargs: dict | None = None, progress: bool = True) -> dict:
-    """The best value of ``SEARCH[law]`` found within ``budget`` training episodes, and the search's record."""
+    """The best value of ``SEARCH[law]`` found within ``budget`` validation episodes, and the search's record."""
     from .evaluate import check_env_id
 
     check_env_id(env_id)
@@ -84,7 +85,7 @@ def tune(env_id: str, law: str, budget: int = 160, population: int = 8, episodes
     space = SEARCH[law]
     probe = policy_entry(law).factory.from_env(gym.make(env_id, **env_kwargs))
     default = float(getattr(probe, space.key))
-    seeds = [TUNE_SEED + i for i in range(episodes)]
+    seeds = VALIDATION.seeds(episodes)
     rng = np.random.default_rng(seed)
     lo, hi = math.log(space.low), math.log(space.high)
     mean, std = math.log(min(max(default, space.low), space.high)), 0.5
@@ -107,9 +108,9 @@ def tune(env_id: str, law: str, budget: int = 160, population: int = 8, episodes
             history.append({"values": values.round(4).tolist(), "returns": np.round(scores, 4).tolist()})
             top = logs[order[:ELITE]]
             mean, std = float(top.mean()), float(top.std() + 0.05)
-    return {"env_id": env_id, "policy": law, "key": space.key, "value": best["value"], "train_return": best["return"],
+    return {"env_id": env_id, "policy": law, "key": space.key, "value": best["value"], "validation_return": best["return"],
             "default": default, "budget_episodes": iterations * population * episodes, "population": population,
-            "episodes": episodes, "iterations": iterations, "train_seeds": [seeds[0], seeds[-1]], "search_seed": seed,
+            "episodes": episodes, "iterations": iterations, "validation_seeds": [seeds[0], seeds[-1]], "search_seed": seed,
             "objective": "mean summed reward per episode (the environment's own return)", "history": history,
             "created_at": datetime.now(timezone.utc).isoformat(timespec="seconds")}
 

@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parents[1]
 AAA = "robustarms/UArmII-AAA-v0"
 LAYERS = ("envs", "baselines", "eval", "train")  # each may import only those before it
 # modules of the root package that every layer may use: leaves that import no layer themselves
-ROOT_LEAVES = ("robustarms.environment", "robustarms.extras")
+ROOT_LEAVES = ("robustarms.environment", "robustarms.extras", "robustarms.seeds")
 
 
 class ZeroTorque:

@@ -15,6 +15,7 @@ from robustarms.baselines.adaptive import AdaptivePolicy
 from robustarms.envs.batched import BatchedArmEnv
 from robustarms.envs.disturbances import PiecewiseConstant
 from robustarms.eval.certificate import hinf_certificate
+from robustarms.seeds import VALIDATION
 
 STATEFUL = ("pid", "hinf-i", "adaptive")
 
@@ -245,8 +246,8 @@ def test_tune_spends_its_budget_on_training_seeds_and_its_result_is_a_policy(tmp
     env_id = "robustarms/UArmII-AAA-v1"
     assert main(["tune", "--env", env_id, "--policy", "pid", "--budget", "13", "--population", "3",
                  "--search-episodes", "2", "--out", str(out), "--quiet"]) == 0
-    # 13 episodes buy two iterations of 3 candidates × 2 episodes: 12 spent, every one on the training seeds
-    assert len(seen) == 6 and all(s == (tune_module.TUNE_SEED, tune_module.TUNE_SEED + 1) for _, s in seen)
+    # 13 episodes buy two iterations of 3 candidates × 2 episodes: 12 spent, every one on the first validation seeds
+    assert len(seen) == 6 and all(s == (VALIDATION.start, VALIDATION.start + 1) for _, s in seen)
     assert seen[0][0] == 20.0  # the default ω is the first candidate: the result is never worse on these seeds
     entry = json.loads(out.read_text())["pid-tuned"][env_id]
     assert entry["budget_episodes"] == 12 and entry["key"] == "omega" and 2.0 <= entry["value"] <= 80.0

@@ -88,7 +88,7 @@ def test_markdown_and_csv_round_trip(tmp_path):
         rows = list(csv.DictReader(f))
     assert rows[0]["rms_error_deg"] == "1.25"
     table = open(md).read().splitlines()
-    assert table[0].startswith("| env_id | policy |") and "UArmII-AAA-v0 | pd | baseline | 1.25" in table[2]
+    assert table[0].startswith("| env_id | policy |") and "UArmII-AAA-v0 | pd | baseline | – | 1.25 |" in table[2]
 
 
 def test_files_with_the_old_pulse_column_name_are_read_and_rewritten_under_the_new(tmp_path):
@@ -101,7 +101,7 @@ def test_files_with_the_old_pulse_column_name_are_read_and_rewritten_under_the_n
     assert rows[0]["robustness_torque_pulses"] == "0.25" and "robustness_perturbation" not in rows[0]
     lb.update(str(path), [_row(policy="hinf")])
     header = path.read_text().splitlines()[0].split(",")
-    assert header == list(lb.COLUMNS) and "0.25" in path.read_text().splitlines()[2]
+    assert header == list(lb.WRITTEN) and "0.25" in path.read_text().splitlines()[2]
 
 
 def test_concurrent_writers_lose_no_row(tmp_path):
@@ -211,3 +211,54 @@ def test_the_meta_file_is_written_only_for_a_whole_run(tmp_path, monkeypatch, en
     if whole:
         m = json.loads(meta.read_text())
         assert m["pairs"] == res["pairs"] == len(lb.read(str(out))) and m["wall_s"] >= 0
+
+
+def _learned(n_seeds, preview, policy="ppo"):
+    return {**_row(policy=policy), "kind": "rl", "n_seeds": n_seeds, "preview": preview}
+
+
+def test_a_learned_row_needs_five_seeds_unless_it_is_a_single_seed_preview(tmp_path):
+    path = str(tmp_path / "lb.csv")
+    with pytest.raises(ValueError, match=r"'ppo' \(rl\) has n_seeds 1: a learned row is a recipe over >= 5"):
+        lb.update(path, [_learned(1, 0)])
+    assert not os.path.exists(path)  # nothing written
+    with pytest.raises(ValueError, match="n_seeds 4"):
+        lb.update(path, [_learned(4, 0)])
+    rows = lb.update(path, [_learned(1, 1, "ppo"), _learned(5, 0, "sac"), _row()])
+    assert [(r["policy"], r["n_seeds"], r["preview"]) for r in rows] == [("pd", "0", "0"), ("ppo", 1, 1), ("sac", 5, 0)]
+
+
+def test_a_file_holding_a_learned_single_seed_row_not_marked_preview_is_refused(tmp_path):
+    path = tmp_path / "lb.csv"
+    text = lb.to_csv([_learned(5, 0)]).replace(",5,0\n", ",1,0\n")
+    path.write_text(text)
+    with pytest.raises(lb.LeaderboardError, match="line 2: the learned row 'ppo' .* n_seeds 1"):
+        lb.read(str(path))
+
+
+def test_an_older_file_s_learned_rows_read_as_single_seed_previews_and_its_laws_as_untrained(tmp_path):
+    path = tmp_path / "lb.csv"
+    rows = [_learned(1, 1), _row()]
+    path.write_text(",".join(lb.COLUMNS) + "\n" + "".join(",".join(lb._fmt(r[c]) for c in lb.COLUMNS) + "\n" for r in rows))
+    got = {r["policy"]: r for r in lb.read(str(path))}
+    assert (got["ppo"]["n_seeds"], got["ppo"]["preview"], got["pd"]["n_seeds"]) == ("1", "1", "0")
+    assert got["pd"]["rms_error_deg_lo"] == "nan"
+
+
+def test_the_markdown_shows_each_number_with_its_interval():
+    row = {**_row(rms=0.145), "rms_error_deg_lo": 0.12, "rms_error_deg_hi": 0.17}
+    assert lb.md_cell(row, "rms_error_deg") == "0.145 [0.12, 0.17]"
+    assert lb.md_cell(row, "max_error_deg") == "0.5"  # no interval: the number alone
+    assert lb.md_cell(_learned(1, 1), "seeds") == "1 (preview)" and lb.md_cell(_learned(5, 0), "seeds") == "5"
+    assert lb.md_cell(_row(), "seeds") == "–"
+
+
+def test_the_leaderboard_refuses_seeds_outside_the_test_range_before_any_work(tmp_path):
+    from robustarms.eval.leaderboard import run_leaderboard
+
+    with pytest.raises(ValueError, match=r"the leaderboard uses seeds 0 … 2007, outside the test range \[2000000, 3000000\)"):
+        run_leaderboard(str(tmp_path / "lb.csv"), seed=0, progress=False)
+    # the worst-case search's seeds (seed + 1000·it + i) reach 2007 past the first: they too must stay inside
+    with pytest.raises(ValueError, match="uses seeds 2998000 … 3000007"):
+        run_leaderboard(str(tmp_path / "lb.csv"), seed=2_998_000, episodes=30, progress=False)
+    assert not os.listdir(tmp_path)

@@ -1,8 +1,10 @@
 """Learning curves: the agent's tracking on fixed seeds against training steps, written as it trains.
 
 Every ``every`` env steps (and at the end) the model in training is run — as it will be evaluated,
-through the same residual composition — on ``episodes`` episodes with fixed seeds (0, 1, …) of the
-training environment's own randomization, on the batched env; the run folder gets
+through the same residual composition — on ``episodes`` episodes of the training
+environment's own randomization with fixed seeds of the validation range
+(:data:`robustarms.seeds.VALIDATION`: 1 000 000, 1 000 001, …; a curve is what checkpoints and A/B
+are chosen on, so never the test seeds), on the batched env; the run folder gets
 ``learning_curve.csv`` (steps, rms_error_deg, final_error_deg, success_rate) and
 ``learning_curve.png``. A resumed run appends to its curve.
 """
@@ -19,11 +21,12 @@ FIELDS = ("steps", "rms_error_deg", "final_error_deg", "success_rate")
 
 
 def score(venv, policy, steps: float) -> dict:
-    """One curve point: ``policy`` on every instance of ``venv`` with seeds 0, 1, …"""
+    """One curve point: ``policy`` on every instance of ``venv`` with the first validation seeds."""
     from robustarms.eval.metrics import episode_metrics
     from robustarms.eval.rollout import rollout_batched
+    from robustarms.seeds import VALIDATION
 
-    m = episode_metrics(rollout_batched(venv, policy, list(range(venv.num_envs))))
+    m = episode_metrics(rollout_batched(venv, policy, VALIDATION.seeds(venv.num_envs)))
     return {"steps": float(steps), "rms_error_deg": float(np.mean(m["rms_error_deg"])),
             "final_error_deg": float(np.mean(m["final_error_deg"])), "success_rate": float(np.mean(m["success"]))}
 

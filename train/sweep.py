@@ -220,7 +220,7 @@ def sweep(path: str, backend: str = "local", workers: int | None = None, address
     bar = tqdm(total=len(todo), desc=f"sweep ({backend})", unit="job", disable=not progress)
     for row in run_jobs(run_job, todo, backend, workers, address):
         rows.append(row)
-        lb.update(spec["leaderboard"], [{k: v for k, v in row.items() if k in lb.COLUMNS}])
+        lb.update(spec["leaderboard"], [{k: v for k, v in row.items() if k in lb.WRITTEN}])
         bar.update(1)
     bar.close()
     return rows
