@@ -207,6 +207,41 @@ def cmd_leaderboard(args) -> int:
     return 0
 
 
+def cmd_recipe(args) -> int:
+    from tqdm.auto import tqdm
+
+    import robustarms.envs as E
+
+    from . import recipes
+
+    if args.action == "ship":
+        if not args.env or not args.name or not args.runs:
+            raise ValueError("recipe ship: needs --env, --name and the run folders")
+        E.check_id(args.env)
+        record = recipes.ship(args.env, args.name, args.runs)
+        print(f"shipped {args.name} on {args.env}: seeds {record['seeds']}, the shipped model is seed "
+              f"{record['shipped_seed']} ({record['shipped_because']}); now run robustarms recipe score")
+        return 0
+    envs = names(args.envs, "--envs") if args.envs is not None else list(E.ENV_IDS)
+    for e in envs:
+        E.check_id(e)
+    todo = [(e, n) for e, n in recipes.recipes(envs) if args.names is None or n in names(args.names, "--names")]
+    if not todo:
+        raise ValueError(f"no recipe (models/<id>/<name>/{recipes.RECIPE}) on {', '.join(envs)}"
+                         + (f" named {args.names}" if args.names else ""))
+    settings = dict(episodes=args.episodes, seed=args.seed, repetitions=args.repetitions, population=args.population,
+                    iterations=args.iterations)
+    from .evaluate import seeds_used
+
+    TEST.check(*seeds_used(**settings), "recipe score")
+    total = sum(len(recipes.read_recipe(e, n)["seeds"]) for e, n in todo)
+    with tqdm(total=total, desc="recipe seeds", unit="seed", disable=args.quiet) as bar:
+        for e, n in todo:
+            rows = recipes.score(e, n, settings, bar)
+            print(f"{e} {n}: {len(rows)} seeds scored into {recipes.seeds_path(e, n)}")
+    return 0
+
+
 def cmd_tune(args) -> int:
     import gymnasium as gym
 
@@ -360,6 +395,24 @@ def add_commands(sub) -> None:
     common(p, 30, TEST.start, f"; every seed a row uses must lie in the test range [{TEST.start}, {TEST.stop}), "
                               "which no choice has seen (docs/seeds.md)")
     p.set_defaults(func=cmd_leaderboard)
+
+    p = sub.add_parser("recipe", help="a learned kind trained from >= 5 seeds: ship its runs, score its seeds",
+                       formatter_class=HELP, description=(
+                           "ship: copy >= 5 finished runs of one configuration (only --seed differs) into\n"
+                           "models/<id>/<name>/seeds/, the seed of median validation RMS as the shipped model.\n"
+                           "score: evaluate every seed of every recipe on the test seeds with the leaderboard's\n"
+                           "settings into seeds.csv and seeds.npz, from which the leaderboard's row is made."))
+    p.add_argument("action", choices=("ship", "score"))
+    p.add_argument("runs", nargs="*", help="ship: the finished run folders")
+    p.add_argument("--env", default=None, help="ship: the environment id")
+    p.add_argument("--name", default=None, help="ship: the agent's name (models/<id>/<name>/)")
+    p.add_argument("--envs", default=None, help="score: comma-separated ids (default: all)")
+    p.add_argument("--names", default=None, help="score: comma-separated recipe names (default: all)")
+    p.add_argument("--repetitions", type=positive_int, default=2, help="robustness runs per level")
+    p.add_argument("--population", type=population, default=8, help="worst-case search: candidates per iteration")
+    p.add_argument("--iterations", type=positive_int, default=3, help="worst-case search: iterations")
+    common(p, 30, TEST.start, "; the leaderboard's test seeds")
+    p.set_defaults(func=cmd_recipe)
 
     p = sub.add_parser("tune", help="search a classical law's gain on validation seeds within a budget of episodes",
                        formatter_class=HELP, description=(

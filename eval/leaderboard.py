@@ -23,6 +23,7 @@ from .evaluate import check_env_id, evaluate, seeds_used
 from .load_policy import shipped_agents
 from .parallel import BACKENDS, check_ray, run_jobs
 from .provenance import machine
+from .recipes import is_recipe, recipe_row
 
 README_BEGIN, README_END = "<!-- leaderboard:begin -->", "<!-- leaderboard:end -->"
 AGENTS = "agents"  # in a policy list: every shipped agent of each environment
@@ -62,7 +63,10 @@ def jobs(envs: list[str], policies: list[str] | None, settings: dict) -> list[tu
 
 
 def _evaluate_job(job) -> dict:
+    """A row: a recipe's from its scored seeds (eval/recipes.py), any other policy's by :func:`evaluate`."""
     env_id, policy, settings = job
+    if is_recipe(env_id, policy):
+        return recipe_row(env_id, policy, settings)
     return evaluate(env_id, policy, progress=False, **settings)
 
 
@@ -91,6 +95,9 @@ def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None,
     TEST.check(*seeds_used(seed, episodes, population, iterations, repetitions), "the leaderboard")
     settings = dict(episodes=episodes, seed=seed, repetitions=repetitions, population=population, iterations=iterations)
     todo = jobs(list(E.ENV_IDS) if envs is None else list(envs), policies, settings)
+    for e, p, _ in todo:  # a recipe scored with other settings (or not yet) is refused before any work
+        if is_recipe(e, p):
+            recipe_row(e, p, settings)
     if readme is not None:
         _check_readme_keeps_rows(readme, out, {(e, p) for e, p, _ in todo})
     workers = max(1, min(workers or os.cpu_count() or 1, len(todo)))

@@ -1,0 +1,208 @@
+"""Recipes (docs/seeds.md): a learned kind on one id, trained from ≥ 5 seeds with one configuration.
+
+A learned leaderboard row measures a method, not a draw: the same command (only ``--seed`` differs)
+trained from ``RECIPE_SEEDS`` or more training seeds, each seed scored on the leaderboard's test
+episodes, the row the interquartile mean over seeds with a stratified bootstrap interval
+(:func:`~robustarms.eval.intervals.recipe_estimates`). A recipe lives in its shipped agent's folder
+``models/<id>/<name>/``:
+
+| file | what |
+|---|---|
+| ``seeds/seed<k>/`` | seed k's run folder (model, config, normalisation, learning curve; no checkpoints) |
+| ``recipe.json`` | the seeds, the training command, each seed's training wall time, the shipped seed and why |
+| ``seeds.csv`` | each seed's own leaderboard row on the test seeds (``<name>-seed<k>``) |
+| ``seeds.npz`` | each seed's per-episode numbers, which the row's interval resamples |
+| ``model.zip``, … | the shipped seed's files: the seed of median *validation* RMS (its learning curve's last |
+|  | point, on validation seeds), so that no test score chooses it |
+
+``robustarms recipe ship`` makes the folder from finished runs; ``robustarms recipe score`` scores every
+seed with the leaderboard's settings (the costly part: one full evaluation per seed), after which the
+leaderboard's row for the recipe is read from these files in a fraction of a second and refused if
+they were scored with other settings.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from robustarms.seeds import RECIPE_SEEDS
+
+from . import results
+from .intervals import INTERVAL_METRICS, recipe_estimates
+from .load_policy import models_folder
+from .provenance import utc_now, version
+from .robustness import CATEGORY_COLUMNS
+
+RECIPE = "recipe.json"
+SEEDS_CSV, SEEDS_NPZ = "seeds.csv", "seeds.npz"
+RUN_FILES = ("model.zip", "config.yml", "vecnormalize.pkl", "algo.txt", "kind.txt", "name.txt", "inputs.json",
+             "residual.json", "adversary.json", "train.json", "command.txt", "learning_curve.csv", "learning_curve.png")
+SCALARS = ("l2_gain_worst", "robustness_score", *CATEGORY_COLUMNS, "robustness_error_deg")  # one value per seed
+SETTINGS = ("episodes", "seed", "population", "iterations", "repetitions")
+
+
+def recipe_folder(env_id: str, name: str) -> Path:
+    return Path(models_folder()) / env_id.split("/")[-1] / name
+
+
+def is_recipe(env_id: str, name: str) -> bool:
+    return (recipe_folder(env_id, name) / RECIPE).is_file()
+
+
+def _config(run: Path) -> dict:
+    path = run / "config.yml"
+    if not (run / "model.zip").is_file() or not path.is_file():
+        raise ValueError(f"{run}: not a finished run folder (no model.zip or config.yml)")
+    return yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+
+
+def validation_rms(run: Path) -> float:
+    """The run's last learning-curve RMS (validation seeds, robustarms.train.curves)."""
+    path = run / "learning_curve.csv"
+    if not path.is_file():
+        raise ValueError(f"{run}: no learning_curve.csv, so no validation score to choose the shipped seed by")
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    return float(rows[-1]["rms_error_deg"])
+
+
+def check_runs(env_id: str, runs: list[Path]) -> list[dict]:
+    """The runs' configurations, refused unless there are ≥ RECIPE_SEEDS finished runs of ``env_id`` that
+    differ in their seed alone (every other key of ``config.yml`` but the device equal)."""
+    if len(runs) < RECIPE_SEEDS:
+        raise ValueError(f"a recipe needs >= {RECIPE_SEEDS} runs (training seeds), found {len(runs)}")
+    configs = [_config(r) for r in runs]
+    seeds = [c.get("seed") for c in configs]
+    if len(set(seeds)) != len(seeds):
+        raise ValueError(f"the runs repeat a training seed ({seeds}); a recipe's seeds are distinct")
+    for run, c in zip(runs, configs, strict=True):
+        if c.get("env_id") != env_id:
+            raise ValueError(f"{run} was trained on {c.get('env_id')!r}, not {env_id}")
+        diff = sorted(k for k in set(c) | set(configs[0]) if k not in ("seed", "device") and c.get(k) != configs[0].get(k))
+        if diff:
+            raise ValueError(f"{run} differs from {runs[0]} in {', '.join(diff)}: a recipe is one configuration "
+                             f"and budget, only the seed may differ")
+    return configs
+
+
+def ship(env_id: str, name: str, runs: list[str]) -> dict:
+    """Copy the finished ``runs`` into ``models/<id>/<name>/seeds/`` and make the median-validation seed the
+    shipped model; returns the recipe record. Everything is checked before anything is written."""
+    runs = [Path(r) for r in runs]
+    configs = check_runs(env_id, runs)
+    val = [validation_rms(r) for r in runs]
+    order = np.argsort(val, kind="stable")
+    shipped = int(order[(len(order) - 1) // 2])
+    folder = recipe_folder(env_id, name)
+    staging = folder.with_name(folder.name + ".tmp-recipe")
+    shutil.rmtree(staging, ignore_errors=True)
+    (staging / "seeds").mkdir(parents=True)
+    for run, c in zip(runs, configs, strict=True):
+        dest = staging / "seeds" / f"seed{c['seed']}"
+        dest.mkdir()
+        for f in RUN_FILES:
+            if (run / f).is_file():
+                shutil.copy2(run / f, dest / f)
+        (dest / "name.txt").write_text(name + "\n", encoding="utf-8")
+    for f in RUN_FILES:
+        src = staging / "seeds" / f"seed{configs[shipped]['seed']}" / f
+        if src.is_file():
+            shutil.copy2(src, staging / f)
+    command = runs[0] / "command.txt"
+    record = {"env_id": env_id, "name": name, "seeds": [int(c["seed"]) for c in configs],
+              "command": command.read_text(encoding="utf-8").strip() if command.is_file() else None,
+              "train_wall_s": {str(c["seed"]): _wall(r) for r, c in zip(runs, configs, strict=True)},
+              "validation_rms_deg": {str(c["seed"]): v for c, v in zip(configs, val, strict=True)},
+              "shipped_seed": int(configs[shipped]["seed"]),
+              "shipped_because": "median validation RMS over the seeds (the last learning-curve point; validation seeds)",
+              "shipped_at": utc_now()}
+    (staging / RECIPE).write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+    if folder.exists():
+        shutil.rmtree(folder)
+    staging.rename(folder)
+    return record
+
+
+def _wall(run: Path) -> float | None:
+    path = run / "train.json"
+    return json.loads(path.read_text(encoding="utf-8")).get("wall_s") if path.is_file() else None
+
+
+def read_recipe(env_id: str, name: str) -> dict:
+    path = recipe_folder(env_id, name) / RECIPE
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as e:
+        raise ValueError(f"{path}: not a recipe record ({e})") from None
+    if len(record.get("seeds", [])) < RECIPE_SEEDS:
+        raise ValueError(f"{path}: {len(record.get('seeds', []))} seeds; a recipe needs >= {RECIPE_SEEDS}")
+    return record
+
+
+def score(env_id: str, name: str, settings: dict, progress=None) -> list[dict]:
+    """Evaluate every seed of the recipe with the leaderboard's ``settings``; writes ``seeds.csv`` and
+    ``seeds.npz`` (with the settings) and returns the seeds' rows."""
+    from .evaluate import evaluate
+
+    record = read_recipe(env_id, name)
+    folder = recipe_folder(env_id, name)
+    rows, arrays = [], {}
+    for s in record["seeds"]:
+        r = evaluate(env_id, str(folder / "seeds" / f"seed{s}" / "model.zip"), progress=False, **settings)
+        r["policy"] = f"{name}-seed{s}"
+        rows.append(r)
+        arrays.update({f"seed{s}/{k}": np.asarray(v) for k, v in r["per_episode"].items()})
+        if progress is not None:
+            progress.update(1)
+    arrays["settings"] = np.array(json.dumps({k: settings[k] for k in SETTINGS}, sort_keys=True))
+    np.savez_compressed(folder / SEEDS_NPZ, **arrays)
+    results.atomic_write(str(folder / SEEDS_CSV), results.to_csv([{k: v for k, v in r.items() if k in results.WRITTEN}
+                                                                  for r in rows]))
+    return rows
+
+
+def recipe_row(env_id: str, name: str, settings: dict) -> dict:
+    """The recipe's leaderboard row from its scored seeds: each number the IQM over seeds, its interval
+    the stratified bootstrap; refused if the seeds were scored with other settings (or not at all)."""
+    record = read_recipe(env_id, name)
+    folder = recipe_folder(env_id, name)
+    stale = f"run `robustarms recipe score --envs {env_id} --names {name}` with the leaderboard's settings"
+    if not (folder / SEEDS_NPZ).is_file() or not (folder / SEEDS_CSV).is_file():
+        raise ValueError(f"{folder}: the recipe's seeds are not scored; {stale}")
+    with np.load(folder / SEEDS_NPZ) as z:
+        stored = json.loads(str(z["settings"]))
+        wanted = {k: settings[k] for k in SETTINGS}
+        if stored != wanted:
+            raise ValueError(f"{folder}: its seeds were scored with {stored}, the leaderboard asks for {wanted}; {stale}")
+        per_seed = [{k.split("/", 1)[1]: z[k] for k in z.files if k.startswith(f"seed{s}/")} for s in record["seeds"]]
+    seed_rows = {r["policy"]: r for r in results.read(str(folder / SEEDS_CSV))}
+    rows = [seed_rows[f"{name}-seed{s}"] for s in record["seeds"]]
+    est = recipe_estimates(per_seed, [{k: float(r[k]) for k in SCALARS} for r in rows], seed=settings["seed"])
+    row = {"env_id": env_id, "policy": name, "kind": rows[0]["kind"], "episodes": settings["episodes"],
+           "seed": settings["seed"], "version": version(), "created_at": utc_now(), "n_seeds": len(rows), "preview": 0}
+    for metric, (value, lo, hi) in est.items():
+        row[metric] = value
+        if metric in INTERVAL_METRICS:
+            row[f"{metric}_lo"], row[f"{metric}_hi"] = lo, hi
+    return row
+
+
+def recipes(env_ids: list[str]) -> list[tuple[str, str]]:
+    """Every (env_id, name) with a recipe record."""
+    return [(e, n) for e in env_ids for n in _names(e) if is_recipe(e, n)]
+
+
+def _names(env_id: str) -> list[str]:
+    d = Path(models_folder()) / env_id.split("/")[-1]
+    return sorted(p.name for p in d.iterdir() if p.is_dir()) if d.is_dir() else []
+
+
+def seeds_path(env_id: str, name: str) -> str:
+    return os.path.join(recipe_folder(env_id, name), SEEDS_CSV)

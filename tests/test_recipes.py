@@ -1,0 +1,93 @@
+"""Recipes (eval/recipes.py): ≥ 5 seeds of one configuration, shipped by validation, scored on test seeds,
+reported as the IQM over seeds."""
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+pytest.importorskip("stable_baselines3")
+
+from robustarms.eval import recipes  # noqa: E402
+from robustarms.eval import results as lb  # noqa: E402
+from robustarms.eval.intervals import iqm  # noqa: E402
+from robustarms.eval.leaderboard import run_leaderboard  # noqa: E402
+from robustarms.seeds import TEST  # noqa: E402
+
+AAA = "robustarms/UArmII-AAA-v1"
+TINY = dict(episodes=3, seed=TEST.start, repetitions=1, population=2, iterations=1)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """Five tiny PPO runs of one configuration, seeds 0–4 (a few seconds each)."""
+    from robustarms.train.train import train
+
+    out = tmp_path_factory.mktemp("runs")
+    hp = out / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, n_steps: 64, batch_size: 32, policy_kwargs: {net_arch: [8]}}\n")
+    return [train("ppo", AAA, timesteps=64, seed=s, out=str(out), hyperparams=str(hp), eval_freq=0, progress=False)
+            for s in range(5)]
+
+
+@pytest.fixture
+def models(tmp_path, monkeypatch):
+    monkeypatch.setenv("ROBUSTARMS_MODELS", str(tmp_path / "models"))
+    return tmp_path / "models"
+
+
+def test_a_recipe_ships_the_median_validation_seed_and_its_row_is_the_iqm_over_seeds(runs, models):
+    record = recipes.ship(AAA, "ppo", [str(r) for r in runs])
+    val = [recipes.validation_rms(r) for r in runs]
+    assert record["seeds"] == [0, 1, 2, 3, 4]
+    assert val[record["shipped_seed"]] == sorted(val)[2]  # the median of five, by validation, not test
+    folder = models / "UArmII-AAA-v1" / "ppo"
+    shipped = runs[record["shipped_seed"]] / "model.zip"
+    assert (folder / "model.zip").read_bytes() == shipped.read_bytes()
+    assert sorted(p.name for p in (folder / "seeds").iterdir()) == [f"seed{s}" for s in range(5)]
+    assert not (folder / "seeds" / "seed0" / "checkpoints").exists()
+
+    with pytest.raises(ValueError, match="not scored"):
+        recipes.recipe_row(AAA, "ppo", TINY)
+    seeds = recipes.score(AAA, "ppo", TINY)
+    row = recipes.recipe_row(AAA, "ppo", TINY)
+    assert row["n_seeds"] == 5 and row["preview"] == 0 and row["policy"] == "ppo" and row["kind"] == "rl"
+    rms = [s["rms_error_deg"] for s in seeds]
+    assert row["rms_error_deg"] == pytest.approx(iqm(np.array(rms)))  # the middle three seeds' mean
+    assert row["rms_error_deg_lo"] <= row["rms_error_deg"] <= row["rms_error_deg_hi"]
+    assert row["l2_gain_worst"] == pytest.approx(iqm(np.array([s["l2_gain_worst"] for s in seeds])))
+    assert len(lb.read(recipes.seeds_path(AAA, "ppo"))) == 5  # every seed's own row is kept
+
+    # the leaderboard takes the row from the scored seeds, and refuses them scored with other settings
+    out = run_leaderboard(str(models / "lb.csv"), envs=[AAA], policies=["ppo", "pd"], workers=1, progress=False, **TINY)
+    got = {r["policy"]: r for r in out["rows"]}
+    assert got["ppo"]["n_seeds"] == "5" and float(got["ppo"]["rms_error_deg"]) == pytest.approx(row["rms_error_deg"], rel=1e-5)
+    with pytest.raises(ValueError, match="its seeds were scored with .* the leaderboard asks for"):
+        run_leaderboard(str(models / "lb.csv"), envs=[AAA], policies=["ppo"], progress=False, **{**TINY, "episodes": 4})
+
+
+def test_a_recipe_is_five_runs_of_one_configuration(runs, models, tmp_path):
+    with pytest.raises(ValueError, match="needs >= 5 runs"):
+        recipes.ship(AAA, "ppo", [str(r) for r in runs[:4]])
+    with pytest.raises(ValueError, match="repeat a training seed"):
+        recipes.ship(AAA, "ppo", [str(r) for r in runs[:4]] + [str(runs[0])])
+    other = tmp_path / "other"
+    import shutil
+
+    shutil.copytree(runs[4], other)
+    config = yaml.safe_load((other / "config.yml").read_text())
+    config["timesteps"] = 128
+    (other / "config.yml").write_text(yaml.safe_dump(config))
+    with pytest.raises(ValueError, match="differs from .* in timesteps: a recipe is one configuration"):
+        recipes.ship(AAA, "ppo", [str(r) for r in runs[:4]] + [str(other)])
+    assert not models.exists()  # nothing written
+
+
+def test_a_recipe_record_with_too_few_seeds_is_refused(runs, models):
+    recipes.ship(AAA, "ppo", [str(r) for r in runs])
+    path = models / "UArmII-AAA-v1" / "ppo" / recipes.RECIPE
+    record = json.loads(path.read_text())
+    path.write_text(json.dumps({**record, "seeds": record["seeds"][:3]}))
+    with pytest.raises(ValueError, match="3 seeds; a recipe needs >= 5"):
+        recipes.read_recipe(AAA, "ppo")
