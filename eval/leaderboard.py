@@ -18,7 +18,7 @@ from robustarms.baselines import policy_names
 from robustarms.extras import require
 from robustarms.seeds import TEST
 
-from . import results
+from . import findings, results
 from .evaluate import check_env_id, evaluate, seeds_used
 from .load_policy import shipped_agents
 from .parallel import BACKENDS, check_ray, run_jobs
@@ -26,6 +26,7 @@ from .provenance import machine
 from .recipes import is_recipe, recipe_row
 
 README_BEGIN, README_END = "<!-- leaderboard:begin -->", "<!-- leaderboard:end -->"
+FINDINGS_BEGIN, FINDINGS_END = "<!-- findings:begin -->", "<!-- findings:end -->"  # optional: eval/findings.py
 AGENTS = "agents"  # in a policy list: every shipped agent of each environment
 
 
@@ -121,6 +122,7 @@ def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None,
         results.atomic_write(out + ".meta.json", json.dumps(meta, indent=2) + "\n")
     if readme:
         write_readme_table(readme, results.to_markdown(rows))
+        write_readme_findings(readme, findings.to_markdown(rows))
     return {"rows": rows, "wall_s": wall, "workers": workers, "pairs": len(todo)}
 
 
@@ -169,3 +171,12 @@ def _check_readme_keeps_rows(readme: str, out: str, new: set) -> None:
 def write_readme_table(path: str, table: str) -> None:
     head, tail = _readme_parts(path)
     results.atomic_write(path, f"{head}{README_BEGIN}\n{table}{README_END}{tail}")
+
+
+def write_readme_findings(path: str, table: str) -> None:
+    """The findings table between the README's findings markers, where it has them."""
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    if FINDINGS_BEGIN in text and FINDINGS_END in text:
+        head, rest = text.split(FINDINGS_BEGIN, 1)
+        results.atomic_write(path, f"{head}{FINDINGS_BEGIN}\n{table}{FINDINGS_END}{rest.split(FINDINGS_END, 1)[1]}")

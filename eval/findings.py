@@ -1,0 +1,94 @@
+"""The README's findings, written from the leaderboard rows: each side's best on each headline number,
+and whether their 95 % intervals separate (docs/seeds.md).
+
+For every v1 id and every number of :data:`NUMBERS`, the best classical row (kind ``analytic`` or
+``baseline``) and the best learned *recipe* (``n_seeds`` ≥ 5; a single-seed preview is one draw, not
+a method, and is left out of the ranking) are put side by side with their intervals. The verdict
+names the better side only when the intervals do not overlap; a number without an interval (a single
+search's worst-case gain) counts as its point.
+"""
+
+from __future__ import annotations
+
+import math
+
+import robustarms.envs as E
+
+from .results import AGENT_KINDS
+
+# (column, what it is, True if larger is better)
+NUMBERS = (("rms_error_deg", "RMS error (°)", False), ("final_error_deg", "final error (°)", False),
+           ("success_rate", "success rate", True), ("robustness_score", "robustness score", True),
+           ("l2_gain_worst", "worst-case L2 gain", False))
+
+
+def _f(row: dict, key: str) -> float:
+    try:
+        return float(row.get(key, "nan"))
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def span(row: dict, column: str) -> tuple[float, float, float]:
+    """(value, lo, hi); lo and hi are the value where the row has no interval."""
+    v, lo, hi = (_f(row, column), _f(row, f"{column}_lo"), _f(row, f"{column}_hi"))
+    return (v, v, v) if math.isnan(lo) or math.isnan(hi) else (v, lo, hi)
+
+
+def best(rows: list[dict], column: str, larger: bool) -> dict | None:
+    ok = [r for r in rows if not math.isnan(_f(r, column))]
+    if not ok:
+        return None
+    return (max if larger else min)(ok, key=lambda r: _f(r, column))
+
+
+def verdict(classical: dict, learned: dict, column: str, larger: bool) -> str:
+    """``classical`` / ``learned``: that side is better and the intervals separate; ``overlap`` otherwise."""
+    c, l_ = span(classical, column), span(learned, column)
+    if c[2] < l_[1]:
+        return "learned" if larger else "classical"
+    if l_[2] < c[1]:
+        return "classical" if larger else "learned"
+    return "overlap"
+
+
+def _cell(row: dict, column: str) -> str:
+    v, lo, hi = span(row, column)
+    seeds = f", {int(_f(row, 'n_seeds'))} seeds" if row["kind"] in AGENT_KINDS else ""
+    interval = "" if lo == hi == v else f" [{lo:.3g}, {hi:.3g}]"
+    return f"`{row['policy']}`{seeds}: {v:.3g}{interval}"
+
+
+def findings(rows: list[dict]) -> list[dict]:
+    """Per id and number: the best classical row, the best learned recipe, the verdict (dicts)."""
+    out = []
+    for env_id in E.ENV_IDS:
+        here = [r for r in rows if r["env_id"] == env_id]
+        classical = [r for r in here if r["kind"] not in AGENT_KINDS]
+        learned = [r for r in here if r["kind"] in AGENT_KINDS and str(r.get("preview")) not in ("1", "True")]
+        previews = [r for r in here if r["kind"] in AGENT_KINDS and str(r.get("preview")) in ("1", "True")]
+        for column, what, larger in NUMBERS:
+            c, l_ = best(classical, column, larger), best(learned, column, larger)
+            out.append({"env_id": env_id, "number": what, "classical": c, "learned": l_, "previews": len(previews),
+                        "verdict": verdict(c, l_, column, larger) if c and l_ else "no recipe yet" if c else "–",
+                        "column": column})
+    return out
+
+
+def to_markdown(rows: list[dict]) -> str:
+    lines = ["| id | number | best classical row | best learned recipe | better (95 % intervals apart) |",
+             "|---|---|---|---|---|"]
+    for f in findings(rows):
+        c = _cell(f["classical"], f["column"]) if f["classical"] else "–"
+        l_ = _cell(f["learned"], f["column"]) if f["learned"] else f"– ({f['previews']} single-seed previews)"
+        lines.append(f"| {f['env_id'].split('/')[-1]} | {f['number']} | {c} | {l_} | {f['verdict']} |")
+    return "\n".join(lines) + "\n"
+
+
+def tally(rows: list[dict]) -> dict[str, dict[str, int]]:
+    """Per number: how many ids each verdict has."""
+    out: dict[str, dict[str, int]] = {}
+    for f in findings(rows):
+        out.setdefault(f["number"], {}).setdefault(f["verdict"], 0)
+        out[f["number"]][f["verdict"]] += 1
+    return out

@@ -1,0 +1,37 @@
+"""The README's findings (eval/findings.py): a side is named better only when the intervals separate."""
+
+from robustarms.eval import findings
+
+AAA = "robustarms/UArmII-AAA-v1"
+
+
+def _row(policy, kind, rms, lo, hi, n_seeds=0, preview=0):
+    return {"env_id": AAA, "policy": policy, "kind": kind, "rms_error_deg": rms, "rms_error_deg_lo": lo,
+            "rms_error_deg_hi": hi, "n_seeds": n_seeds, "preview": preview}
+
+
+def _rms_verdict(rows):
+    return next(f for f in findings.findings(rows) if f["env_id"] == AAA and f["column"] == "rms_error_deg")
+
+
+def test_separate_intervals_name_the_better_side_and_overlapping_ones_do_not():
+    pid = _row("pid", "baseline", 0.02, 0.018, 0.022)
+    assert _rms_verdict([pid, _row("residual-ppo", "residual", 0.07, 0.05, 0.09, 5)])["verdict"] == "classical"
+    assert _rms_verdict([pid, _row("residual-ppo", "residual", 0.01, 0.008, 0.012, 5)])["verdict"] == "learned"
+    assert _rms_verdict([pid, _row("residual-ppo", "residual", 0.03, 0.021, 0.04, 5)])["verdict"] == "overlap"
+
+
+def test_the_best_of_each_side_is_compared_and_a_preview_is_never_ranked():
+    rows = [_row("pd", "baseline", 1.0, 0.9, 1.1), _row("pid", "baseline", 0.02, 0.018, 0.022),
+            _row("ppo", "rl", 0.001, 0.0009, 0.0011, 1, 1), _row("sac", "rl", 0.5, 0.4, 0.6, 5)]
+    f = _rms_verdict(rows)
+    assert f["classical"]["policy"] == "pid" and f["learned"]["policy"] == "sac" and f["verdict"] == "classical"
+    assert _rms_verdict(rows[:3])["verdict"] == "no recipe yet"  # only the (far better) preview: no ranking
+    table = findings.to_markdown(rows)
+    assert "| UArmII-AAA-v1 | RMS error (°) | `pid`: 0.02 [0.018, 0.022] | `sac`, 5 seeds: 0.5 [0.4, 0.6] | classical |" in table
+
+
+def test_a_number_without_an_interval_counts_as_its_point():
+    pid = {**_row("pid", "baseline", 0.02, "nan", "nan")}
+    assert _rms_verdict([pid, _row("r", "residual", 0.07, 0.05, 0.09, 5)])["verdict"] == "classical"
+    assert _rms_verdict([pid, _row("r", "residual", 0.07, 0.01, 0.09, 5)])["verdict"] == "overlap"
