@@ -242,6 +242,17 @@ def cmd_recipe(args) -> int:
     return 0
 
 
+def cmd_figures(args) -> int:
+    from .result_figures import figures
+
+    if not os.path.isfile(args.leaderboard):
+        raise ValueError(f"--leaderboard {args.leaderboard!r} is not a file (robustarms leaderboard writes one)")
+    check_writable(args.out, "--out", folder=True)
+    for path in figures(args.leaderboard, args.out):
+        print(f"wrote {path}")
+    return 0
+
+
 def cmd_tune(args) -> int:
     import gymnasium as gym
 
@@ -413,6 +424,12 @@ def add_commands(sub) -> None:
     p.add_argument("--iterations", type=positive_int, default=3, help="worst-case search: iterations")
     common(p, 30, TEST.start, "; the leaderboard's test seeds")
     p.set_defaults(func=cmd_recipe)
+
+    p = sub.add_parser("figures", help="the leaderboard's interval (forest) plot and performance profile",
+                       formatter_class=HELP)
+    p.add_argument("--leaderboard", default="leaderboard.csv", help="the leaderboard CSV")
+    p.add_argument("--out", default="docs/figures", help="folder for forest.png and profile.png")
+    p.set_defaults(func=cmd_figures)
 
     p = sub.add_parser("tune", help="search a classical law's gain on validation seeds within a budget of episodes",
                        formatter_class=HELP, description=(
