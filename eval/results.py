@@ -102,7 +102,7 @@ def _check_row(path: str, line: int, row: dict, header: tuple) -> None:
     """Refuse a row that no leaderboard run writes, naming its line: the header again, an unknown id or
     kind, a non-number in a numeric column, a time that is not ISO 8601."""
     where = f"{path}: line {line}"
-    if tuple(row.values()) == header:
+    if tuple(row.values())[: len(COLUMNS)] == header[: len(COLUMNS)]:  # (an older file's: its added cells differ)
         raise LeaderboardError(f"{where} repeats the header; not overwriting it")
     if row["env_id"] not in E.ALL_IDS:
         raise LeaderboardError(f"{where}: unknown env_id {row['env_id']!r}; not overwriting it")

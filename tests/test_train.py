@@ -14,6 +14,7 @@ pytest.importorskip("stable_baselines3")
 
 from robustarms.eval import load_policy  # noqa: E402
 from robustarms.eval.load_policy import shipped_agents  # noqa: E402
+from robustarms.seeds import VALIDATION  # noqa: E402
 from robustarms.train.train import load_hyperparams, train  # noqa: E402
 
 AAA = "robustarms/UArmII-AAA-v0"
@@ -454,12 +455,12 @@ def test_a_tiny_run_writes_its_learning_curve(tmp_path):
     rows = (run / "learning_curve.csv").read_text().splitlines()
     assert rows[0] == "steps,rms_error_deg,final_error_deg,success_rate" and len(rows) == 3  # at 128 and 256 steps
     assert (run / "learning_curve.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    # the last point is the agent's own score on seeds 0 and 1, as the evaluation computes it
+    # the last point is the agent's own score on the first two validation seeds, as the evaluation computes it
     from robustarms.envs.batched import BatchedArmEnv
     from robustarms.eval.metrics import episode_metrics
     from robustarms.eval.rollout import rollout_batched
 
-    m = episode_metrics(rollout_batched(BatchedArmEnv(AAA, 2), load_policy(str(run), gym.make(AAA)), [0, 1]))
+    m = episode_metrics(rollout_batched(BatchedArmEnv(AAA, 2), load_policy(str(run), gym.make(AAA)), VALIDATION.seeds(2)))
     last = [float(x) for x in rows[-1].split(",")]
     assert last[0] == 256 and last[1] == pytest.approx(float(np.mean(m["rms_error_deg"])), rel=1e-9)
 
