@@ -120,10 +120,26 @@ def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None,
                 "command": command or f"robustarms leaderboard --out {out}",
                 "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
         results.atomic_write(out + ".meta.json", json.dumps(meta, indent=2) + "\n")
+    elif os.path.isfile(out + ".meta.json"):  # a partial run: the meta still says what the file holds
+        now = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+        _update_meta(out + ".meta.json", rows, {"command": command or f"robustarms leaderboard --out {out}",
+                                                "pairs": len(todo), "wall_s": wall, "finished_at": now})
     if readme:
         write_readme_table(readme, results.to_markdown(rows))
         write_readme_findings(readme, findings.to_markdown(rows))
     return {"rows": rows, "wall_s": wall, "workers": workers, "pairs": len(todo)}
+
+
+def _update_meta(path: str, rows: list[dict], run: dict) -> None:
+    """A partial run's record in the whole run's meta file (its wall time stays the whole run's)."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            meta = json.load(f)
+    except (OSError, json.JSONDecodeError):
+        return  # not ours to repair: the next whole run rewrites it
+    meta.update(rows=len(rows), seeds_per_row=seeds_per_row(rows))
+    meta["partial_runs_since"] = meta.get("partial_runs_since", []) + [run]
+    results.atomic_write(path, json.dumps(meta, indent=2) + "\n")
 
 
 def seeds_per_row(rows: list[dict]) -> dict[str, dict[str, int]]:
