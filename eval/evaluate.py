@@ -11,14 +11,15 @@ from tqdm.auto import tqdm
 import robustarms.envs as E
 from robustarms.envs.batched import BatchedArmEnv
 
+from .batch import Part, run_parts
 from .intervals import INTERVAL_METRICS, episode_intervals
 from .load_policy import load_policy
 from .metrics import aggregate, disturbance_gain, episode_metrics
 from .provenance import utc_now, version
 from .results import AGENT_KINDS
-from .robustness import CATEGORY_COLUMNS, robustness_suite, suite_size
+from .robustness import CATEGORY_COLUMNS, Suite, suite_size
 from .rollout import rollout_batched
-from .worst_case import on_reference_start, worst_case_gain
+from .worst_case import WorstCaseSearch, on_reference_start
 
 
 def check_env_id(env_id: str) -> None:
@@ -55,13 +56,6 @@ def _largest(gains) -> float:
     return float(np.max(gains)) if len(gains) else float("nan")
 
 
-def take(rec: dict, rows: slice) -> dict:
-    """The episodes ``rows`` of a :func:`rollout_batched` record (its per-episode arrays sliced)."""
-    B = len(rec["steps"])
-    return {k: v[rows] if isinstance(v, np.ndarray) and v.ndim and len(v) == B and k != "active" else v
-            for k, v in rec.items()}
-
-
 def tracking_and_l2(env_id: str, policy, seeds, env_kwargs: dict, progress=None) -> tuple[dict, float]:
     """:func:`tracking_and_gains` with the largest gain (:func:`l2_gain_nominal`)."""
     tracking, gains = tracking_and_gains(env_id, policy, seeds, env_kwargs, progress)
@@ -69,22 +63,31 @@ def tracking_and_l2(env_id: str, policy, seeds, env_kwargs: dict, progress=None)
 
 
 def tracking_and_gains(env_id: str, policy, seeds, env_kwargs: dict, progress=None) -> tuple[dict, np.ndarray]:
-    """The tracking episodes' record and each seed's disturbance gain (:func:`l2_gain_nominal`'s
-    episodes) from ONE batch: the tracking episodes,
-    the same seeds on the nominal load started on the reference, and those without w, side by side
-    (each instance is what it would be in a batch of its own: the same numbers as three batches, in
-    one loop)."""
+    """The tracking episodes' record and each seed's disturbance gain (:func:`tracking_batch`)."""
+    tracking, gains, _ = tracking_batch(env_id, policy, seeds, env_kwargs, progress)
+    return tracking, gains
+
+
+def tracking_parts(proto, seeds) -> dict[str, Part]:
+    """The tracking episodes, the same seeds on the nominal load started on the reference (the L2
+    gain's disturbed episodes), and one episode of that start without w (``calm``). One undisturbed
+    episode stands for every seed's: on the nominal load without w an episode does not depend on its
+    seed (tests/test_batched.py checks it on every id), and it is the very episode the worst-case
+    search compares against (its seed is the first)."""
     E = len(seeds)
-    venv = BatchedArmEnv(env_id, 3 * E, **env_kwargs)
-    start = on_reference_start(venv.proto).get("q0")
-    nominal = venv.proto.nominal_load
-    options = {"load": [None] * E + [nominal] * (2 * E), "disturbance": [None] * (2 * E) + ["none"] * E}
-    if start is not None:
-        options["q0"] = [None] * E + [np.asarray(start, float)] * (2 * E)
-    rec = rollout_batched(venv, policy, list(seeds) * 3, options, progress)
-    venv.close()
-    tracking, disturbed, calm = (take(rec, slice(k * E, (k + 1) * E)) for k in range(3))
-    return tracking, disturbance_gain(disturbed, calm)
+    start = on_reference_start(proto).get("q0")
+    q0 = None if start is None else np.asarray(start, float)
+    nominal = proto.nominal_load
+    return {"tracking": Part(list(seeds)),
+            "disturbed": Part(list(seeds), {"load": [nominal] * E, "q0": [q0] * E}),
+            "calm": Part([seeds[0]], {"load": [nominal], "q0": [q0], "disturbance": ["none"]})}
+
+
+def tracking_batch(env_id: str, policy, seeds, env_kwargs: dict, progress=None) -> tuple[dict, np.ndarray, dict]:
+    """The tracking episodes' record, each seed's disturbance gain (:func:`l2_gain_nominal`'s episodes)
+    and the undisturbed episode, from ONE batch of :func:`tracking_parts`."""
+    recs = run_parts(env_id, policy, tracking_parts(BatchedArmEnv(env_id, 1, **env_kwargs).proto, seeds), env_kwargs, progress)
+    return recs["tracking"], disturbance_gain(recs["disturbed"], recs["calm"]), recs["calm"]
 
 
 def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kwargs: dict | None = None,
@@ -110,19 +113,30 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
     env_kwargs = dict(env_kwargs or {})
     probe = gym.make(env_id, **env_kwargs)  # bad kwargs fail here, before any work
     pol = load_policy(policy, probe, force)
-    total = 3 * episodes + (population * iterations if worst_case else 0) + (suite_size(repetitions) if robustness else 0)
+    total = 2 * episodes + 1 + (population * iterations if worst_case else 0) + (suite_size(repetitions) if robustness else 0)
     with tqdm(total=total, desc=f"{env_id.split('/')[-1]} {pol.name}", unit="ep", disable=not progress,
               leave=False) as bar:
         seeds = [seed + i for i in range(episodes)]
-        tracking, gains = tracking_and_gains(env_id, pol, seeds, env_kwargs, progress=bar)
-        per_episode = {**episode_metrics(tracking), "l2_gain": gains}  # episode i's gain: seed i, nominal load
+        # one batch: the tracking and L2 episodes, the worst-case search's first candidates, the suite
+        parts = tracking_parts(probe.unwrapped, seeds)
+        search = WorstCaseSearch(probe.unwrapped, population=population, iterations=iterations, seed=seed) if worst_case else None
+        suite = Suite(env_id, env_kwargs, repetitions, seed) if robustness else None
+        if search:
+            parts["worst"] = search.part()
+        if suite:
+            parts["suite"] = suite.part()
+        recs = run_parts(env_id, pol, parts, env_kwargs, progress=bar)
+        gains = disturbance_gain(recs["disturbed"], recs["calm"])
+        per_episode = {**episode_metrics(recs["tracking"]), "l2_gain": gains}  # episode i's gain: seed i, nominal load
         row = aggregate(per_episode)
         spans = episode_intervals(per_episode, seed)
         # the environment's own random draws are bounded disturbances too: the worst case is at least their gain
-        row["l2_gain_worst"] = (max(worst_case_gain(env_id, pol, env_kwargs, population=population, iterations=iterations,
-                                                    seed=seed, progress=bar)["gain"], row["l2_gain"])
-                                if worst_case else math.nan)
-        rob = robustness_suite(env_id, pol, env_kwargs, repetitions, seed, progress=bar) if robustness else {}
+        if search:
+            search.tell(recs["worst"], recs["calm"])
+            row["l2_gain_worst"] = max(search.finish(env_id, pol, env_kwargs, recs["calm"], bar)["gain"], row["l2_gain"])
+        else:
+            row["l2_gain_worst"] = math.nan
+        rob = suite.scores(recs["suite"]) if suite else {}
     for c in ("robustness_score",) + CATEGORY_COLUMNS + ("robustness_error_deg",):
         row[c] = rob.get(c, math.nan)
     spans.update(rob.get("intervals", {}))  # l2_gain_worst: one search's best find, no interval of its own

@@ -54,7 +54,8 @@ def verdict(classical: dict, learned: dict, column: str, larger: bool) -> str:
 
 def _cell(row: dict, column: str) -> str:
     v, lo, hi = span(row, column)
-    seeds = f", {int(_f(row, 'n_seeds'))} seeds" if row["kind"] in AGENT_KINDS else ""
+    n = int(_f(row, "n_seeds")) if not math.isnan(_f(row, "n_seeds")) else 1
+    seeds = (f", {n} seed{'s' if n != 1 else ''}") if row["kind"] in AGENT_KINDS else ""
     interval = "" if lo == hi == v else f" [{lo:.3g}, {hi:.3g}]"
     return f"`{row['policy']}`{seeds}: {v:.3g}{interval}"
 
@@ -70,18 +71,20 @@ def findings(rows: list[dict]) -> list[dict]:
         for column, what, larger in NUMBERS:
             c, l_ = best(classical, column, larger), best(learned, column, larger)
             out.append({"env_id": env_id, "number": what, "classical": c, "learned": l_, "previews": len(previews),
+                        "preview": best(previews, column, larger),
                         "verdict": verdict(c, l_, column, larger) if c and l_ else "no recipe yet" if c else "–",
                         "column": column})
     return out
 
 
 def to_markdown(rows: list[dict]) -> str:
-    lines = ["| id | number | best classical row | best learned recipe | better (95 % intervals apart) |",
-             "|---|---|---|---|---|"]
+    lines = ["| id | number | best classical row | best learned recipe | better (95 % intervals apart) "
+             "| best single-seed preview (not ranked) |", "|---|---|---|---|---|---|"]
     for f in findings(rows):
         c = _cell(f["classical"], f["column"]) if f["classical"] else "–"
-        l_ = _cell(f["learned"], f["column"]) if f["learned"] else f"– ({f['previews']} single-seed previews)"
-        lines.append(f"| {f['env_id'].split('/')[-1]} | {f['number']} | {c} | {l_} | {f['verdict']} |")
+        l_ = _cell(f["learned"], f["column"]) if f["learned"] else "–"
+        p = _cell(f["preview"], f["column"]) if f["preview"] else "–"
+        lines.append(f"| {f['env_id'].split('/')[-1]} | {f['number']} | {c} | {l_} | {f['verdict']} | {p} |")
     return "\n".join(lines) + "\n"
 
 

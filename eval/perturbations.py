@@ -269,8 +269,12 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
 
     def reset(self, *, seed=None, options=None):
         options = dict(options or {})
-        if len(self._pulsed) and "disturbance" in options:
-            raise ValueError("reset option 'disturbance' cannot be combined with pulses (they set the disturbance)")
+        if len(self._pulsed) and options.get("disturbance") is not None:
+            d = options["disturbance"]
+            per = d if isinstance(d, (list, tuple)) and len(d) == self.num_envs else [d] * self.num_envs
+            if any(per[i] is not None for i in self._pulsed):  # the others' may be set (eval/batch.py)
+                raise ValueError("reset option 'disturbance' cannot be combined with pulses (they set the disturbance) "
+                                 "on a pulsed instance")
         mask = np.asarray(options.get("reset_mask", np.ones(self.num_envs, bool)), bool)
         seeds = [None] * self.num_envs if seed is None else (
             [seed + i for i in range(self.num_envs)] if np.ndim(seed) == 0 else list(seed))

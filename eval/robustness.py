@@ -10,7 +10,8 @@ disturbance; a run succeeds when it ends within 1° of the targets without diver
 score is its fraction of successes, ``robustness_score`` their mean. ``robustness_error_deg`` is the
 median final error over every episode of the suite (a diverged episode counts as infinite): a
 continuous companion that still ranks policies that never reach the 1° band. The suite runs as one
-:class:`~robustarms.envs.batched.BatchedArmEnv` (settings × repetitions instances, each with its own
+:class:`~robustarms.envs.batched.BatchedArmEnv` (settings × repetitions instances, an unseeded
+category's setting once (its repetitions are the same episode), each with its own
 plant and perturbation level, :mod:`.perturbations`), all categories together, so the policy sees
 one batch per step.
 """
@@ -24,20 +25,23 @@ import numpy as np
 
 from robustarms.envs.batched import BatchedArmEnv
 
+from .batch import Part, run_parts
 from .intervals import suite_intervals
 from .metrics import episode_metrics
-from .perturbations import WRAPPERS, BatchedPerturbations
-from .rollout import rollout_batched
+from .perturbations import WRAPPERS
 
 
 @dataclass(frozen=True)
 class Category:
     """A robustness category: ``settings(robot)`` lists its levels as ``(env kwargs, perturbation
-    spec, label)``; ``wrapper`` is the perturbation key it drives (None: environment keywords only)."""
+    spec, label)``; ``wrapper`` is the perturbation key it drives (None: environment keywords only);
+    ``seeded``: its episodes depend on their seed (a noise or pulse draw). An unseeded category's
+    repetitions are the same episode, so the suite runs it once and counts it ``repetitions`` times."""
 
     name: str
     wrapper: str | None
     settings: Callable
+    seeded: bool
 
     @property
     def column(self) -> str:
@@ -56,13 +60,14 @@ def _levels(key: str, levels, label: str):
 # Levels in physical units; torque noise as a fraction of the torque limit; pulse amplitudes in
 # multiples of the robot's ``random`` disturbance bound.
 CATEGORIES = (
-    Category("model", None, _model),
-    Category("velocity_noise", "velocity_std", _levels("velocity_std", (0.01, 0.03, 0.1), "std={} rad/s")),
-    Category("torque_noise", "torque_std", _levels("torque_std", (0.01, 0.03, 0.1), "std={} of limit")),
-    Category("actuator_lag", "lag_tau", _levels("lag_tau", (0.005, 0.01, 0.02), "tau={} s")),
-    Category("delay", "delay", _levels("delay", (0.005, 0.01, 0.02), "delay={} s")),
+    Category("model", None, _model, seeded=False),
+    Category("velocity_noise", "velocity_std", _levels("velocity_std", (0.01, 0.03, 0.1), "std={} rad/s"), seeded=True),
+    Category("torque_noise", "torque_std", _levels("torque_std", (0.01, 0.03, 0.1), "std={} of limit"), seeded=True),
+    Category("actuator_lag", "lag_tau", _levels("lag_tau", (0.005, 0.01, 0.02), "tau={} s"), seeded=False),
+    Category("delay", "delay", _levels("delay", (0.005, 0.01, 0.02), "delay={} s"), seeded=False),
     Category("torque_pulses", "pulses",
-             lambda robot: [({}, {"pulses": a}, f"pulses {a:g} N·m") for a in np.array([1, 2, 4]) * robot.random_amplitude]),
+             lambda robot: [({}, {"pulses": a}, f"pulses {a:g} N·m") for a in np.array([1, 2, 4]) * robot.random_amplitude],
+             seeded=True),
 )
 CATEGORY_NAMES = tuple(c.name for c in CATEGORIES)
 CATEGORY_COLUMNS = tuple(c.column for c in CATEGORIES)
@@ -74,16 +79,8 @@ def suite(robot) -> dict[str, list[tuple[dict, dict, str]]]:
     return {c.name: c.settings(robot) for c in CATEGORIES}
 
 
-def category_batch(env_id: str, settings, repetitions: int, env_kwargs: dict, threads: int | None = None):
-    """One batched env running every setting of a category ``repetitions`` times side by side."""
-    instance_kwargs = [kw for kw, _, _ in settings for _ in range(repetitions)]
-    specs = [spec for _, spec, _ in settings for _ in range(repetitions)]
-    venv = BatchedArmEnv(env_id, len(specs), threads, instance_kwargs=instance_kwargs, **env_kwargs)
-    return BatchedPerturbations(venv, specs) if any(specs) else venv
-
-
 def robustness_suite(env_id: str, policy, env_kwargs: dict | None = None, repetitions: int = 2, seed: int = 0,
-                     progress=None) -> dict:
+                     progress=None, once_unseeded: bool = True) -> dict:
     """Scores per category (``robustness_<category>``), ``robustness_score``, ``robustness_error_deg``,
     the per-setting successes (``robustness_detail``), the 95 % intervals of the two summary numbers
     (``intervals``, :func:`~robustarms.eval.intervals.suite_intervals`) and the episodes (``episodes``).
@@ -91,39 +88,60 @@ def robustness_suite(env_id: str, policy, env_kwargs: dict | None = None, repeti
     Every setting runs ``repetitions`` episodes (seeds ``seed``, ``seed + 1``, …) on the nominal load
     with ``disturbance="none"`` unless the category sets them — all settings of all categories side by
     side in one batch (each instance has its own plant and perturbation level, so an episode is what it
-    would be in a batch of its own; one loop instead of one per category).
+    would be in a batch of its own; one loop instead of one per category). :class:`Suite` is the same
+    suite as a part of a larger batch.
     """
-    if isinstance(repetitions, bool) or int(repetitions) != repetitions or int(repetitions) < 1:
-        raise ValueError(f"repetitions must be an integer >= 1, found {repetitions!r}")
-    repetitions = int(repetitions)
-    base = dict(env_kwargs or {})
-    probe = BatchedArmEnv(env_id, 1, **base).proto
-    base.setdefault("load", probe.nominal_load)
-    base["disturbance"] = "none"
-    per_cat = [cat.settings(probe.robot) for cat in CATEGORIES]
-    venv = category_batch(env_id, [s for settings in per_cat for s in settings], repetitions, base)
-    seeds = [seed + i % repetitions for i in range(venv.num_envs)]
-    m = episode_metrics(rollout_batched(venv, policy, seeds, progress=progress))
-    venv.close()
-    finals = np.where(m["diverged"], np.inf, m["final_error_deg"])
-    out, detail, at, sizes = {}, {}, 0, []
-    for cat, settings in zip(CATEGORIES, per_cat, strict=True):
-        sizes.append(len(settings) * repetitions)
-        ok = m["success"][at:at + len(settings) * repetitions]
-        at += len(settings) * repetitions
-        out[cat.column] = float(np.mean(ok))
-        detail[cat.name] = {label: float(np.mean(ok[j * repetitions:(j + 1) * repetitions]))
-                            for j, (_, _, label) in enumerate(settings)}
-    out["robustness_score"] = float(np.mean([out[c] for c in CATEGORY_COLUMNS]))
-    out["robustness_error_deg"] = float(np.median(finals))
-    out["robustness_detail"] = detail
-    out["intervals"] = suite_intervals(m["success"], finals, sizes, seed)
-    out["episodes"] = {"success": m["success"], "final_error_deg": finals, "sizes": sizes}
-    return out
+    suite = Suite(env_id, env_kwargs, repetitions, seed, once_unseeded)
+    return suite.scores(run_parts(env_id, policy, {"suite": suite.part()}, env_kwargs, progress)["suite"])
+
+
+class Suite:
+    """The robustness suite of ``env_id`` as a batch part (:meth:`part`) and its scores from that part's
+    record (:meth:`scores`). With ``once_unseeded`` an unseeded category's setting runs one episode (seed
+    ``seed``) that stands for its ``repetitions`` (the same numbers: tests/test_robustness.py), 15 of the
+    48 episodes fewer."""
+
+    def __init__(self, env_id: str, env_kwargs: dict | None = None, repetitions: int = 2, seed: int = 0,
+                 once_unseeded: bool = True):
+        if isinstance(repetitions, bool) or int(repetitions) != repetitions or int(repetitions) < 1:
+            raise ValueError(f"repetitions must be an integer >= 1, found {repetitions!r}")
+        self.repetitions, self.seed = int(repetitions), seed
+        probe = BatchedArmEnv(env_id, 1, **(env_kwargs or {})).proto
+        base = {"load": (env_kwargs or {}).get("load", probe.nominal_load), "disturbance": "none"}
+        self.per_cat = [cat.settings(probe.robot) for cat in CATEGORIES]
+        self.runs, self.where = [], []  # (instance kwargs, spec, seed) per run; per full-suite episode, its run
+        for cat, settings in zip(CATEGORIES, self.per_cat, strict=True):
+            for kw, spec, _ in settings:
+                first = len(self.runs)
+                reps = self.repetitions if cat.seeded or not once_unseeded else 1
+                self.runs += [({**base, **kw}, spec, seed + r) for r in range(reps)]
+                self.where += [first + (r if reps > 1 else 0) for r in range(self.repetitions)]
+
+    def part(self) -> Part:
+        return Part([s for _, _, s in self.runs], instance_kwargs=[kw for kw, _, _ in self.runs],
+                    specs=[spec for _, spec, _ in self.runs])
+
+    def scores(self, rec: dict) -> dict:
+        m = {k: v[np.asarray(self.where)] for k, v in episode_metrics(rec).items()}  # every (setting, repetition)
+        reps = self.repetitions
+        finals = np.where(m["diverged"], np.inf, m["final_error_deg"])
+        out, detail, at, sizes = {}, {}, 0, []
+        for cat, settings in zip(CATEGORIES, self.per_cat, strict=True):
+            sizes.append(len(settings) * reps)
+            ok = m["success"][at:at + len(settings) * reps]
+            at += len(settings) * reps
+            out[cat.column] = float(np.mean(ok))
+            detail[cat.name] = {label: float(np.mean(ok[j * reps:(j + 1) * reps])) for j, (_, _, label) in enumerate(settings)}
+        out["robustness_score"] = float(np.mean([out[c] for c in CATEGORY_COLUMNS]))
+        out["robustness_error_deg"] = float(np.median(finals))
+        out["robustness_detail"] = detail
+        out["intervals"] = suite_intervals(m["success"], finals, sizes, self.seed)
+        out["episodes"] = {"success": m["success"], "final_error_deg": finals, "sizes": sizes}
+        return out
 
 
 def suite_size(repetitions: int = 2) -> int:
-    """Episodes one suite runs (for progress bars)."""
+    """Episodes one suite runs (for progress bars): an unseeded category's settings once each."""
     from robustarms.envs import UARM2
 
-    return sum(len(c.settings(UARM2)) for c in CATEGORIES) * int(repetitions)
+    return sum(len(c.settings(UARM2)) * (int(repetitions) if c.seeded else 1) for c in CATEGORIES)

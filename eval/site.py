@@ -26,8 +26,9 @@ from . import results
 from .load_policy import models_folder, shipped_agents
 from .robustness import CATEGORY_COLUMNS
 
-# every column of the CSV but its bookkeeping (version and created_at stay in the CSV)
-HEADLINE = tuple(c for c in results.COLUMNS if c not in ("version", "created_at"))
+# every documented column of the CSV but its bookkeeping (version and created_at stay in the CSV), each number
+# shown with its 95 % interval where the row has one, and the training seeds behind the row
+HEADLINE = tuple(c for c in results.COLUMNS if c not in ("version", "created_at")) + ("seeds",)
 ASSETS = {"site.css": """
 body { font: 14px/1.45 system-ui, sans-serif; margin: 1.5em auto; max-width: 1500px; color: #222; }
 table { border-collapse: collapse; width: 100%; }
@@ -121,12 +122,13 @@ def _table(rows: list[dict], depth: int, agents: dict) -> str:
         short, name = _short(r["env_id"]), r["policy"]
         cells = []
         for c in HEADLINE:
-            text = _cell(r.get(c, ""))
+            text = html.escape(results.md_cell(r, c))
             if c == "env_id":
                 text = f"<a href='{up}ids/{short}.html'>{text}</a>"
             elif c == "policy" and name in agents.get(r["env_id"], ()):
                 text = f"<a href='{up}agents/{short}/{html.escape(name)}.html'>{text}</a>"
-            cells.append(f"<td data-v='{html.escape(str(r.get(c, '')))}'>{text}</td>")
+            value = r.get("n_seeds" if c == "seeds" else c, "")
+            cells.append(f"<td data-v='{html.escape(str(value))}'>{text}</td>")
         cls = "classical" if r["kind"] in ("analytic", "baseline") else "learned"
         lines.append(f"<tr class={cls} data-id='{short}' data-kind='{r['kind']}' "
                      f"data-key='{short}/{html.escape(name)}'>{''.join(cells)}</tr>")

@@ -22,6 +22,7 @@ import numpy as np
 from robustarms.envs.batched import BatchedArmEnv
 from robustarms.envs.disturbances import PiecewiseConstant
 
+from .batch import Part, run_parts
 from .metrics import disturbance_gain
 from .rollout import rollout_batched
 
@@ -38,37 +39,73 @@ def on_reference_start(unwrapped) -> dict:
     return {"q0": unwrapped.final_targets}
 
 
-def worst_case_gain(env_id: str, policy, env_kwargs: dict | None = None, amplitude: float | None = None,
-                    segments: int = 10, population: int = 8, iterations: int = 3, elite: int = 2, seed: int = 0,
-                    progress=None) -> dict:
-    """Largest L2 gain found; returns ``gain`` and ``values`` (n, segments) of the worst disturbance,
-    ``amplitude``, ``episodes`` and the best gain after each iteration (``history``)."""
-    if min(segments, population, iterations, elite) < 1 or elite > population:
-        raise ValueError(f"need segments, population, iterations >= 1 and 1 <= elite <= population; found "
-                         f"{segments}, {population}, {iterations}, {elite}")
-    venv = BatchedArmEnv(env_id, population, **(env_kwargs or {}))
-    u = venv.proto
-    A = float(u.robot.random_amplitude if amplitude is None else amplitude)
-    if not (np.isfinite(A) and A > 0):
-        raise ValueError(f"amplitude must be > 0 N·m, found {amplitude!r}")
-    start = {**on_reference_start(u), "load": u.nominal_load}
-    rng = np.random.default_rng(seed)
-    horizon = u.episode_steps * u.dt
-    mean, std = np.zeros((u.n, segments)), np.full((u.n, segments), A)
-    best = {"gain": -np.inf, "values": None}
-    calm = rollout_batched(BatchedArmEnv(env_id, 1, **(env_kwargs or {})), policy, [seed], {**start, "disturbance": "none"})
-    history = []
-    for it in range(iterations):
-        cand = np.clip(mean + std * rng.standard_normal((population, u.n, segments)), -A, A)
-        options = {**start, "disturbance": [PiecewiseConstant(v, horizon) for v in cand]}
-        rec = rollout_batched(venv, policy, [seed + 1000 * it + i for i in range(population)], options, progress)
+class WorstCaseSearch:
+    """The cross-entropy search, one iteration at a time: :meth:`part` draws an iteration's candidates
+    (episodes ``seed + 1000·it + i``) and :meth:`tell` scores their record, so that a caller may run the
+    first iteration inside a larger batch (:func:`~robustarms.eval.evaluate.evaluate`)."""
+
+    def __init__(self, proto, amplitude: float | None = None, segments: int = 10, population: int = 8,
+                 iterations: int = 3, elite: int = 2, seed: int = 0):
+        if min(segments, population, iterations, elite) < 1 or elite > population:
+            raise ValueError(f"need segments, population, iterations >= 1 and 1 <= elite <= population; found "
+                             f"{segments}, {population}, {iterations}, {elite}")
+        A = float(proto.robot.random_amplitude if amplitude is None else amplitude)
+        if not (np.isfinite(A) and A > 0):
+            raise ValueError(f"amplitude must be > 0 N·m, found {amplitude!r}")
+        self.A, self.population, self.iterations, self.elite, self.seed = A, population, iterations, elite, seed
+        self.start = {**on_reference_start(proto), "load": proto.nominal_load}
+        self.horizon = proto.episode_steps * proto.dt
+        self.rng = np.random.default_rng(seed)
+        self.mean, self.std = np.zeros((proto.n, segments)), np.full((proto.n, segments), A)
+        self.best, self.history, self.it, self.cand = {"gain": -np.inf, "values": None}, [], 0, None
+
+    @property
+    def done(self) -> bool:
+        return self.it >= self.iterations
+
+    def calm_options(self) -> dict:
+        return {**self.start, "disturbance": "none"}
+
+    def part(self) -> Part:
+        """The next iteration's candidates as a batch part (drawn once per iteration)."""
+        P = self.population
+        self.cand = np.clip(self.mean + self.std * self.rng.standard_normal((P,) + self.mean.shape), -self.A, self.A)
+        q0 = self.start.get("q0")
+        options = {"load": [self.start["load"]] * P, "disturbance": [PiecewiseConstant(v, self.horizon) for v in self.cand]}
+        if q0 is not None:
+            options["q0"] = [np.asarray(q0, float)] * P
+        return Part([self.seed + 1000 * self.it + i for i in range(P)], options)
+
+    def tell(self, rec: dict, calm: dict) -> None:
+        """Score the candidates of :meth:`part` from their record against the undisturbed episode."""
         gains = disturbance_gain(rec, calm)
         gains = np.where(np.isnan(gains), -np.inf, gains)
         order = np.argsort(gains)[::-1]
-        if gains[order[0]] > best["gain"]:
-            best = {"gain": float(gains[order[0]]), "values": cand[order[0]]}
-        top = order[:elite]
-        mean = 0.3 * mean + 0.7 * cand[top].mean(axis=0)
-        std = 0.3 * std + 0.7 * (cand[top].std(axis=0) + 0.05 * A)
-        history.append(best["gain"])
-    return {**best, "amplitude": A, "episodes": population * iterations, "history": history}
+        if gains[order[0]] > self.best["gain"]:
+            self.best = {"gain": float(gains[order[0]]), "values": self.cand[order[0]]}
+        top = order[: self.elite]
+        self.mean = 0.3 * self.mean + 0.7 * self.cand[top].mean(axis=0)
+        self.std = 0.3 * self.std + 0.7 * (self.cand[top].std(axis=0) + 0.05 * self.A)
+        self.history.append(self.best["gain"])
+        self.it += 1
+
+    def finish(self, env_id: str, policy, env_kwargs: dict | None, calm: dict, progress=None) -> dict:
+        """Run the remaining iterations (one batch of ``population`` each); the search's result."""
+        while not self.done:
+            p = self.part()
+            self.tell(run_parts(env_id, policy, {"candidates": p}, env_kwargs, progress)["candidates"], calm)
+        return {**self.best, "amplitude": self.A, "episodes": self.population * self.iterations, "history": self.history}
+
+
+def worst_case_gain(env_id: str, policy, env_kwargs: dict | None = None, amplitude: float | None = None,
+                    segments: int = 10, population: int = 8, iterations: int = 3, elite: int = 2, seed: int = 0,
+                    progress=None, calm: dict | None = None) -> dict:
+    """Largest L2 gain found; returns ``gain`` and ``values`` (n, segments) of the worst disturbance,
+    ``amplitude``, ``episodes`` and the best gain after each iteration (``history``). ``calm``: the
+    undisturbed episode (seed ``seed``, this start, nominal load) where the caller has it already,
+    else it is run here."""
+    proto = BatchedArmEnv(env_id, 1, **(env_kwargs or {})).proto
+    search = WorstCaseSearch(proto, amplitude, segments, population, iterations, elite, seed)
+    if calm is None:
+        calm = rollout_batched(BatchedArmEnv(env_id, 1, **(env_kwargs or {})), policy, [seed], search.calm_options())
+    return search.finish(env_id, policy, env_kwargs, calm, progress)

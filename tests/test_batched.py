@@ -155,3 +155,21 @@ def test_tracking_and_both_l2_passes_in_one_batch_equal_three_batches(env_id, kw
     assert gain == l2_gain_nominal(venv, policy, seeds) and gain > 0  # bitwise: each instance is its own
     for k, v in episode_metrics(rec).items():
         np.testing.assert_array_equal(v, episode_metrics(alone)[k], err_msg=k)
+
+
+@pytest.mark.parametrize("env_id", E.ALL_IDS)
+def test_an_undisturbed_episode_on_the_nominal_load_does_not_depend_on_its_seed(env_id):
+    """What lets one undisturbed episode stand for every seed's in the L2 gain (eval/evaluate.py
+    tracking_batch): the seed draws only the load, the disturbance and the start, all fixed here."""
+    from robustarms.eval.rollout import rollout_batched
+    from robustarms.eval.worst_case import on_reference_start
+
+    kwargs = {"duration": 5.0} if "SCARA" in env_id else {}
+    venv = BatchedArmEnv(env_id, 3, **kwargs)
+    policy = make_policy("pd", gym.make(env_id, **kwargs))
+    options = {**on_reference_start(venv.proto), "load": venv.proto.nominal_load, "disturbance": "none"}
+    rec = rollout_batched(venv, policy, [0, 1_000_003, 2_000_000], options)
+    for k in ("q", "qd", "torque"):
+        np.testing.assert_array_equal(rec[k][0], rec[k][1], err_msg=k)
+        np.testing.assert_array_equal(rec[k][0], rec[k][2], err_msg=k)
+    assert rec["valid"].all()  # whole episodes (the SCARA holds its set-point: q stays where it starts)

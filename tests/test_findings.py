@@ -28,7 +28,8 @@ def test_the_best_of_each_side_is_compared_and_a_preview_is_never_ranked():
     assert f["classical"]["policy"] == "pid" and f["learned"]["policy"] == "sac" and f["verdict"] == "classical"
     assert _rms_verdict(rows[:3])["verdict"] == "no recipe yet"  # only the (far better) preview: no ranking
     table = findings.to_markdown(rows)
-    assert "| UArmII-AAA-v1 | RMS error (°) | `pid`: 0.02 [0.018, 0.022] | `sac`, 5 seeds: 0.5 [0.4, 0.6] | classical |" in table
+    assert ("| UArmII-AAA-v1 | RMS error (°) | `pid`: 0.02 [0.018, 0.022] | `sac`, 5 seeds: 0.5 [0.4, 0.6] | classical "
+            "| `ppo`, 1 seed: 0.001 [0.0009, 0.0011] |") in table
 
 
 def test_a_number_without_an_interval_counts_as_its_point():

@@ -18,8 +18,10 @@ from robustarms.cli import main
 A, P, S = "robustarms/UArmII-AAA-v1", "robustarms/UArmII-PAP-v1", "robustarms/SCARA-v1"
 NAN, INF = float("nan"), float("inf")
 LB = (__import__("pathlib").Path(__file__).resolve().parents[1] / "leaderboard.csv").read_bytes()
-FIRST_CREATED = LB.splitlines()[1].rsplit(b",", 1)[1]  # the first row's created_at (its last column)
-LB_LINE = next(i for i, line in enumerate(LB.splitlines(), 1) if b"lin-brandt,analytic,10,0," in line)
+FIRST_CREATED = LB.splitlines()[1].split(b",")[LB.splitlines()[0].split(b",").index(b"created_at")]  # the first row's
+LB_LINE, LB_ROW = next((i, line) for i, line in enumerate(LB.splitlines(), 1) if b",lin-brandt,analytic," in line)
+LB_KEY = b",".join(LB_ROW.split(b",")[:5]) + b","  # env_id,policy,kind,episodes,seed, of that row
+_with = lambda episodes, seed: b",".join(LB_ROW.split(b",")[:3] + [episodes, seed]) + b","  # noqa: E731
 VALID_KW = r"valid: config, disturbance"
 
 ENV = [  # (id, keywords)
@@ -345,8 +347,8 @@ CSV = [  # the bytes of an existing leaderboard file
     (LB[:900], r"ends without a newline \(the file was cut short\?\)"),
     (LB + LB.splitlines(keepends=True)[0], rf"line {len(LB.splitlines()) + 1} repeats the header"),
     (LB.replace(b"," + FIRST_CREATED, b",yesterday", 1), r"line 2: created_at 'yesterday' is not an ISO 8601 time"),
-    (LB.replace(b"lin-brandt,analytic,10,0,", b"lin-brandt,analytic,1.5,0,", 1), rf"line {LB_LINE}: episodes '1.5' is not an integer >= 0"),
-    (LB.replace(b"lin-brandt,analytic,10,0,", b"lin-brandt,analytic,10,True,", 1), rf"line {LB_LINE}: seed 'True' is not a number"),
+    (LB.replace(LB_KEY, _with(b"1.5", b"0"), 1), rf"line {LB_LINE}: episodes '1.5' is not an integer >= 0"),
+    (LB.replace(LB_KEY, _with(b"30", b"True"), 1), rf"line {LB_LINE}: seed 'True' is not a number"),
 ]
 
 CASES = ([("env", c, m) for c, m in ENV] + [("reset", c, m) for c, m in RESET] + [("action", c, m) for c, m in ACTION]

@@ -213,3 +213,20 @@ def test_torque_pulses_add_to_a_non_zero_base_disturbance_without_changing_it():
     assert np.abs(base).max() > 0.1  # a real base signal
     assert np.all(np.isin(np.round(np.abs(extra), 9), [0.0, 0.3, 0.6])) and np.count_nonzero(extra) > 0
     assert np.count_nonzero(extra) < extra.size / 2  # pulses, not a shift of the whole signal
+
+
+@pytest.mark.parametrize("policy_name", ["pd", "pid"])  # pid: a stateful law, restarted per instance
+def test_an_unseeded_category_run_once_gives_the_suite_of_every_repetition(policy_name):
+    """The model, lag and delay categories are deterministic on the nominal load without w, so their
+    repetitions are one episode; running it once must give every number the full suite gives."""
+    from robustarms.eval.robustness import CATEGORIES
+
+    env_id = "robustarms/UArmII-PAP-v1"
+    policy = make_policy(policy_name, gym.make(env_id))
+    once = robustness_suite(env_id, policy, repetitions=2, seed=11)
+    full = robustness_suite(env_id, policy, repetitions=2, seed=11, once_unseeded=False)
+    assert {c.name for c in CATEGORIES if not c.seeded} == {"model", "actuator_lag", "delay"}
+    for k in ("robustness_score", "robustness_error_deg", "robustness_detail", *CATEGORY_COLUMNS):
+        assert once[k] == full[k], k
+    np.testing.assert_array_equal(once["episodes"]["final_error_deg"], full["episodes"]["final_error_deg"])
+    assert once["intervals"] == full["intervals"]

@@ -18,11 +18,13 @@ A sweep file (YAML, read with ``yaml.safe_load``; ``examples/sweep.yml`` is one)
     envs: [robustarms/UArmII-AAA-v1]   # required, registered ids
     seeds: [0, 1]                      # required, integers >= 0
     residual: null                     # or a registered base policy: hinf, lin-brandt, pd
+    robust: false                      # the robust kind (randomized plants and the adversary)
     timesteps: 20000                   # optional: else each hyperparameter file's n_timesteps
     hyperparams: null                  # optional: a YAML file instead of train/hyperparams/<algo>.yml
     out: runs/sweep                    # run folders
     leaderboard: runs/sweep/leaderboard.csv
-    eval: {episodes: 5, worst_case: true, robustness: true}   # keywords of robustarms.eval.evaluate
+    eval: {episodes: 5, worst_case: true, robustness: true}   # keywords of robustarms.eval.evaluate; its seed
+                                       # defaults to the first validation seed (a sweep is where choices are made)
     refresh: false                     # retrain runs whose stored configuration differs
 """
 
@@ -35,7 +37,9 @@ import shutil
 
 import yaml
 
-KEYS = {"algos", "envs", "seeds", "residual", "timesteps", "out", "leaderboard", "eval", "hyperparams", "refresh"}
+from robustarms.seeds import VALIDATION
+
+KEYS = {"algos", "envs", "seeds", "residual", "robust", "timesteps", "out", "leaderboard", "eval", "hyperparams", "refresh"}
 EVAL_KEYS = {"episodes": int, "seed": int, "worst_case": bool, "robustness": bool, "population": int,
              "iterations": int, "repetitions": int, "env_kwargs": dict}
 
@@ -110,14 +114,15 @@ def load_sweep(path: str) -> dict:
     bases = policy_names(residual_base=True)
     if spec.get("residual") is not None and spec["residual"] not in bases:
         raise ValueError(f"{path}: residual must be null or one of {', '.join(bases)}, found {spec['residual']!r}")
-    if not isinstance(spec.get("refresh", False), bool):
-        raise ValueError(f"{path}: refresh must be true or false, found {spec['refresh']!r}")
+    for key in ("refresh", "robust"):
+        if not isinstance(spec.get(key, False), bool):
+            raise ValueError(f"{path}: {key} must be true or false, found {spec[key]!r}")
     for key in ("out", "leaderboard", "hyperparams"):
         if spec.get(key) is not None and not isinstance(spec[key], str):
             raise ValueError(f"{path}: {key} must be a path, found {spec[key]!r}")
     spec.setdefault("out", "runs/sweep")
     spec.setdefault("leaderboard", os.path.join(spec["out"], "leaderboard.csv"))
-    spec["eval"] = _check_eval(path, spec)
+    spec["eval"] = {"seed": VALIDATION.start, **_check_eval(path, spec)}
     from robustarms.eval.commands import check_distinct
 
     check_distinct({"the sweep's leaderboard": spec["leaderboard"]},
@@ -126,7 +131,8 @@ def load_sweep(path: str) -> dict:
 
 
 def jobs(spec: dict) -> list[dict]:
-    return [{"algo": a, "env_id": e, "seed": int(s), "residual": spec.get("residual"), "timesteps": spec.get("timesteps"),
+    return [{"algo": a, "env_id": e, "seed": int(s), "residual": spec.get("residual"), "robust": bool(spec.get("robust")),
+             "timesteps": spec.get("timesteps"),
              "out": spec["out"], "hyperparams": spec.get("hyperparams"), "eval": dict(spec["eval"])}
             for a, e, s in itertools.product(spec["algos"], spec["envs"], spec["seeds"])]
 
@@ -157,8 +163,8 @@ def prepare(spec: dict, refresh: bool = False) -> list[dict]:
     todo, stale = jobs(spec), []
     for job in todo:
         planned = plan(job["algo"], job["env_id"], job["timesteps"], job["seed"], job["residual"],
-                       hyperparams=job["hyperparams"])
-        run = run_folder(job["out"], job["algo"], job["env_id"], job["seed"], job["residual"])
+                       hyperparams=job["hyperparams"], robust=job["robust"])
+        run = run_folder(job["out"], job["algo"], job["env_id"], job["seed"], job["residual"], job["robust"])
         job["reuse"] = False
         if (run / "model.zip").exists():
             try:
@@ -187,12 +193,12 @@ def run_job(job: dict) -> dict:
 
     from .train import policy_name, run_folder, train
 
-    run = run_folder(job["out"], job["algo"], job["env_id"], job["seed"], job["residual"])
+    run = run_folder(job["out"], job["algo"], job["env_id"], job["seed"], job["residual"], job["robust"])
     if not job.get("reuse"):
         train(job["algo"], job["env_id"], job["timesteps"], job["seed"], job["residual"], out=job["out"],
-              hyperparams=job["hyperparams"], progress=False)
+              hyperparams=job["hyperparams"], progress=False, robust=job["robust"])
     row = evaluate(job["env_id"], str(run / "model.zip"), progress=False, **job["eval"])
-    row["policy"] = f"{policy_name(job['algo'], job['residual'])}-seed{job['seed']}"
+    row["policy"] = f"{policy_name(job['algo'], job['residual'], job['robust'])}-seed{job['seed']}"
     row["reused"] = bool(job.get("reuse"))
     return row
 
