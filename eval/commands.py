@@ -215,8 +215,6 @@ def cmd_recipe(args) -> int:
     from . import recipes
 
     if args.action == "ship":
-        if not args.env or not args.name or not args.runs:
-            raise ValueError("recipe ship: needs --env, --name and the run folders")
         E.check_id(args.env)
         record = recipes.ship(args.env, args.name, args.runs)
         print(f"shipped {args.name} on {args.env}: seeds {record['seeds']}, the shipped model is seed "
@@ -409,21 +407,26 @@ def add_commands(sub) -> None:
 
     p = sub.add_parser("recipe", help="a learned kind trained from >= 5 seeds: ship its runs, score its seeds",
                        formatter_class=HELP, description=(
-                           "ship: copy >= 5 finished runs of one configuration (only --seed differs) into\n"
-                           "models/<id>/<name>/seeds/, the seed of median validation RMS as the shipped model.\n"
-                           "score: evaluate every seed of every recipe on the test seeds with the leaderboard's\n"
-                           "settings into seeds.csv and seeds.npz, from which the leaderboard's row is made."))
-    p.add_argument("action", choices=("ship", "score"))
-    p.add_argument("runs", nargs="*", help="ship: the finished run folders")
-    p.add_argument("--env", default=None, help="ship: the environment id")
-    p.add_argument("--name", default=None, help="ship: the agent's name (models/<id>/<name>/)")
-    p.add_argument("--envs", default=None, help="score: comma-separated ids (default: all)")
-    p.add_argument("--names", default=None, help="score: comma-separated recipe names (default: all)")
-    p.add_argument("--repetitions", type=positive_int, default=2, help="robustness runs per level")
-    p.add_argument("--population", type=population, default=8, help="worst-case search: candidates per iteration")
-    p.add_argument("--iterations", type=positive_int, default=3, help="worst-case search: iterations")
-    common(p, 30, TEST.start, "; the leaderboard's test seeds")
-    p.set_defaults(func=cmd_recipe)
+                           "A recipe is one configuration trained from >= 5 seeds (docs/seeds.md); the leaderboard's\n"
+                           "row for it is the IQM over its seeds, each scored on the test seeds."))
+    actions = p.add_subparsers(dest="action", required=True, metavar="{ship,score}")
+    q = actions.add_parser("ship", help="copy >= 5 finished runs of one configuration into models/<id>/<name>/seeds/",
+                           formatter_class=HELP, description=(
+                               "Copy >= 5 finished runs of one configuration (only --seed differs) into\n"
+                               "models/<id>/<name>/seeds/; the seed of median validation RMS is the shipped model."))
+    q.add_argument("runs", nargs="+", help="the finished run folders")
+    q.add_argument("--env", required=True, help="the environment id")
+    q.add_argument("--name", required=True, help="the agent's name (models/<id>/<name>/)")
+    q.set_defaults(func=cmd_recipe)
+    q = actions.add_parser("score", help="every seed of every recipe on the test seeds, with the leaderboard's settings",
+                           formatter_class=HELP)
+    q.add_argument("--envs", default=None, help="comma-separated ids (default: all)")
+    q.add_argument("--names", default=None, help="comma-separated recipe names (default: all)")
+    q.add_argument("--repetitions", type=positive_int, default=2, help="robustness runs per level")
+    q.add_argument("--population", type=population, default=8, help="worst-case search: candidates per iteration")
+    q.add_argument("--iterations", type=positive_int, default=3, help="worst-case search: iterations")
+    common(q, 30, TEST.start, "; the leaderboard's test seeds")
+    q.set_defaults(func=cmd_recipe)
 
     p = sub.add_parser("figures", help="the leaderboard's interval (forest) plot and performance profile",
                        formatter_class=HELP)
