@@ -260,6 +260,7 @@ SWEEP = [  # the text of a sweep file
     ("algos: [sac]\nenvs: [robustarms/SCARA-v1]\nseeds: [0]\ntimesteps: 0\n", r"timesteps must be integers >= 1, found 0"),
     ("algos: [sac]\nenvs: [robustarms/SCARA-v1]\nseeds: [0]\ntimesteps: lots\n", r"timesteps must be integers >= 1"),
     ("algos: [sac]\nenvs: [robustarms/SCARA-v1]\nseeds: [0]\nresidual: sac\n", r"residual must be null or one of hinf"),
+    ("algos: [ppo]\nenvs: [robustarms/SCARA-v1]\nseeds: [0]\nrobust: yes please\n", r"robust must be true or false, found 'yes please'"),
     ("algos: [sac]\nenvs: [robustarms/SCARA-v1]\nseeds: [0]\neval: {episode: 3}\n", r"unknown eval key 'episode'; valid"),
     ("algos: [sac]\nenvs: [robustarms/SCARA-v1]\nseeds: [0]\neval: {episodes: x}\n", r"eval episodes must be integers >= 1"),
     ("algos: [sac]\nenvs: [robustarms/SCARA-v1]\nseeds: [0]\neval: {population: 1}\n", r"eval population must be integers >= 2"),

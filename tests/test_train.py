@@ -534,3 +534,20 @@ def test_a_stored_configuration_from_before_a_key_existed_reads_as_that_keys_old
     reward = {"abs_weight": 0.01, "bonus_weight": 0.0, "bonus_width_deg": 1.0}  # no locked_weight then
     assert _differences({**planned, "reward": reward}, {**planned, "reward": {**reward, "locked_weight": 0.0}}) == []
     assert _differences({**planned, "reward": reward}, {**planned, "reward": {**reward, "locked_weight": 0.1}}) == ["reward"]
+
+
+def test_a_robust_sweep_plans_the_robust_kind_and_scores_on_validation_seeds(tmp_path):
+    from robustarms.seeds import VALIDATION
+    from robustarms.train.sweep import jobs, load_sweep, prepare
+
+    spec_file = tmp_path / "s.yml"
+    spec_file.write_text(f"algos: [ppo]\nenvs: [{AAA}]\nseeds: [0, 1]\nresidual: pd\nrobust: true\ntimesteps: 64\n"
+                         f"out: {tmp_path / 'runs'}\n")
+    spec = load_sweep(str(spec_file))
+    assert spec["eval"]["seed"] == VALIDATION.start  # a sweep is where choices are made: never the test seeds
+    todo = prepare(spec)
+    assert [j["robust"] for j in todo] == [True, True] and len(jobs(spec)) == 2
+    from robustarms.train.train import plan, run_folder
+
+    assert plan("ppo", AAA, 64, 0, "pd", robust=True)["robust"]  # what prepare planned
+    assert run_folder(str(tmp_path / "runs"), "ppo", AAA, 0, "pd", True).parent.name == "robust-residual-ppo"
