@@ -213,13 +213,21 @@ def _line_of(fragment: str) -> int:
     return next(i for i, line in enumerate(_leaderboard_text().splitlines(), 1) if fragment in line)
 
 
+def _first_row() -> list[str]:
+    return _leaderboard_text().splitlines()[1].split(",")
+
+
+_RMS = "," + _first_row()[5] + ","  # the first row's rms_error_deg, between its neighbours' commas
+_EPISODES_SEED = "," + ",".join(_first_row()[3:5]) + ","  # its episodes and seed
+
+
 @pytest.mark.parametrize("damage, message", [
     (lambda t: t[: len(t) // 2], r"ends without a newline"),
     (lambda t: t + t.splitlines()[0] + "\n", r"repeats the header"),
-    (lambda t: t.replace(",1.25364,", ",fast,", 1), rf"line {_line_of(',1.25364,')}: rms_error_deg 'fast' is not a number"),
+    (lambda t: t.replace(_RMS, ",fast,", 1), rf"line {_line_of(_RMS)}: rms_error_deg 'fast' is not a number"),
     (lambda t: t.replace(",analytic,", ",magic,", 1), rf"line {_line_of(',analytic,')}: kind 'magic' is not one of"),
     (lambda t: t.replace("robustarms/UArmII-AAA-v1,", "robustarms/Nope-v1,", 1), r"line 2: unknown env_id"),
-    (lambda t: t.replace(",10,0,", ",ten,0,", 1), r"line 2: episodes 'ten' is not a number"),
+    (lambda t: t.replace(_EPISODES_SEED, ",ten," + _first_row()[4] + ",", 1), r"line 2: episodes 'ten' is not a number"),
 ])
 def test_a_damaged_leaderboard_is_refused_with_its_line_and_left_as_it_is(damage, message, tmp_path, capsys):
     f = tmp_path / "lb.csv"
