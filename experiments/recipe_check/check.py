@@ -1,0 +1,57 @@
+"""Does a new seed of a shipped recipe land inside its leaderboard row's 95 % interval? (issue 34)
+
+    python experiments/recipe_check/check.py ENV_ID NAME RUN [RUN ...] --out results.csv
+
+Each RUN (a finished run folder of the recipe's command with another --seed) is scored with the
+leaderboard's settings on the test seeds, and each headline number is compared with the row of NAME on
+ENV_ID in leaderboard.csv: inside its [lo, hi] or not. Writes one row per (run, number).
+"""
+
+import argparse
+import csv
+import math
+import sys
+from pathlib import Path
+
+from robustarms.eval import results
+from robustarms.eval.evaluate import evaluate
+from robustarms.eval.intervals import INTERVAL_METRICS
+from robustarms.eval.recipes import SETTINGS, check_runs, read_recipe, recipe_folder
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("env_id")
+    p.add_argument("name")
+    p.add_argument("runs", nargs="+")
+    p.add_argument("--leaderboard", default="leaderboard.csv")
+    p.add_argument("--out", required=True)
+    a = p.parse_args(argv)
+    row = next(r for r in results.read(a.leaderboard) if r["env_id"] == a.env_id and r["policy"] == a.name)
+    if int(row["n_seeds"]) < 5:
+        raise SystemExit(f"{a.name} on {a.env_id} is not a recipe (n_seeds {row['n_seeds']})")
+    record = read_recipe(a.env_id, a.name)
+    shipped = [recipe_folder(a.env_id, a.name) / "seeds" / f"seed{s}" for s in record["seeds"]]
+    check_runs(a.env_id, shipped + [Path(r) for r in a.runs])  # the recipe's configuration, seeds it has not
+    settings = {"episodes": int(row["episodes"]), "seed": int(row["seed"]), "population": 8, "iterations": 3, "repetitions": 2}
+    assert set(settings) == set(SETTINGS)
+    out = []
+    for run in a.runs:
+        r = evaluate(a.env_id, str(Path(run) / "model.zip"), progress=False, **settings)
+        for m in INTERVAL_METRICS:
+            lo, hi, v = float(row[f"{m}_lo"]), float(row[f"{m}_hi"]), float(r[m])
+            inside = "" if math.isnan(lo) else str(lo <= v <= hi)
+            out.append({"run": run, "metric": m, "value": v, "row": float(row[m]), "lo": lo, "hi": hi, "inside": inside})
+        print(run, {o["metric"]: o["inside"] for o in out if o["run"] == run}, flush=True)
+    with open(a.out, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(out[0]))
+        w.writeheader()
+        w.writerows(out)
+    for m in INTERVAL_METRICS:
+        hits = [o["inside"] for o in out if o["metric"] == m and o["inside"]]
+        print(f"{m}: {hits.count('True')} of {len(hits)} inside")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
