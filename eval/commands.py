@@ -409,7 +409,8 @@ def add_commands(sub) -> None:
                        formatter_class=HELP, description=(
                            "A recipe is one configuration trained from >= 5 seeds (docs/seeds.md); the leaderboard's\n"
                            "row for it is the IQM over its seeds, each scored on the test seeds."))
-    actions = p.add_subparsers(dest="action", required=True, metavar="{ship,score}")
+    actions = p.add_subparsers(dest="action", required=True, metavar="{ship,score}",
+                               help="ship: runs into a recipe folder; score: its seeds on the test seeds")
     q = actions.add_parser("ship", help="copy >= 5 finished runs of one configuration into models/<id>/<name>/seeds/",
                            formatter_class=HELP, description=(
                                "Copy >= 5 finished runs of one configuration (only --seed differs) into\n"

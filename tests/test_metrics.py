@@ -169,6 +169,6 @@ def test_the_scara_l2_path_starts_on_its_targets_and_the_worst_case_is_at_least_
     assert np.abs(rec["q"][0] - rec["q_ref"][0]).max() < 1e-9  # without w nothing moves it off the targets
     kw = dict(episodes=1, env_kwargs=short, robustness=False, population=2, iterations=1, progress=False)
     for found in (0.0, 99.0):
-        monkeypatch.setattr(ev, "worst_case_gain", lambda *a, g=found, **k: {"gain": g})
+        monkeypatch.setattr(ev.WorstCaseSearch, "finish", lambda self, *a, g=found, **k: {"gain": g})
         row = ev.evaluate(env_id, "hinf", **kw)
         assert row["l2_gain_worst"] == max(found, row["l2_gain"]) and row["l2_gain"] > 0

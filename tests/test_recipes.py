@@ -91,3 +91,24 @@ def test_a_recipe_record_with_too_few_seeds_is_refused(runs, models):
     path.write_text(json.dumps({**record, "seeds": record["seeds"][:3]}))
     with pytest.raises(ValueError, match="3 seeds; a recipe needs >= 5"):
         recipes.read_recipe(AAA, "ppo")
+
+
+def test_every_shipped_recipe_is_whole_and_ships_its_median_validation_seed():
+    """Each models/<id>/<name>/recipe.json: >= 5 seed folders of one configuration, the shipped model the
+    seed of median validation RMS, and every seed scored on the test seeds with the leaderboard's settings."""
+    import robustarms.envs as E
+
+    found = recipes.recipes(list(E.ENV_IDS))
+    for env_id, name in found:
+        record = recipes.read_recipe(env_id, name)
+        folder = recipes.recipe_folder(env_id, name)
+        runs = [folder / "seeds" / f"seed{s}" for s in record["seeds"]]
+        recipes.check_runs(env_id, runs)  # >= 5, distinct seeds, one configuration
+        val = [recipes.validation_rms(r) for r in runs]
+        assert val[record["seeds"].index(record["shipped_seed"])] == sorted(val)[(len(val) - 1) // 2], (env_id, name)
+        shipped = folder / "seeds" / f"seed{record['shipped_seed']}" / "model.zip"
+        assert (folder / "model.zip").read_bytes() == shipped.read_bytes(), (env_id, name)
+        rows = lb.read(str(folder / recipes.SEEDS_CSV))
+        assert sorted(r["policy"] for r in rows) == sorted(f"{name}-seed{s}" for s in record["seeds"])
+        assert all(int(r["seed"]) == TEST.start and int(r["episodes"]) == 30 for r in rows), (env_id, name)
+    assert found, "no recipe shipped"

@@ -146,14 +146,14 @@ def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_p
 # float32, five of them (APA/AAP/APP ppo, AAP/APP sac) came out differently on an AVX2 EPYC than where pinned.
 SCARA_SHORT = {"duration": 10.0}
 SHIPPED_SEED0 = {
-    ("UArmII-AAA-v1", "ppo"): (0.139951, 0.177719), ("UArmII-AAA-v1", "residual-ppo"): (0.0566303, 0.0192728),
+    ("UArmII-AAA-v1", "ppo"): (0.139951, 0.177719), ("UArmII-AAA-v1", "residual-ppo"): (0.0593820, 0.0884585),
     ("UArmII-AAA-v1", "robust-residual-ppo"): (0.671612, 1.61719), ("UArmII-APA-v1", "ppo"): (0.0716984, 0.0383829),
     ("UArmII-APA-v1", "residual-ppo"): (0.0345916, 0.0363989), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
     ("UArmII-PAP-v1", "ppo"): (0.405912, 1.30252), ("UArmII-PAP-v1", "residual-ppo"): (0.202733, 0.31642),
     ("UArmII-PAP-v1", "robust-residual-ppo"): (0.615683, 0.150794), ("SCARA-v1", "ppo"): (16.2936, 1.09100),
     ("SCARA-v1", "residual-ppo"): (8.4891, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.47838, 0.0389986),
     ("UArmII-AAP-v1", "residual-ppo"): (0.153617, 0.0994326), ("UArmII-PAA-v1", "residual-ppo"): (0.0542374, 0.0491407),
-    ("UArmII-APP-v1", "residual-ppo"): (0.572221, 0.404266), ("UArmII-PPA-v1", "residual-ppo"): (0.63615, 0.523492),
+    ("UArmII-APP-v1", "residual-ppo"): (0.572221, 0.404266), ("UArmII-PPA-v1", "residual-ppo"): (0.628694, 0.490519),
     ("UArmII-AAA-v1", "sac"): (0.361773, 0.465952), ("UArmII-AAP-v1", "ppo"): (0.137336, 0.04861),
     ("UArmII-AAP-v1", "sac"): (0.422552, 0.0684867),
     ("UArmII-PAA-v1", "ppo"): (0.180015, 0.0479598), ("UArmII-APP-v1", "ppo"): (0.191793, 0.357207),
