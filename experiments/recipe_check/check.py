@@ -40,7 +40,8 @@ def main(argv=None) -> int:
         r = evaluate(a.env_id, str(Path(run) / "model.zip"), progress=False, **settings)
         for m in INTERVAL_METRICS:
             lo, hi, v = float(row[f"{m}_lo"]), float(row[f"{m}_hi"]), float(r[m])
-            inside = "" if math.isnan(lo) else str(lo <= v <= hi)
+            # the row's bounds are read from the CSV, rounded to 6 significant digits: compare within that
+            inside = "" if math.isnan(lo) else str(lo - 1e-6 * abs(lo) <= v <= hi + 1e-6 * abs(hi))
             out.append({"run": run, "metric": m, "value": v, "row": float(row[m]), "lo": lo, "hi": hi, "inside": inside})
         print(run, {o["metric"]: o["inside"] for o in out if o["run"] == run}, flush=True)
     with open(a.out, "w", newline="") as f:
