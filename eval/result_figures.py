@@ -57,7 +57,12 @@ def forest(rows: list[dict], path: str, column: str = "rms_error_deg") -> str:
         ax.set_title(env_id.split("/")[-1], fontsize=9, loc="left")
         ax.grid(True, axis="x", which="both", alpha=0.3)
         ax.set_xlabel(f"{column}, 95 % interval (hollow: a single-seed preview)", fontsize=7)
-    fig.tight_layout()
+    from matplotlib.lines import Line2D
+
+    kinds = [k for k in COLOURS if any(r["kind"] == k for r in rows)]
+    fig.legend([Line2D([], [], color=COLOURS[k], marker="o", lw=2) for k in kinds], kinds, loc="upper center",
+               ncol=len(kinds), fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0, 1, 0.98))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
