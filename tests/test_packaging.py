@@ -41,13 +41,16 @@ def test_the_installed_wheel_loads_a_shipped_agent_by_name_from_any_folder(insta
             "from robustarms.eval.load_policy import load_policy, models_folder\n"
             "env = gym.make('robustarms/UArmII-AAA-v1'); obs, _ = env.reset(seed=0)\n"
             "p = load_policy('ppo', env); a, _ = p.predict(obs[None])\n"
-            "print(robustarms.__file__); print(models_folder()); print(p.name, p.kind, a.shape)")
+            "from robustarms.eval.recipes import recipe_row\n"  # a recipe's seeds and scores are package data too
+            "r = recipe_row('robustarms/UArmII-AAA-v1', 'residual-ppo', dict(episodes=30, seed=2000000, population=8,"
+            " iterations=3, repetitions=2))\n"
+            "print(robustarms.__file__); print(models_folder()); print(p.name, p.kind, a.shape, r['n_seeds'])")
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "ROBUSTARMS_MODELS")}
     out = subprocess.run([python, "-c", code], cwd=tmp, capture_output=True, text=True, env=env)
     assert out.returncode == 0, out.stderr
     where, models, loaded = out.stdout.strip().splitlines()
     assert where.startswith(str(tmp / "venv")) and models.startswith(str(tmp / "venv"))  # not the source tree
-    assert loaded == "ppo rl (1, 3)"
+    assert loaded == "ppo rl (1, 3) 5"
 
 
 def test_the_installed_command_compares_an_analytic_law_and_a_shipped_agent(installed):
