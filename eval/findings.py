@@ -14,7 +14,7 @@ import math
 
 import robustarms.envs as E
 
-from .results import AGENT_KINDS
+from .results import AGENT_KINDS, as_float
 
 # (column, what it is, True if larger is better)
 NUMBERS = (("rms_error_deg", "RMS error (°)", False), ("final_error_deg", "final error (°)", False),
@@ -23,10 +23,7 @@ NUMBERS = (("rms_error_deg", "RMS error (°)", False), ("final_error_deg", "fina
 
 
 def _f(row: dict, key: str) -> float:
-    try:
-        return float(row.get(key, "nan"))
-    except (TypeError, ValueError):
-        return math.nan
+    return as_float(row.get(key))
 
 
 def span(row: dict, column: str) -> tuple[float, float, float]:

@@ -23,11 +23,7 @@ from .recipes import is_recipe, seeds_path
 COLOURS = {"analytic": "#1f77b4", "baseline": "#2ca02c", "rl": "#d62728", "residual": "#9467bd", "robust": "#8c564b"}
 
 
-def _f(v) -> float:
-    try:
-        return float(v)
-    except (TypeError, ValueError):
-        return math.nan
+_f = results.as_float
 
 
 def forest(rows: list[dict], path: str, column: str = "rms_error_deg") -> str:

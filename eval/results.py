@@ -173,6 +173,14 @@ def merge(old: list[dict], new: list[dict]) -> list[dict]:
     return sorted(rows.values(), key=lambda r: (order.get(r["env_id"], len(order)), r["env_id"], r["policy"]))
 
 
+def as_float(v) -> float:
+    """A cell as a number (NaN for an empty or non-numeric one): what the findings and figures read."""
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return math.nan
+
+
 def _fmt(v) -> str:
     if isinstance(v, float):
         return "nan" if math.isnan(v) else ("inf" if math.isinf(v) else f"{v:.6g}")
