@@ -7,6 +7,7 @@ import numpy as np
 from gymnasium.envs.registration import register, registry
 from gymnasium.utils import EzPickle
 
+from . import vector_entry
 from .arm_env import LATEST, VERSIONS, ArmEnv
 from .params import SCARA
 from .plans import Phase
@@ -96,7 +97,8 @@ def register_ids() -> None:
     """Register ``robustarms/SCARA-v<k>`` for every version (no TimeLimit: the environment truncates itself)."""
     for version, env_id in IDS.items():
         if env_id not in registry:
-            register(id=env_id, entry_point="robustarms.envs.scara:SCARAEnv", kwargs=dict(VERSIONS[version]))
+            register(id=env_id, entry_point="robustarms.envs.scara:SCARAEnv", kwargs=dict(VERSIONS[version]),
+                     vector_entry_point=vector_entry.entry_point(env_id))
 
 
 __all__ = ["SCARAEnv", "ID", "IDS", "START", "EPISODE_SECONDS", "register_ids"]

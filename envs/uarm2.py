@@ -10,6 +10,7 @@ import numpy as np
 from gymnasium.envs.registration import register, registry
 from gymnasium.utils import EzPickle
 
+from . import vector_entry
 from .arm_env import LATEST, VERSIONS, ArmEnv
 from .params import UARM2
 from .plans import Phase, validate_plan
@@ -225,6 +226,7 @@ def register_ids() -> None:
         for config, env_id in zip(CONFIGS, ids, strict=True):
             if env_id not in registry:
                 register(id=env_id, entry_point="robustarms.envs.uarm2:make_registered",
+                         vector_entry_point=vector_entry.entry_point(env_id),
                          kwargs={"id_config": config, **VERSIONS[version]})
 
 

@@ -9,6 +9,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import robustarms.envs as E
+from robustarms.envs.batched import BatchedArmEnv
 
 
 def rollout(env, seed, steps, actions=None):
@@ -97,8 +98,37 @@ def test_each_reward_weight_scales_its_own_term(weight, term):
 
 
 @pytest.mark.parametrize("env_id", E.ENV_IDS)
+def test_make_vec_returns_the_batched_env_which_steps_as_the_sync_vector_env(env_id):
+    """The registered ``vector_entry_point``: ``gym.make_vec`` builds a BatchedArmEnv with the user's keywords
+    only, and it steps as Gymnasium's SyncVectorEnv of single envs does (same seeds, same actions)."""
+    kwargs = {"load": (0.1, 0.9)}
+    batched = gym.make_vec(env_id, num_envs=3, **kwargs)
+    sync = gym.make_vec(env_id, num_envs=3, vectorization_mode="sync", **kwargs)
+    assert isinstance(batched, BatchedArmEnv) and batched.kwargs == kwargs and batched.spec.id == env_id
+    assert isinstance(sync, gym.vector.SyncVectorEnv)
+    batched.spec.to_json()  # a string entry point keeps the spec serialisable
+    ob, _ = batched.reset(seed=11)
+    os_, _ = sync.reset(seed=11)
+    np.testing.assert_array_equal(ob, os_)
+    actions = np.random.default_rng(0).uniform(-1, 1, (20, 3) + batched.single_action_space.shape)
+    for a in actions * batched.single_action_space.high:
+        ob, rb, *_ = batched.step(a)
+        os_, rs, *_ = sync.step(a)
+    np.testing.assert_allclose(ob, os_, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(rb, rs, rtol=1e-9, atol=1e-12)
+    assert np.abs(ob - ob[:1]).max() > 0  # the instances differ (loads drawn per seed), so equal is not trivially so
+    batched.close(), sync.close()
+
+
+def test_the_vector_entry_names_only_registered_ids():
+    from robustarms.envs import vector_entry
+    with pytest.raises(AttributeError, match="not a registered robustarms id"):
+        vector_entry.__getattr__("UArmII-XYZ-v1")
+
+
+@pytest.mark.parametrize("env_id", E.ENV_IDS)
 def test_make_vec(env_id):
-    envs = gym.make_vec(env_id, num_envs=4)
+    envs = gym.make_vec(env_id, num_envs=4, vectorization_mode="sync")
     obs, _ = envs.reset(seed=3)
     assert obs.shape == (4,) + envs.single_observation_space.shape
     obs, r, term, trunc, info = envs.step(np.zeros((4,) + envs.single_action_space.shape))
