@@ -13,15 +13,14 @@ from robustarms.baselines import policy_names
 from . import results
 from .evaluate import check_env_id, check_episodes, tracking_and_l2
 from .load_policy import load_policy
-from .metrics import aggregate, episode_metrics
+from .metrics import aggregate, columns, episode_metrics
 from .plots import episode_figure, error_figure
 from .provenance import utc_now, version
 from .robustness import CATEGORY_COLUMNS, robustness_suite
 from .worst_case import worst_case_gain
 
 DEFAULT_ENV = "robustarms/UArmII-APA-v1"
-TABLE = ("rms_error_deg", "max_error_deg", "final_error_deg", "settle_time_s", "success_rate", "torque_rms",
-         "control_energy", "l2_gain", "l2_gain_worst", "robustness_score", "robustness_error_deg")
+TABLE = columns()  # every metric of the table
 
 
 def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: int = 0,

@@ -16,8 +16,8 @@ from .intervals import INTERVAL_METRICS, episode_intervals
 from .load_policy import load_policy
 from .metrics import aggregate, disturbance_gain, episode_metrics
 from .provenance import utc_now, version
-from .results import AGENT_KINDS
-from .robustness import CATEGORY_COLUMNS, Suite, suite_size
+from .results import AGENT_KINDS, metric_columns
+from .robustness import Suite, suite_size
 from .rollout import rollout_batched
 from .worst_case import WorstCaseSearch, on_reference_start
 
@@ -137,7 +137,7 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
         else:
             row["l2_gain_worst"] = math.nan
         rob = suite.scores(recs["suite"]) if suite else {}
-    for c in ("robustness_score",) + CATEGORY_COLUMNS + ("robustness_error_deg",):
+    for c in metric_columns("suite"):
         row[c] = rob.get(c, math.nan)
     spans.update(rob.get("intervals", {}))  # l2_gain_worst: one search's best find, no interval of its own
     for c in INTERVAL_METRICS:

@@ -14,12 +14,11 @@ import math
 
 import robustarms.envs as E
 
+from .metrics import METRICS
 from .results import AGENT_KINDS, as_float
 
-# (column, what it is, True if larger is better)
-NUMBERS = (("rms_error_deg", "RMS error (°)", False), ("final_error_deg", "final error (°)", False),
-           ("success_rate", "success rate", True), ("robustness_score", "robustness score", True),
-           ("l2_gain_worst", "worst-case L2 gain", False))
+# (column, what it is, True if larger is better) of the metrics the findings compare
+NUMBERS = tuple((m.column, m.label, m.larger_is_better) for m in METRICS if m.findings)
 
 
 def _f(row: dict, key: str) -> float:

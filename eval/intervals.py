@@ -21,12 +21,13 @@ from __future__ import annotations
 import numpy as np
 from scipy import stats
 
+from .metrics import columns
+
 CONFIDENCE = 0.95
 RESAMPLES = 2000
-# the leaderboard numbers that get <metric>_lo and <metric>_hi columns (every headline number; the
+# the leaderboard numbers that get <metric>_lo and <metric>_hi columns: every metric of the table (the
 # robustness categories are the parts of robustness_score, which has its own)
-INTERVAL_METRICS = ("rms_error_deg", "max_error_deg", "final_error_deg", "settle_time_s", "success_rate", "torque_rms",
-                    "control_energy", "l2_gain", "l2_gain_worst", "robustness_score", "robustness_error_deg")
+INTERVAL_METRICS = columns()
 
 
 def iqm(x: np.ndarray, axis: int = -1) -> np.ndarray:

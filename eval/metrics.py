@@ -21,10 +21,11 @@ they are converted.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Callable
+
 import numpy as np
 
-METRICS = ("rms_error_deg", "max_error_deg", "final_error_deg", "settle_time_s", "success_rate", "torque_rms",
-           "control_energy", "l2_gain")
 SUCCESS_TOLERANCE_DEG = 1.0
 
 
@@ -126,28 +127,89 @@ def episode_metrics(rec: dict, tolerance_deg: float = SUCCESS_TOLERANCE_DEG) -> 
     }
 
 
-def reduce_episodes(per_episode: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """The row's numbers over the last (episode) axis, batch first: arrays ``(..., E)`` give ``(...)``
-    (a bootstrap passes its resamples as ``(R, E)``). Means, except ``max_error_deg`` and ``l2_gain``
-    (the largest episode's value; NaN gains left out) and ``settle_time_s`` (mean over the successful
-    episodes, NaN if none)."""
-    m = per_episode
-    ok = m["success"].astype(bool)
-    gains = m["l2_gain"]
-    has_gain = ~np.isnan(gains)
+def _mean(x: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    return np.mean(x, axis=-1)
+
+
+def _max(x: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    return np.max(x, axis=-1)
+
+
+def _max_defined(x: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """The largest value that is not NaN (NaN if none is): an episode without disturbance energy has no gain."""
+    has = ~np.isnan(x)
+    return np.where(has.any(axis=-1), np.max(np.where(has, x, -np.inf), axis=-1), np.nan)
+
+
+def _mean_of_successes(x: np.ndarray, ok: np.ndarray) -> np.ndarray:
     n_ok = ok.sum(axis=-1)
     with np.errstate(invalid="ignore", divide="ignore"):
-        settle = np.where(n_ok > 0, np.sum(np.where(ok, m["settle_time_s"], 0.0), axis=-1) / n_ok, np.nan)
-    return {
-        "rms_error_deg": np.mean(m["rms_error_deg"], axis=-1),
-        "max_error_deg": np.max(m["max_error_deg"], axis=-1),
-        "final_error_deg": np.mean(m["final_error_deg"], axis=-1),
-        "settle_time_s": settle,
-        "success_rate": np.mean(ok, axis=-1),
-        "torque_rms": np.mean(m["torque_rms"], axis=-1),
-        "control_energy": np.mean(m["control_energy"], axis=-1),
-        "l2_gain": np.where(has_gain.any(axis=-1), np.max(np.where(has_gain, gains, -np.inf), axis=-1), np.nan),
-    }
+        return np.where(n_ok > 0, np.sum(np.where(ok, x, 0.0), axis=-1) / n_ok, np.nan)
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One number of a leaderboard row, defined once. :data:`METRICS` is the table every other place
+    derives from: the CSV columns and their intervals (:mod:`.results`), ``leaderboard.md``, ``compare``'s
+    table, the learning curve's fields, the README's findings. A metric of the tracking episodes needs
+    only its per-episode value in :func:`episode_metrics` and a row here (tests/test_architecture.py adds one)."""
+
+    column: str
+    label: str  # how a table or a figure names it
+    doc: str  # what the row's number is
+    reduce: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None  # (episode values (..., E), successes) → row
+    episode_key: str | None = None  # the per-episode array it reduces (default: ``column``)
+    part: str = "tracking"  # which part of an evaluation measures it: tracking, worst_case or suite
+    larger_is_better: bool = False
+    markdown: bool = True  # a column of leaderboard.md and the README's table
+    curve: bool = False  # a field of every learning curve
+    findings: bool = False  # compared, learned against classical, in the README's findings
+    categories: bool = False  # the robustness categories' columns (the parts of this score) follow it
+    older_files: str | None = "nan"  # what a file written before this column existed reads it as (None: in every file)
+
+    @property
+    def key(self) -> str:
+        return self.episode_key or self.column
+
+
+METRICS = (
+    Metric("rms_error_deg", "RMS error (°)", "mean over episodes of the RMS tracking error", _mean, curve=True,
+           findings=True, older_files=None),
+    Metric("max_error_deg", "max error (°)", "largest tracking error of any episode (a maximum: compared at one count)",
+           _max, older_files=None),
+    Metric("final_error_deg", "final error (°)", "mean final distance to the set-point", _mean, curve=True, findings=True,
+           older_files=None),
+    Metric("settle_time_s", "settle time (s)", "mean settle time of the successful episodes", _mean_of_successes,
+           markdown=False, older_files=None),
+    Metric("success_rate", "success rate", "fraction of episodes ending within 1° without divergence", _mean,
+           episode_key="success", larger_is_better=True, curve=True, findings=True, older_files=None),
+    Metric("torque_rms", "torque RMS (N·m)", "mean RMS torque of the active joints", _mean, markdown=False, older_files=None),
+    Metric("control_energy", "control energy (J)", "mean ∫|τ·q̇| dt", _mean, markdown=False, older_files=None),
+    Metric("l2_gain", "L2 gain", "largest disturbance gain of the episodes' own random disturbances (a maximum)",
+           _max_defined, older_files=None),
+    Metric("l2_gain_worst", "worst-case L2 gain", "largest gain a search over bounded disturbances found",
+           part="worst_case", findings=True, older_files=None),
+    Metric("robustness_score", "robustness score", "mean success over the robustness suite's categories",
+           part="suite", larger_is_better=True, findings=True, categories=True, older_files=None),
+    Metric("robustness_error_deg", "robustness error (°)", "mean final error over the suite's episodes", part="suite"),
+)
+BY_COLUMN = {m.column: m for m in METRICS}
+
+
+def columns(part: str | None = None, **flags: bool) -> tuple[str, ...]:
+    """The columns of the metrics of ``part`` (every part if None) whose flags are as given
+    (``columns(curve=True)``: the learning curve's)."""
+    return tuple(m.column for m in METRICS if (part is None or m.part == part)
+                 and all(getattr(m, k) == v for k, v in flags.items()))
+
+
+def reduce_episodes(per_episode: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The row's numbers of the tracking metrics over the last (episode) axis, batch first: arrays
+    ``(..., E)`` give ``(...)`` (a bootstrap passes its resamples as ``(R, E)``); each metric's own
+    reduction (:data:`METRICS`: means; the largest episode's for maxima; the settle time over the
+    successful episodes)."""
+    ok = per_episode["success"].astype(bool)
+    return {m.column: m.reduce(per_episode[m.key], ok) for m in METRICS if m.part == "tracking"}
 
 
 def aggregate(per_episode: dict[str, np.ndarray]) -> dict[str, float]:

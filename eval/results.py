@@ -24,11 +24,18 @@ from robustarms.baselines import KINDS as POLICY_KINDS
 from robustarms.seeds import RECIPE_SEEDS
 
 from .intervals import INTERVAL_METRICS
+from .metrics import METRICS, columns
 from .robustness import CATEGORY_COLUMNS
 
-COLUMNS = ("env_id", "policy", "kind", "episodes", "seed", "rms_error_deg", "max_error_deg", "final_error_deg",
-           "settle_time_s", "success_rate", "torque_rms", "control_energy", "l2_gain", "l2_gain_worst",
-           "robustness_score", *CATEGORY_COLUMNS, "robustness_error_deg", "version", "created_at")
+
+def metric_columns(part: str | None = None) -> tuple[str, ...]:
+    """The columns of the metrics of ``part`` (every part if None) in the table's order, the robustness
+    categories after the score they make up."""
+    return tuple(c for m in METRICS if part in (None, m.part) for c in (m.column, *(CATEGORY_COLUMNS if m.categories else ())))
+
+
+KEY_COLUMNS = ("env_id", "policy", "kind", "episodes", "seed")
+COLUMNS = KEY_COLUMNS + metric_columns() + ("version", "created_at")
 AGENT_KINDS = ("rl", "residual", "robust")
 KINDS = POLICY_KINDS + AGENT_KINDS
 # After the documented columns: each headline number's 95 % interval (docs/seeds.md), then the seeds
@@ -45,7 +52,8 @@ def _learned(kind: str) -> bool:
 
 # columns files written before them lack, with the value they read as (a function of the row's kind):
 # a learned row of an older file was one training seed, so it reads as a preview
-ADDED = {"robustness_error_deg": lambda kind: "nan", **{c: (lambda kind: "nan") for c in SPAN_COLUMNS},
+ADDED = {**{m.column: (lambda kind, v=m.older_files: v) for m in METRICS if m.older_files is not None},
+         **{c: (lambda kind: "nan") for c in SPAN_COLUMNS},
          "n_seeds": lambda kind: "1" if _learned(kind) else "0", "preview": lambda kind: "1" if _learned(kind) else "0"}
 RENAMED = {"robustness_perturbation": "robustness_torque_pulses"}  # old column name → new
 
@@ -94,7 +102,7 @@ def read(path: str) -> list[dict]:
     return out
 
 
-NUMBERS = COLUMNS[COLUMNS.index("episodes"):COLUMNS.index("robustness_error_deg") + 1] + SPAN_COLUMNS + SEED_COLUMNS
+NUMBERS = ("episodes", "seed") + metric_columns() + SPAN_COLUMNS + SEED_COLUMNS
 INTEGERS = ("episodes", "seed", "n_seeds", "preview")  # the others may be nan or inf
 
 
@@ -225,8 +233,7 @@ def to_csv(rows: list[dict]) -> str:
     return buf.getvalue()
 
 
-MD_COLUMNS = ("env_id", "policy", "kind", "seeds", "rms_error_deg", "max_error_deg", "final_error_deg", "success_rate",
-              "l2_gain", "l2_gain_worst", "robustness_score", "robustness_error_deg")
+MD_COLUMNS = ("env_id", "policy", "kind", "seeds") + columns(markdown=True)
 
 
 def _number(v) -> str:

@@ -148,3 +148,33 @@ def test_design_references_resolve():
     steering = "DESIGN" + ".md"  # spelled apart so that this file does not cite it either
     stray = [f.relative_to(ROOT) for f in [ROOT / "README.md", *ROOT.glob("*/*.py")] if steering in f.read_text(encoding="utf-8")]
     assert not stray, f"{stray} cite the steering design file, which is not in the repository (cite docs/design.md)"
+
+
+TOY_METRIC = r'''
+import sys, numpy as np
+import robustarms.eval.metrics as M
+# the toy: the largest RMS error of the episodes, a row of the table and nothing else
+M.METRICS = M.METRICS + (M.Metric("toy_peak_rms_deg", "peak RMS (°)", "largest episode RMS", M._max,
+                                  episode_key="rms_error_deg", curve=True, findings=True),)
+from robustarms.eval import compare, findings, intervals, results
+from robustarms.train import curves
+assert "toy_peak_rms_deg" in results.COLUMNS and {"toy_peak_rms_deg_lo", "toy_peak_rms_deg_hi"} <= set(results.WRITTEN)
+assert "toy_peak_rms_deg" in results.MD_COLUMNS and "toy_peak_rms_deg" in compare.TABLE
+assert "toy_peak_rms_deg" in curves.FIELDS and ("toy_peak_rms_deg", "peak RMS (°)", False) in findings.NUMBERS
+per_episode = {"rms_error_deg": np.array([0.1, 0.4, 0.2]), "success": np.array([True, True, False])}
+assert M.aggregate({**per_episode, **{k: np.zeros(3) for k in ("max_error_deg", "final_error_deg", "settle_time_s",
+                   "torque_rms", "control_energy", "l2_gain")}})["toy_peak_rms_deg"] == 0.4
+rows = results.read(sys.argv[1])  # written before the toy existed: read with the toy at its older files' value
+assert rows and all(r["toy_peak_rms_deg"] == "nan" for r in rows)
+assert results.to_csv(rows).splitlines()[0].split(",") == list(results.WRITTEN)
+print("ok")
+'''
+
+
+def test_a_metric_added_to_the_table_alone_reaches_every_column_table_and_curve():
+    """README's "Where to add a metric": one row of ``metrics.METRICS`` (and its per-episode value) is all
+    it takes; the CSV columns and intervals, leaderboard.md, compare's table, the learning curve and the
+    findings derive from it, and an older leaderboard file reads with the new column."""
+    out = subprocess.run([sys.executable, "-c", TOY_METRIC, str(ROOT / "leaderboard.csv")], capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]

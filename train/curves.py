@@ -5,7 +5,7 @@ through the same residual composition — on ``episodes`` episodes of the traini
 environment's own randomization with fixed seeds of the validation range
 (:data:`robustarms.seeds.VALIDATION`: 1 000 000, 1 000 001, …; a curve is what checkpoints and A/B
 are chosen on, so never the test seeds), on the batched env; the run folder gets
-``learning_curve.csv`` (steps, rms_error_deg, final_error_deg, success_rate) and
+``learning_curve.csv`` (steps and the metrics marked ``curve`` in :data:`robustarms.eval.metrics.METRICS`) and
 ``learning_curve.png``. A resumed run appends to its curve.
 """
 
@@ -15,9 +15,9 @@ import csv
 import os
 from pathlib import Path
 
-import numpy as np
+from robustarms.eval.metrics import aggregate, columns
 
-FIELDS = ("steps", "rms_error_deg", "final_error_deg", "success_rate")
+FIELDS = ("steps",) + columns(curve=True)
 
 
 def score(venv, policy, steps: float) -> dict:
@@ -26,9 +26,8 @@ def score(venv, policy, steps: float) -> dict:
     from robustarms.eval.rollout import rollout_batched
     from robustarms.seeds import VALIDATION
 
-    m = episode_metrics(rollout_batched(venv, policy, VALIDATION.seeds(venv.num_envs)))
-    return {"steps": float(steps), "rms_error_deg": float(np.mean(m["rms_error_deg"])),
-            "final_error_deg": float(np.mean(m["final_error_deg"])), "success_rate": float(np.mean(m["success"]))}
+    row = aggregate(episode_metrics(rollout_batched(venv, policy, VALIDATION.seeds(venv.num_envs))))
+    return {"steps": float(steps), **{c: row[c] for c in FIELDS[1:]}}
 
 
 def read_curve(path: Path) -> list[dict]:
