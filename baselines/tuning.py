@@ -33,10 +33,9 @@ SCARA_WEIGHTS = [(10.0, 1.0, 2.0, 50.0)]
 DEFAULT_WEIGHTS = (4.0, 1.0, 8.0, 1.0)
 
 # APA's actuation-redundant plan (plan="redundant", the paper's case 2) with the paper's case-2 weights
-# (4, 1, 4, 5) ends 6.96° off under the paper's disturbance with z = 0 (joint 3 swinging 514°) and 9.70° off
-# with the null space damped (joint 2 braked short: the soft loop lets the disturbance push it 12.7°);
+# [(4, 1, 4, 5), (4.5, 1, 4, 5)] ends 6.96° off under the paper's disturbance with z = 0 (joint 3 swinging
+# 514°) and 9.70° off with the null space damped (joint 2 braked short: the soft loop lets the disturbance push it 12.7°);
 # with DEFAULT_WEIGHTS on the redundant phase it ends 0.037° off, no joint travelling more than 59°.
-PAPER_WEIGHTS_APA_REDUNDANT = [(4.0, 1.0, 4.0, 5.0), (4.5, 1.0, 4.0, 5.0)]
 
 # keyed by (robot, configuration) or (robot, configuration, named plan); the longer key wins
 HINF_WEIGHTS = {("UArmII", c): w for c, w in PAPER_WEIGHTS.items()} | {

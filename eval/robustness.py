@@ -69,14 +69,8 @@ CATEGORIES = (
              lambda robot: [({}, {"pulses": a}, f"pulses {a:g} N·m") for a in np.array([1, 2, 4]) * robot.random_amplitude],
              seeded=True),
 )
-CATEGORY_NAMES = tuple(c.name for c in CATEGORIES)
 CATEGORY_COLUMNS = tuple(c.column for c in CATEGORIES)
 assert all(c.wrapper is None or c.wrapper in WRAPPERS for c in CATEGORIES)
-
-
-def suite(robot) -> dict[str, list[tuple[dict, dict, str]]]:
-    """Category name → its settings for ``robot``."""
-    return {c.name: c.settings(robot) for c in CATEGORIES}
 
 
 def robustness_suite(env_id: str, policy, env_kwargs: dict | None = None, repetitions: int = 2, seed: int = 0,

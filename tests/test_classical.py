@@ -8,13 +8,13 @@ integral design (the dissipation inequality), the projection and the adaptation 
 import gymnasium as gym
 import numpy as np
 import pytest
+from certificate import hinf_certificate
 
 import robustarms.envs as E
 from robustarms.baselines import HInfIntegralPolicy, hinf_integral_design, make_policy
 from robustarms.baselines.adaptive import AdaptivePolicy
 from robustarms.envs.batched import BatchedArmEnv
 from robustarms.envs.disturbances import PiecewiseConstant
-from robustarms.eval.certificate import hinf_certificate
 from robustarms.seeds import VALIDATION
 
 STATEFUL = ("pid", "hinf-i", "adaptive")

@@ -3,12 +3,12 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from certificate import hinf_certificate
 from helpers import run_episode, tracking_summary
 
 import robustarms.envs  # noqa: F401
 from robustarms.baselines import HInfPolicy, hinf_design, make_policy
 from robustarms.envs import Phase
-from robustarms.eval.certificate import hinf_certificate
 
 # (gamma, Q1, Q2, R, n) -> (T11, T12) printed in Siqueira & Terra, Section 5
 PAPER_T0 = [

@@ -1,4 +1,4 @@
-"""The H∞ certificate of Chen's law, measured in simulation (Siqueira & Terra, Section 4; docs/design.md §5).
+"""Test helper: the H∞ certificate of Chen's law, measured in simulation (Siqueira & Terra, Section 4; docs/design.md §5).
 
 On the nominal plant the closed loop is M_cc ż1 + (C_cc + R⁻¹) z1 = d, and the design guarantees
 ∫(x̃ᵀQx̃ + uᵀRu) dt ≤ γ² ∫dᵀd dt from x̃(0) = 0. Here d is observed: d = M_cc T11 Δ with Δ the
