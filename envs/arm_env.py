@@ -179,10 +179,11 @@ class ArmEnv(gym.Env):
 
         self.plan_table = PlanTable(self.plan, self.setpoint, n)
         self.duration = float(self.plan_table.end[-1] + hold_time)
-        self.episode_steps = int(math.ceil(self.duration / (timestep * self.frame_skip) - 1e-9))
-        if self.episode_steps > MAX_EPISODE_STEPS:  # the batched env and the metrics hold whole episodes
+        steps = math.ceil(self.duration / (timestep * self.frame_skip) - 1e-9) if self.duration < 1e12 else math.inf
+        if steps > MAX_EPISODE_STEPS:  # the batched env and the metrics hold whole episodes
             raise ValueError(f"hold_time={hold_time:g} s and the plan make an episode of {self.duration:g} s, "
-                             f"{self.episode_steps} control steps; at most {MAX_EPISODE_STEPS} are allowed")
+                             f"{steps:g} control steps; at most {MAX_EPISODE_STEPS} are allowed")
+        self.episode_steps = int(steps)
         self.physics = self.make_physics(self.plant_params, timestep)
         self.dt = self.physics.timestep * self.frame_skip
         self.layout = ObsLayout(n)

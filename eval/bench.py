@@ -24,8 +24,8 @@ import robustarms.envs as E
 from .provenance import machine
 
 UARM = "robustarms/UArmII-AAA-v1"
-# Sections a higher layer adds to bench.json: name → fn(tiny) → value (the training package registers
-# "train_steps_per_s"; this module never imports it).
+# Sections a higher layer adds to bench.json: name → fn(tiny) → value (the front door registers training's
+# "train_steps_per_s"; this module never imports train/).
 SECTIONS: dict = {}
 
 

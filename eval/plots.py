@@ -6,18 +6,11 @@ import os
 
 import numpy as np
 
+from robustarms.plotting import pyplot
+
 # two policies' error curves are said to (nearly) coincide when they stay within this share of the
 # larger one's peak, or within COINCIDE_DEG: one hides the other (Lin–Brandt under PD on the UArm II)
 COINCIDE_SHARE, COINCIDE_DEG = 0.15, 1e-2
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")  # files only; no display needed
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _phase_spans(t: np.ndarray, phase: np.ndarray) -> list[tuple[int, float, float]]:
@@ -71,7 +64,7 @@ def _legend_outside(ax, **kw) -> None:
 def episode_figure(rec: dict, i: int, title: str, path: str, plan=None) -> str:
     """One episode (index ``i`` of a rollout record) as a 4-panel PNG; returns ``path``. With the
     environment's ``plan``, phases are shaded and labelled with their controlled and locked joints."""
-    plt = _plt()
+    plt = pyplot()
     v = rec["valid"][i]
     t, phase = rec["time"][i][v], rec["phase"][i][v]
     n = rec["q"].shape[-1]
@@ -121,7 +114,7 @@ def coinciding(records: dict[str, dict], i: int) -> list[tuple[str, str, float]]
 def error_figure(records: dict[str, dict], i: int, title: str, path: str, plan=None) -> str:
     """Tracking error of the controlled joints, every policy overlaid, one panel per joint; policies
     whose curves coincide are said so in the legend."""
-    plt = _plt()
+    plt = pyplot()
     n = next(iter(records.values()))["q"].shape[-1]
     fig, axes = plt.subplots(n, 1, figsize=(9, 2.2 * n + 1.2), sharex=True, squeeze=False)
     same = coinciding(records, i)

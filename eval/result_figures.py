@@ -15,9 +15,9 @@ import os
 import numpy as np
 
 import robustarms.envs as E
+from robustarms.plotting import pyplot
 
 from . import results
-from .plots import _plt
 from .recipes import is_recipe, seeds_path
 
 COLOURS = {"analytic": "#1f77b4", "baseline": "#2ca02c", "rl": "#d62728", "residual": "#9467bd", "robust": "#8c564b"}
@@ -28,7 +28,7 @@ _f = results.as_float
 
 def forest(rows: list[dict], path: str, column: str = "rms_error_deg") -> str:
     """One panel per v1 id: every row's ``column`` with its interval, sorted, log scale; previews hollow."""
-    plt = _plt()
+    plt = pyplot()
     ids = [e for e in E.ENV_IDS if any(r["env_id"] == e for r in rows)]
     cols = 2 if len(ids) > 1 else 1
     rows_n = -(-len(ids) // cols)
@@ -83,7 +83,7 @@ def profile_runs(rows: list[dict]) -> dict[str, list[float]]:
 
 def performance_profile(rows: list[dict], path: str) -> str:
     """Fraction of runs with RMS / RMS(pd) ≤ τ against τ, one curve per policy name."""
-    plt = _plt()
+    plt = pyplot()
     runs = profile_runs(rows)
     kinds = {r["policy"]: r["kind"] for r in rows}
     taus = np.logspace(-3, 1, 400)

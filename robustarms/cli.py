@@ -18,6 +18,7 @@ import signal
 import sys
 
 from robustarms import __version__
+from robustarms.eval import bench
 from robustarms.eval import commands as eval_commands
 from robustarms.train import commands as train_commands
 
@@ -29,6 +30,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     eval_commands.add_commands(sub)
     train_commands.add_commands(sub)
+    bench.add_section("train_steps_per_s", train_commands.train_speed)  # training's figures in bench.json
     return parser
 
 

@@ -17,7 +17,8 @@ ROOT = Path(__file__).resolve().parents[1]
 AAA = "robustarms/UArmII-AAA-v0"
 LAYERS = ("envs", "baselines", "eval", "train")  # each may import only those before it
 # modules of the root package that every layer may use: leaves that import no layer themselves
-ROOT_LEAVES = ("robustarms.environment", "robustarms.extras", "robustarms.seeds")
+ROOT_LEAVES = ("robustarms.arguments", "robustarms.environment", "robustarms.extras", "robustarms.plotting",
+               "robustarms.seeds")
 
 
 class ZeroTorque:
@@ -104,7 +105,43 @@ def test_layers_read_in_one_direction(layer):
 @pytest.mark.parametrize("leaf", ROOT_LEAVES)
 def test_the_root_package_s_shared_modules_import_no_layer(leaf):
     ours = {m for m in _imports(ROOT / "robustarms" / f"{leaf.split('.')[1]}.py") if m.split(".")[0] == "robustarms"}
-    assert not ours, f"{leaf} imports {sorted(ours)}: every layer may import it, so it may import none of them"
+    assert ours <= set(ROOT_LEAVES), (f"{leaf} imports {sorted(ours - set(ROOT_LEAVES))}: every layer may import it, "
+                                      f"so it may import no layer (only other shared modules)")
+
+
+def _imported_names(path: Path) -> set[tuple[str, str]]:
+    """(module, name) of every ``from module import name`` of a source file, relative modules resolved."""
+    package = "robustarms." + path.parent.name
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                parent = package.rsplit(".", node.level - 1)[0] if node.level > 1 else package
+                base = f"{parent}.{base}" if base else parent
+            out |= {(base, a.name) for a in node.names}
+    return out
+
+
+def _layer(module: str) -> str:
+    return module.split(".")[1] if module.startswith("robustarms.") and module.count(".") else module
+
+
+SOURCES = sorted(p for d in LAYERS + ("robustarms",) for p in (ROOT / d).glob("*.py"))
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_no_private_name_and_no_subcommand_module_crosses_a_package(path):
+    """A package uses another's public names only, and another's subcommands module (its command-line
+    surface) only from the front door (``robustarms/cli.py``): train/ stands on its own."""
+    here = "robustarms" if path.parent.name == "robustarms" else path.parent.name
+    for module, name in _imported_names(path):
+        if not module.startswith("robustarms") or _layer(module) == here:
+            continue
+        assert not name.startswith("_"), f"{path.relative_to(ROOT)} imports the private {module}.{name}"
+        if path != ROOT / "robustarms" / "cli.py":
+            assert not (module.endswith(".commands") or name == "commands"), (
+                f"{path.relative_to(ROOT)} imports {module}.{name}: shared argument types are robustarms.arguments")
 
 
 def test_the_import_check_sees_a_forbidden_import(tmp_path):

@@ -3,8 +3,8 @@
 
 from __future__ import annotations
 
+from robustarms.arguments import HELP, check_address, positive_int, seed
 from robustarms.baselines import policy_names
-from robustarms.eval.commands import HELP, check_address, positive_int, seed
 from robustarms.extras import require
 
 
@@ -31,7 +31,8 @@ def cmd_sweep(args) -> int:
     return 0
 
 
-def _train_speed(tiny: bool):
+def train_speed(tiny: bool):
+    """``robustarms bench``'s training section (the front door registers it): steps per second of training."""
     try:
         import stable_baselines3  # noqa: F401
     except ImportError:
@@ -42,12 +43,8 @@ def _train_speed(tiny: bool):
 
 
 def add_commands(sub) -> None:
-    """Add train and sweep to the subparsers ``sub``, and the training speed to ``robustarms bench``."""
-    from robustarms.eval.bench import add_section
-
+    """Add train and sweep to the subparsers ``sub``."""
     from . import ALGOS
-
-    add_section("train_steps_per_s", _train_speed)
 
     p = sub.add_parser("train", help="train a stable-baselines3 agent (PPO, SAC, TD3; residual over an analytic law)",
                        formatter_class=HELP)

@@ -16,6 +16,7 @@ import os
 from pathlib import Path
 
 from robustarms.eval.metrics import aggregate, columns
+from robustarms.plotting import pyplot
 
 FIELDS = ("steps",) + columns(curve=True)
 
@@ -39,15 +40,13 @@ def read_curve(path: Path) -> list[dict]:
 
 def write_curve(folder: Path, rows: list[dict], title: str) -> None:
     """``learning_curve.csv`` and ``learning_curve.png`` of ``rows`` in ``folder``."""
-    from robustarms.eval.plots import _plt
-
     tmp = folder / ".learning_curve.csv.tmp"
     with open(tmp, "w", newline="", encoding="utf-8") as f:
         w = csv.DictWriter(f, fieldnames=FIELDS)
         w.writeheader()
         w.writerows(rows)
     os.replace(tmp, folder / "learning_curve.csv")
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 3.6))
     steps = [r["steps"] for r in rows]
     ax.plot(steps, [r["rms_error_deg"] for r in rows], marker="o", ms=3, label="RMS tracking error")

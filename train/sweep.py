@@ -123,7 +123,7 @@ def load_sweep(path: str) -> dict:
     spec.setdefault("out", "runs/sweep")
     spec.setdefault("leaderboard", os.path.join(spec["out"], "leaderboard.csv"))
     spec["eval"] = {"seed": VALIDATION.start, **_check_eval(path, spec)}
-    from robustarms.eval.commands import check_distinct
+    from robustarms.arguments import check_distinct
 
     check_distinct({"the sweep's leaderboard": spec["leaderboard"]},
                    {"the sweep file": path, "its hyperparams file": spec.get("hyperparams")})
@@ -209,8 +209,8 @@ def sweep(path: str, backend: str = "local", workers: int | None = None, address
     with ``reused``: evaluated from an existing run of the same configuration)."""
     from tqdm.auto import tqdm
 
+    from robustarms.arguments import check_writable
     from robustarms.eval import results as lb
-    from robustarms.eval.commands import check_writable
     from robustarms.eval.parallel import BACKENDS, check_ray, run_jobs
 
     if backend not in BACKENDS:
