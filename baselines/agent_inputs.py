@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from robustarms.envs.arm_env import ObsLayout
+from robustarms.envs.observation import ObsLayout
 
 FEATURES = ("raw", "error", "error_integral", "error_fine")
 FINE_SCALE = np.radians(0.5)  # rad: the error_fine feature's width

@@ -18,6 +18,7 @@ import os
 import numpy as np
 
 from robustarms.environment import settle_numba_cache
+from robustarms.envs.observation import CONTROLLED, Q_REF, QD, QD_REF, QDD_REF, Q
 
 try:
     from numba import njit
@@ -167,7 +168,8 @@ def _hinf_rows(obs, integral, n, model, structure, damping, T11, T12, T11_inv, R
     out = np.empty((obs.shape[0], n))
     for b in range(obs.shape[0]):
         x = obs[b]
-        out[b] = _hinf_torques(x[:n], x[n:2 * n], x[2 * n:3 * n], x[3 * n:4 * n], x[4 * n:5 * n], integral[b], model,
+        out[b] = _hinf_torques(x[Q * n:QD * n], x[QD * n:Q_REF * n], x[Q_REF * n:QD_REF * n], x[QD_REF * n:QDD_REF * n],
+                               x[QDD_REF * n:CONTROLLED * n], integral[b], model,
                                structure, damping, T11, T12, T11_inv, R_inv, T11_inv_T12, T13, T11_inv_T13)
     return out
 
@@ -177,8 +179,9 @@ def _linear_rows(obs, integral, n, model, structure, damping, Gp, Gd, Gi):
     out = np.empty((obs.shape[0], n))
     for b in range(obs.shape[0]):
         x = obs[b]
-        out[b] = _linear_torques(x[:n], x[n:2 * n], x[2 * n:3 * n], x[3 * n:4 * n], x[4 * n:5 * n], integral[b], model,
-                                 structure, damping, Gp, Gd, Gi)
+        out[b] = _linear_torques(x[Q * n:QD * n], x[QD * n:Q_REF * n], x[Q_REF * n:QD_REF * n],
+                                 x[QD_REF * n:QDD_REF * n],
+                                 x[QDD_REF * n:CONTROLLED * n], integral[b], model, structure, damping, Gp, Gd, Gi)
     return out
 
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import copy
 import math
-from dataclasses import dataclass
 
 import gymnasium as gym
 import numpy as np
@@ -22,6 +21,7 @@ from robustarms.environment import check_rendering
 from .disturbances import make_disturbance
 from .disturbances import paper_joints as joints_of_paper_signals
 from .nominal import NominalModel
+from .observation import OBS_FIELDS, ObsLayout  # noqa: F401  (re-exported: robustarms.envs.arm_env.ObsLayout)
 from .params import ArmParams, Robot
 from .physics import ArmPhysics
 from .plans import Phase, validate_plan
@@ -35,44 +35,12 @@ VERSIONS = {
 }
 LATEST = max(VERSIONS)
 
-OBS_FIELDS = ("q", "qd", "q_ref", "qd_ref", "qdd_ref", "controlled", "locked", "phase", "progress")
 RESET_OPTIONS = ("load", "q0", "disturbance")
 
 
 MAX_FRAME_SKIP = 1000  # physics steps per control step (1 µs at the UArm II's 5 ms period)
 MAX_EPISODE_STEPS = 1_000_000  # control steps per episode (83 min at 5 ms); episodes are held whole
 _RUN = np.ones(1, bool)  # the single env's one instance always runs (read-only)
-
-
-@dataclass(frozen=True)
-class ObsLayout:
-    """Where each quantity sits in the flat observation vector of an n-joint arm.
-
-    ``q, qd, q_ref, qd_ref, qdd_ref`` (rad, rad/s, rad/s²), the ``controlled`` and ``locked`` joint
-    masks (0/1), then the phase index and the phase's progress in [0, 1].
-    """
-
-    n: int
-
-    @property
-    def size(self) -> int:
-        return 7 * self.n + 2
-
-    @property
-    def slices(self) -> dict[str, slice]:
-        n = self.n
-        out = {f: slice(i * n, (i + 1) * n) for i, f in enumerate(OBS_FIELDS[:7])}
-        out["phase"] = slice(7 * n, 7 * n + 1)
-        out["progress"] = slice(7 * n + 1, 7 * n + 2)
-        return out
-
-    def split(self, obs) -> dict[str, np.ndarray]:
-        """Views of a single ``(size,)`` or batched ``(B, size)`` observation by field name."""
-        obs = np.asarray(obs)
-        if obs.ndim not in (1, 2) or obs.shape[-1] != self.size:
-            raise ValueError(f"observation: expected shape ({self.size},) or (B, {self.size}) for a "
-                             f"{self.n}-joint arm but found {obs.shape}")
-        return {k: obs[..., s] for k, s in self.slices.items()}
 
 
 # Magnitudes no arm has: refused rather than simulated into overflow or a 28 GiB frame buffer. Each bound is

@@ -20,6 +20,7 @@ import numpy as np
 from gymnasium.error import ResetNeeded
 
 from . import task_kernel as kernel
+from .observation import ObsLayout
 from .plans import Phase, departure_profile, quintic_profile
 
 TERMS = ("reward_tracking", "reward_velocity", "reward_torque", "reward_divergence")  # info keys, in this order
@@ -142,6 +143,7 @@ class Task:
     def __init__(self, table: PlanTable, num: int, dt: float, episode_steps: int, active, torque_limits, weights: dict,
                  divergence_penalty: float, max_speed: float, reference: str = "measured"):
         self.table, self.num, self.n, self.dt = table, int(num), table.n, float(dt)
+        self.layout = ObsLayout(self.n)
         self.episode_steps = int(episode_steps)
         self.active, self.torque_limits = np.asarray(active, bool), np.asarray(torque_limits, float)
         self._active_idx = np.flatnonzero(self.active)
@@ -287,7 +289,7 @@ class Task:
         return r[:, :n], r[:, n:2 * n], r[:, 2 * n:]
 
     def _keep_reference(self, obs: np.ndarray) -> None:
-        self._ref_now = obs[:, 2 * self.n:5 * self.n].copy()  # a copy: the caller may change its observation
+        self._ref_now = obs[:, self.layout.span("q_ref", "qdd_ref")].copy()  # a copy: the caller may change its observation
 
     def observation(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """(N, 7n + 2): q, q̇, the reference, the controlled and locked masks, phase index, progress."""
@@ -298,9 +300,9 @@ class Task:
 
     def errors(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(q − q_ref, q̇ − q̇_ref) on the controlled joints, zero elsewhere, from observations (N, obs)."""
-        n, ctrl = self.n, self._ctrl
-        return (np.where(ctrl, obs[:, :n] - obs[:, 2 * n:3 * n], 0.0),
-                np.where(ctrl, obs[:, n:2 * n] - obs[:, 3 * n:4 * n], 0.0))
+        s, ctrl = self.layout.slices, self._ctrl
+        return (np.where(ctrl, obs[:, s["q"]] - obs[:, s["q_ref"]], 0.0),
+                np.where(ctrl, obs[:, s["qd"]] - obs[:, s["qd_ref"]], 0.0))
 
     def diverged(self, q: np.ndarray, qd: np.ndarray, stable: np.ndarray) -> np.ndarray:
         """(N,) an unstable MuJoCo state, a non-finite state or a joint speed above ``max_speed``."""
@@ -318,7 +320,7 @@ class Task:
         if not self.compiled:
             return self.outcome_numpy(q, qd, a, stable, run)
         N = len(q)
-        obs, terms, flags, e = np.empty((N, 7 * self.n + 2)), np.empty((5, N)), np.empty((2, N), bool), np.empty((N, self.n))
+        obs, terms, flags, e = np.empty((N, self.layout.size)), np.empty((5, N)), np.empty((2, N), bool), np.empty((N, self.n))
         kernel.outcome(q, qd, a, np.asarray(stable, bool), run, self.time, self.step_count, self.phase, self._masks,
                        self._ref, self._timing, self._params, obs, terms, flags, e)
         self._keep_reference(obs)

@@ -22,6 +22,7 @@ import numpy as np
 
 from robustarms.environment import settle_numba_cache
 
+from .observation import CONTROLLED, PHASE, Q_REF, QD, QD_REF, QDD_REF, Q
 from .plans import departure_profile, quintic_profile
 
 try:
@@ -102,24 +103,24 @@ def _outcome(q, qd, a, stable, run, time, step_count, phase, masks, ref, timing,
         row = obs[i]
         for j in range(n):
             base, span, v = ref[i, 0, j], ref[i, 1, j], ref[i, 2, j]
-            row[j], row[n + j] = q[i, j], qd[i, j]
-            row[2 * n + j], row[3 * n + j], row[4 * n + j] = base + span * s, span * ds, span * dds
+            row[Q * n + j], row[QD * n + j] = q[i, j], qd[i, j]
+            row[Q_REF * n + j], row[QD_REF * n + j], row[QDD_REF * n + j] = base + span * s, span * ds, span * dds
             if measured:
-                row[2 * n + j] += v * g
-                row[3 * n + j] += v * dg
-                row[4 * n + j] += v * ddg
-        for j in range(2 * n):
-            row[5 * n + j] = masks[i, j]
-        row[7 * n], row[7 * n + 1] = phase[i], tau
+                row[Q_REF * n + j] += v * g
+                row[QD_REF * n + j] += v * dg
+                row[QDD_REF * n + j] += v * ddg
+        for j in range(2 * n):  # the controlled, then the locked mask
+            row[CONTROLLED * n + j] = masks[i, j]
+        row[PHASE * n], row[PHASE * n + 1] = phase[i], tau  # the phase index, its progress
         if diverged:
-            for j in range(7 * n + 2):
+            for j in range(row.shape[0]):
                 x = row[j]
                 row[j] = 0.0 if np.isnan(x) else (1e6 if x == np.inf else (-1e6 if x == -np.inf else x))
         track = vel = 0.0
         for j in range(n):
             on = masks[i, j] > 0.5
-            e[i, j] = row[j] - row[2 * n + j] if on else 0.0
-            ed = row[n + j] - row[3 * n + j] if on else 0.0
+            e[i, j] = row[Q * n + j] - row[Q_REF * n + j] if on else 0.0
+            ed = row[QD * n + j] - row[QD_REF * n + j] if on else 0.0
             track += e[i, j] ** 2
             vel += ed**2
         effort = 0.0

@@ -9,6 +9,7 @@ import robustarms  # noqa: F401
 from robustarms.baselines import sb3_predict
 from robustarms.baselines.agent_inputs import AgentInputs, AgentPolicy
 from robustarms.envs.batched import BatchedArmEnv
+from robustarms.envs.observation import ObsLayout
 
 pytest.importorskip("stable_baselines3")
 
@@ -56,7 +57,7 @@ def test_the_error_integral_sums_e_dt_and_restarts_at_an_episodes_first_observat
 def test_without_the_progress_input_only_the_progress_entry_is_zero_and_the_integral_still_restarts(features):
     env, seq = _obs_after(AAA, 40)
     with_p, without = AgentInputs(3, features, dt=env.dt), AgentInputs(3, features, dt=env.dt, progress=False)
-    p = 7 * 3 + 1  # the progress entry (ObsLayout)
+    p = ObsLayout(3).slices["progress"].start
     for obs in seq + [seq[0]]:  # ends on a first observation: the integral restarts in both
         before = obs.copy()
         x, y = with_p.transform(obs), without.transform(obs)

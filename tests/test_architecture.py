@@ -1,6 +1,7 @@
 """The house rules a newcomer relies on: one policy registry, one-way layers, one front door."""
 
 import ast
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -215,3 +216,21 @@ def test_a_metric_added_to_the_table_alone_reaches_every_column_table_and_curve(
     out = subprocess.run([sys.executable, "-c", TOY_METRIC, str(ROOT / "leaderboard.csv")], capture_output=True,
                          text=True, timeout=120)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+OBS_ARITHMETIC = re.compile(r"\b(obs|row|x|observation)\[[^\]]*\b[1-7] \* (self\.)?n\b|// 7\b|7 \* (self\.)?n \+ 2")
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_observations_are_read_by_name_not_by_index_arithmetic(path):
+    """``ObsLayout`` and the block indices of envs/observation.py name every field; an observation read
+    as ``row[2 * n + j]`` (or its size as ``7 * n + 2``) elsewhere breaks silently when the layout changes."""
+    if path.name == "observation.py":
+        return
+    bad = [f"{i}: {line.strip()}" for i, line in enumerate(path.read_text().splitlines(), 1) if OBS_ARITHMETIC.search(line)]
+    assert not bad, f"{path.relative_to(ROOT)} reads observations by index arithmetic: {bad}"
+
+
+def test_the_index_arithmetic_check_sees_it():
+    assert OBS_ARITHMETIC.search("e = row[j] - row[2 * n + j]") and OBS_ARITHMETIC.search("n = (size - 2) // 7")
+    assert not OBS_ARITHMETIC.search("row[Q_REF * n + j]")

@@ -28,6 +28,7 @@ import yaml
 import robustarms.envs as E
 from robustarms.baselines import policy_names
 from robustarms.baselines.agent_inputs import AgentInputs
+from robustarms.envs.observation import ObsLayout
 
 from . import ALGOS
 from .residual import DEFAULT_SCALE, check_scale
@@ -278,7 +279,7 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
 
         venv = DummyVecEnv([make] * n_envs)
     venv.seed(seed)
-    n = (venv.observation_space.shape[0] - 2) // 7
+    n = ObsLayout.of_size(venv.observation_space.shape[0]).n
     if reward is not None and any(v for k, v in check_reward(reward).items() if k != "bonus_width_deg"):
         venv = TrainingReward(venv, n, reward, action_repeat)
     if features != "raw" or not progress_input:
