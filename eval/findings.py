@@ -73,8 +73,28 @@ def findings(rows: list[dict]) -> list[dict]:
     return out
 
 
+def summary(rows: list[dict]) -> str:
+    """The findings in a few sentences, counted from the rows (so that no number in the prose goes stale)."""
+    found = findings(rows)
+    v1 = [r for r in rows if r["env_id"] in E.ENV_IDS]
+    learned = [r for r in v1 if r["kind"] in AGENT_KINDS]
+    recipes = [r for r in learned if str(r.get("preview")) not in ("1", "True")]
+    with_recipe = [e.split("/")[-1] for e in E.ENV_IDS if any(r["env_id"] == e for r in recipes)]
+    ranked = [f for f in found if f["verdict"] in ("classical", "learned", "overlap")]
+    count = {v: sum(f["verdict"] == v for f in ranked) for v in ("classical", "learned", "overlap")}
+    per = "; ".join(f"{what}: {sum(f['verdict'] == 'classical' for f in ranked if f['number'] == what)} classical, "
+                    f"{sum(f['verdict'] == 'learned' for f in ranked if f['number'] == what)} learned, "
+                    f"{sum(f['verdict'] == 'overlap' for f in ranked if f['number'] == what)} overlap"
+                    for _, what, _ in NUMBERS)
+    return (f"The v1 rows: {len(v1)}, of which {len(learned)} learned ({len(recipes)} recipes of >= 5 training seeds, "
+            f"{len(learned) - len(recipes)} single-seed previews). Ids with a learned recipe: "
+            f"{', '.join(with_recipe) or 'none yet'}. Of their {len(ranked)} (id, number) comparisons the best classical "
+            f"row is better with the intervals apart in {count['classical']}, the best learned recipe in "
+            f"{count['learned']}, and the intervals overlap in {count['overlap']} ({per}).\n")
+
+
 def to_markdown(rows: list[dict]) -> str:
-    lines = ["| id | number | best classical row | best learned recipe | better (95 % intervals apart) "
+    lines = [summary(rows), "| id | number | best classical row | best learned recipe | better (95 % intervals apart) "
              "| best single-seed preview (not ranked) |", "|---|---|---|---|---|---|"]
     for f in findings(rows):
         c = _cell(f["classical"], f["column"]) if f["classical"] else "–"

@@ -100,6 +100,7 @@ def run_leaderboard(out: str = "leaderboard.csv", envs: list[str] | None = None,
         if is_recipe(e, p):
             recipe_row(e, p, settings)
     if readme is not None:
+        check_readme(readme)
         _check_readme_keeps_rows(readme, out, {(e, p) for e, p, _ in todo})
     workers = max(1, min(workers or os.cpu_count() or 1, len(todo)))
     start = time.perf_counter()
@@ -152,21 +153,30 @@ def seeds_per_row(rows: list[dict]) -> dict[str, dict[str, int]]:
     return out
 
 
-def _readme_parts(path: str) -> tuple[str, str]:
-    """The text before the begin marker and after the end marker of ``path``."""
+def _text(path: str) -> str:
     with open(path, encoding="utf-8") as f:
-        text = f.read()
-    if README_BEGIN not in text or README_END not in text:
-        raise ValueError(f"{path}: no {README_BEGIN} … {README_END} markers to put the table between")
-    head, rest = text.split(README_BEGIN, 1)
-    return head, rest.split(README_END, 1)[1]
+        return f.read()
+
+
+def _has(text: str, begin: str, end: str) -> bool:
+    return begin in text and end in text
+
+
+def check_readme(path: str) -> None:
+    """A README takes the findings (its findings markers), the whole table (its leaderboard markers), or
+    both; one with neither is refused before any work."""
+    text = _text(path)
+    if not (_has(text, README_BEGIN, README_END) or _has(text, FINDINGS_BEGIN, FINDINGS_END)):
+        raise ValueError(f"{path}: no {FINDINGS_BEGIN} … {FINDINGS_END} markers (the findings) and no "
+                         f"{README_BEGIN} … {README_END} markers (the whole table) to write between")
 
 
 def readme_rows(path: str) -> set[tuple[str, str]]:
-    """The (env_id, policy) keys of the table between the README's markers."""
-    _, _ = _readme_parts(path)
-    with open(path, encoding="utf-8") as f:
-        table = f.read().split(README_BEGIN, 1)[1].split(README_END, 1)[0]
+    """The (env_id, policy) keys of the table between the README's leaderboard markers (none without them)."""
+    text = _text(path)
+    if not _has(text, README_BEGIN, README_END):
+        return set()
+    table = text.split(README_BEGIN, 1)[1].split(README_END, 1)[0]
     lines = [line for line in table.splitlines() if line.startswith("|")][2:]  # past the header and its rule
     cells = [[c.strip() for c in line.strip("|").split("|")] for line in lines]
     return {("robustarms/" + c[0], c[1]) for c in cells if len(c) >= 2}
@@ -184,15 +194,19 @@ def _check_readme_keeps_rows(readme: str, out: str, new: set) -> None:
                          f"leaderboard as --out (its other rows are kept) or leave out --readme")
 
 
+def _write_between(path: str, begin: str, end: str, table: str) -> None:
+    """``table`` between the markers of ``path``, where it has them (the rest of the file unchanged)."""
+    text = _text(path)
+    if _has(text, begin, end):
+        head, rest = text.split(begin, 1)
+        results.atomic_write(path, f"{head}{begin}\n{table}{end}{rest.split(end, 1)[1]}")
+
+
 def write_readme_table(path: str, table: str) -> None:
-    head, tail = _readme_parts(path)
-    results.atomic_write(path, f"{head}{README_BEGIN}\n{table}{README_END}{tail}")
+    """The whole Markdown table between the README's leaderboard markers, where it has them."""
+    _write_between(path, README_BEGIN, README_END, table)
 
 
 def write_readme_findings(path: str, table: str) -> None:
     """The findings table between the README's findings markers, where it has them."""
-    with open(path, encoding="utf-8") as f:
-        text = f.read()
-    if FINDINGS_BEGIN in text and FINDINGS_END in text:
-        head, rest = text.split(FINDINGS_BEGIN, 1)
-        results.atomic_write(path, f"{head}{FINDINGS_BEGIN}\n{table}{FINDINGS_END}{rest.split(FINDINGS_END, 1)[1]}")
+    _write_between(path, FINDINGS_BEGIN, FINDINGS_END, table)

@@ -36,3 +36,31 @@ def test_a_number_without_an_interval_counts_as_its_point():
     pid = {**_row("pid", "baseline", 0.02, "nan", "nan")}
     assert _rms_verdict([pid, _row("r", "residual", 0.07, 0.05, 0.09, 5)])["verdict"] == "classical"
     assert _rms_verdict([pid, _row("r", "residual", 0.07, 0.01, 0.09, 5)])["verdict"] == "overlap"
+
+
+def test_the_summary_counts_what_the_table_says():
+    rows = [_row("pid", "baseline", 0.02, 0.018, 0.022), _row("ppo", "rl", 0.001, 0.0009, 0.0011, 1, 1),
+            _row("sac", "rl", 0.5, 0.4, 0.6, 5)]
+    text = findings.summary(rows)
+    assert "The v1 rows: 3, of which 2 learned (1 recipes of >= 5 training seeds, 1 single-seed previews)" in text
+    assert "Ids with a learned recipe: UArmII-AAA-v1." in text
+    # only RMS has numbers in these rows: the other four numbers have no row on either side
+    assert "Of their 1 (id, number) comparisons the best classical row is better with the intervals apart in 1" in text
+    assert "RMS error (°): 1 classical, 0 learned, 0 overlap" in text
+    assert findings.to_markdown(rows).startswith(text)
+
+
+def test_the_readme_headline_holds_on_the_committed_leaderboard():
+    """README's headline — on every UArm II id with a learned recipe a classical law's RMS interval is clear
+    of (below) the recipe's — checked against leaderboard.csv, so a new recipe that beats it fails here
+    until the sentence is rewritten."""
+    from pathlib import Path
+
+    from robustarms.eval import results
+
+    root = Path(__file__).resolve().parents[1]
+    assert "**Headline.** On every UArm II id with a learned recipe, a classical law" in (root / "README.md").read_text()
+    rows = results.read(str(root / "leaderboard.csv"))
+    rms = [f for f in findings.findings(rows) if f["column"] == "rms_error_deg" and "UArmII" in f["env_id"]
+           and f["learned"] is not None]
+    assert len(rms) >= 4 and all(f["verdict"] == "classical" for f in rms), [(f["env_id"], f["verdict"]) for f in rms]

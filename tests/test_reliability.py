@@ -141,13 +141,17 @@ def test_a_symlink_is_the_same_file_and_writes_follow_it(tmp_path, capsys):
 
 
 def test_a_subset_leaderboard_cannot_drop_the_readme_s_rows(tmp_path, capsys):
-    readme = tmp_path / "README.md"
-    readme.write_text((ROOT / "README.md").read_text(encoding="utf-8"), encoding="utf-8")
+    from robustarms.eval.leaderboard import README_BEGIN, README_END
+
+    readme = tmp_path / "README.md"  # a README that shows the whole table (leaderboard.md between its markers)
+    readme.write_text(f"# x\n{README_BEGIN}\n{(ROOT / 'leaderboard.md').read_text(encoding='utf-8')}{README_END}\n",
+                      encoding="utf-8")
     before = readme.read_text()
     assert main(["leaderboard", "--envs", A, "--policies", "pd", "--out", str(tmp_path / "fresh.csv"), "--readme",
                  str(readme)]) == 2
     err = capsys.readouterr().err
-    rows = len(readme_rows(str(ROOT / "README.md")))  # every README row but the one pd row on A that fresh.csv will hold
+    rows = len(readme_rows(str(readme)))  # every row of its table but the one pd row on A that fresh.csv will hold
+    assert rows > 100
     assert f"its table has {rows - 1} rows that" in err and readme.read_text() == before
     assert not (tmp_path / "fresh.csv").exists()
 
