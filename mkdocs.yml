@@ -10,6 +10,7 @@ nav:
   - Evaluation: evaluation.md
   - Seeds and intervals: seeds.md
   - Training: training.md
+  - Hyperparameters (the A/B history): hyperparameters.md
   - Speed: speed.md
   - Design notes: design.md
   - Results of 2026-12-18 (superseded): results_2026-12-18.md
