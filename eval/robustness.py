@@ -18,7 +18,7 @@ one batch per step.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
@@ -42,32 +42,42 @@ class Category:
     wrapper: str | None
     settings: Callable
     seeded: bool
+    # the robust kind's training draws (train/robust.py): keyword → (low, high, "plant" | "perturbation"),
+    # spanning this category's levels; ``per_robot``: in multiples of the robot's random-disturbance bound
+    ranges: dict = field(default_factory=dict)
+    per_robot: bool = False
 
     @property
     def column(self) -> str:
         return f"robustness_{self.name}"
 
 
+MODEL_SCALES = (0.75, 1.25)  # mass, inertia and friction, times the nominal values
+
+
 def _model(robot):
-    out = [({f"{k}_scale": s}, {}, f"{k}_scale={s}") for k in ("mass", "inertia", "friction") for s in (0.75, 1.25)]
+    out = [({f"{k}_scale": s}, {}, f"{k}_scale={s}") for k in ("mass", "inertia", "friction") for s in MODEL_SCALES]
     return out + [({"load": e}, {}, f"load={e}") for e in (0.0, 0.5, 1.0)]
 
 
-def _levels(key: str, levels, label: str):
-    return lambda robot: [({}, {key: v}, label.format(v)) for v in levels]
+def _leveled(name: str, key: str, levels: tuple, label: str, seeded: bool, per_robot: bool = False) -> Category:
+    """A category of one perturbation at ``levels`` (its training range: from none to the largest level)."""
+    def settings(robot):
+        scale = robot.random_amplitude if per_robot else 1.0
+        return [({}, {key: v * scale if per_robot else v}, label.format(v * scale)) for v in levels]
+    return Category(name, key, settings, seeded, {key: (0.0, float(max(levels)), "perturbation")}, per_robot)
 
 
 # Levels in physical units; torque noise as a fraction of the torque limit; pulse amplitudes in
 # multiples of the robot's ``random`` disturbance bound.
 CATEGORIES = (
-    Category("model", None, _model, seeded=False),
-    Category("velocity_noise", "velocity_std", _levels("velocity_std", (0.01, 0.03, 0.1), "std={} rad/s"), seeded=True),
-    Category("torque_noise", "torque_std", _levels("torque_std", (0.01, 0.03, 0.1), "std={} of limit"), seeded=True),
-    Category("actuator_lag", "lag_tau", _levels("lag_tau", (0.005, 0.01, 0.02), "tau={} s"), seeded=False),
-    Category("delay", "delay", _levels("delay", (0.005, 0.01, 0.02), "delay={} s"), seeded=False),
-    Category("torque_pulses", "pulses",
-             lambda robot: [({}, {"pulses": a}, f"pulses {a:g} N·m") for a in np.array([1, 2, 4]) * robot.random_amplitude],
-             seeded=True),
+    Category("model", None, _model, seeded=False,
+             ranges={f"{k}_scale": (*MODEL_SCALES, "plant") for k in ("mass", "inertia", "friction")}),
+    _leveled("velocity_noise", "velocity_std", (0.01, 0.03, 0.1), "std={} rad/s", seeded=True),
+    _leveled("torque_noise", "torque_std", (0.01, 0.03, 0.1), "std={} of limit", seeded=True),
+    _leveled("actuator_lag", "lag_tau", (0.005, 0.01, 0.02), "tau={} s", seeded=False),
+    _leveled("delay", "delay", (0.005, 0.01, 0.02), "delay={} s", seeded=False),
+    _leveled("torque_pulses", "pulses", (1, 2, 4), "pulses {:g} N·m", seeded=True, per_robot=True),
 )
 CATEGORY_COLUMNS = tuple(c.column for c in CATEGORIES)
 assert all(c.wrapper is None or c.wrapper in WRAPPERS for c in CATEGORIES)

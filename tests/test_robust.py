@@ -30,6 +30,28 @@ def test_draws_fall_in_their_declared_ranges_with_the_given_probability_and_are_
     assert draw_perturbation(np.random.default_rng(1), 0.0, 0.1) == ({}, {})
 
 
+def test_the_training_ranges_are_the_robustness_suite_s_levels_spanned():
+    """RANGES is read from the suite's categories (one definition): every level the suite scores lies in
+    the range the robust kind trains on, whose top is the largest level; the draw order stays as shipped."""
+    from robustarms.envs import UARM2
+    from robustarms.eval.robustness import CATEGORIES
+
+    assert list(RANGES) == ["mass_scale", "inertia_scale", "friction_scale", "velocity_std", "torque_std", "lag_tau",
+                            "delay", "pulses"]  # the order of the draws the shipped robust agents trained with
+    for c in CATEGORIES:
+        for plant, spec, _ in c.settings(UARM2):
+            for key, level in {**plant, **spec}.items():
+                if key == "load":  # the env's own randomization covers the load
+                    continue
+                low, high, _ = RANGES[key]
+                scale = UARM2.random_amplitude if c.per_robot else 1.0
+                assert low * scale <= level <= high * scale, (c.name, key, level)
+        levels = [v for _, spec, _ in c.settings(UARM2) for v in spec.values()]
+        if levels:
+            key = next(iter(c.ranges))
+            assert RANGES[key][1] * (UARM2.random_amplitude if c.per_robot else 1.0) == pytest.approx(max(levels))
+
+
 def test_a_randomized_episode_is_seeded_and_runs_on_the_drawn_plant_and_perturbations():
     env = RandomizedEnv(AAA, probability=1.0)  # everything drawn
     obs, info = env.reset(seed=3)

@@ -26,18 +26,13 @@ import gymnasium as gym
 import numpy as np
 
 from robustarms.eval.perturbations import perturb
+from robustarms.eval.robustness import CATEGORIES
 
-# name → (low, high, what it is): plant keywords (multiplying the nominal values) and perturb() levels
-RANGES = {
-    "mass_scale": (0.75, 1.25, "plant"),
-    "inertia_scale": (0.75, 1.25, "plant"),
-    "friction_scale": (0.75, 1.25, "plant"),
-    "velocity_std": (0.0, 0.1, "perturbation"),  # rad/s
-    "torque_std": (0.0, 0.1, "perturbation"),  # of the torque limit
-    "lag_tau": (0.0, 0.02, "perturbation"),  # s
-    "delay": (0.0, 0.02, "perturbation"),  # s
-    "pulses": (0.0, 4.0, "perturbation"),  # multiples of the robot's random-disturbance bound (N·m)
-}
+# name → (low, high, what it is): plant keywords (multiplying the nominal values) and perturb() levels, read
+# from the robustness suite's categories (each spans its levels); PER_ROBOT ones in multiples of the robot's
+# random-disturbance bound (N·m)
+RANGES = {k: v for c in CATEGORIES for k, v in c.ranges.items()}
+PER_ROBOT = {k for c in CATEGORIES if c.per_robot for k in c.ranges}
 ROBUST_KEYS = {"probability": 0.5, "adversary_every": 100000, "adversary_fraction": 0.25, "population": 8,
                "iterations": 2}
 
@@ -66,7 +61,7 @@ def draw_perturbation(rng: np.random.Generator, probability: float, random_ampli
     for name, (low, high, what) in RANGES.items():
         chosen, u = rng.random() < probability, rng.uniform(low, high)
         if chosen:
-            value = float(u * random_amplitude) if name == "pulses" else float(u)
+            value = float(u * random_amplitude) if name in PER_ROBOT else float(u)
             (plant if what == "plant" else spec)[name] = value
     return plant, spec
 
