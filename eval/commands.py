@@ -257,11 +257,9 @@ def kwarg_option(p) -> None:
                    help="environment keyword argument, repeatable (e.g. load=0.0, disturbance=paper)")
 
 
-def add_commands(sub) -> None:
-    """Add compare, eval, leaderboard, tune, site and bench to the subparsers ``sub``."""
+def _add_compare(sub, names: str) -> None:
     from .compare import DEFAULT_ENV
 
-    names = ", ".join(policy_names())
     p = sub.add_parser("compare", help="several policies on one environment: table, compare.csv, figures",
                        formatter_class=HELP)
     p.add_argument("--env", default=DEFAULT_ENV, help="environment id")
@@ -280,6 +278,8 @@ def add_commands(sub) -> None:
     common(p, 5)
     p.set_defaults(func=cmd_compare)
 
+
+def _add_eval(sub, names: str) -> None:
     p = sub.add_parser("eval", help="every metric of one (environment, policy) pair", formatter_class=HELP)
     p.add_argument("--env", required=True, help="environment id (e.g. robustarms/UArmII-AAA-v1)")
     p.add_argument("--policy", required=True, help=f"{names}, a shipped agent's name or the path of a saved SB3 model")
@@ -295,10 +295,14 @@ def add_commands(sub) -> None:
                                     f"the leaderboard scores the test range from {TEST.start})")
     p.set_defaults(func=cmd_eval)
 
+
+def _add_leaderboard(sub, names: str) -> None:
     p = sub.add_parser("leaderboard", help="every environment × every policy into a CSV", formatter_class=HELP)
     p.add_argument("--out", default="leaderboard.csv", help="the CSV (rows of the same key are replaced)")
     p.add_argument("--markdown", default=None, help="also write the Markdown table here")
-    p.add_argument("--readme", default=None, help="put the Markdown table between the README's leaderboard markers")
+    p.add_argument("--readme", default=None,
+                   help="write the findings between this README's findings markers (and the whole table between its "
+                        "leaderboard markers, where it has them)")
     p.add_argument("--envs", default=None, help="comma-separated ids (default: all)")
     p.add_argument("--policies", default=None,
                    help=f"comma-separated names: registered ones ({names}), shipped agents (sac, residual-sac, …) or "
@@ -314,6 +318,8 @@ def add_commands(sub) -> None:
                               "which no choice has seen (docs/seeds.md)")
     p.set_defaults(func=cmd_leaderboard)
 
+
+def _add_recipe(sub) -> None:
     p = sub.add_parser("recipe", help="a learned kind trained from >= 5 seeds: ship its runs, score its seeds",
                        formatter_class=HELP, description=(
                            "A recipe is one configuration trained from >= 5 seeds (docs/seeds.md); the leaderboard's\n"
@@ -338,12 +344,16 @@ def add_commands(sub) -> None:
     common(q, 30, TEST.start, "; the leaderboard's test seeds")
     q.set_defaults(func=cmd_recipe)
 
+
+def _add_figures(sub) -> None:
     p = sub.add_parser("figures", help="the leaderboard's interval (forest) plot and performance profile",
                        formatter_class=HELP)
     p.add_argument("--leaderboard", default="leaderboard.csv", help="the leaderboard CSV")
     p.add_argument("--out", default="docs/figures", help="folder for forest.png and profile.png")
     p.set_defaults(func=cmd_figures)
 
+
+def _add_tune(sub) -> None:
     p = sub.add_parser("tune", help="search a classical law's gain on validation seeds within a budget of episodes",
                        formatter_class=HELP, description=(
                            f"A cross-entropy search over the law's bandwidth ω on validation seeds {VALIDATION.start} onwards\n"
@@ -361,6 +371,8 @@ def add_commands(sub) -> None:
     kwarg_option(p)
     p.set_defaults(func=cmd_tune)
 
+
+def _add_site(sub) -> None:
     p = sub.add_parser("site", help="a static leaderboard site (sortable table, a page per id and per agent)",
                        formatter_class=HELP)
     p.add_argument("--out", default="site", help="the site's folder")
@@ -368,6 +380,8 @@ def add_commands(sub) -> None:
     p.add_argument("--compare", default=None, help="a robustarms compare --out folder whose figures and videos to include")
     p.set_defaults(func=cmd_site)
 
+
+def _add_bench(sub) -> None:
     p = sub.add_parser("bench", help="speed against Gymnasium and raw MuJoCo, written to bench.json",
                        formatter_class=HELP)
     p.add_argument("--out", default="bench.json", help="where the figures are written (JSON)")
@@ -377,3 +391,16 @@ def add_commands(sub) -> None:
     p.add_argument("--run-leaderboard", action="store_true", help="time a full leaderboard run (minutes)")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_bench)
+
+
+def add_commands(sub) -> None:
+    """Add compare, eval, leaderboard, recipe, figures, tune, site and bench to the subparsers ``sub``."""
+    names = ", ".join(policy_names())
+    _add_compare(sub, names)
+    _add_eval(sub, names)
+    _add_leaderboard(sub, names)
+    _add_recipe(sub)
+    _add_figures(sub)
+    _add_tune(sub)
+    _add_site(sub)
+    _add_bench(sub)

@@ -234,3 +234,34 @@ def test_observations_are_read_by_name_not_by_index_arithmetic(path):
 def test_the_index_arithmetic_check_sees_it():
     assert OBS_ARITHMETIC.search("e = row[j] - row[2 * n + j]") and OBS_ARITHMETIC.search("n = (size - 2) // 7")
     assert not OBS_ARITHMETIC.search("row[Q_REF * n + j]")
+
+
+# functions allowed past 60 lines or 10 parameters, and why (the rest of the package keeps to both)
+LONG_OR_WIDE = {
+    "envs/arm_env.py:__init__": "every keyword of the env, validated in one place (grouping them is TaskSpec's work)",
+    "train/train.py:make_train_env": "the training env's keywords from the config, one per option (typed configs next)",
+    "train/train.py:train": "the train command's options, one keyword each (typed configs next)",
+    "envs/task_kernel.py:_outcome": "a numba kernel: its arrays are passed one by one (no objects in nopython mode)",
+    "baselines/single_obs_kernel.py:_hinf_torques": "a numba kernel (arrays one by one)",
+    "baselines/single_obs_kernel.py:_hinf_rows": "a numba kernel (arrays one by one)",
+    "baselines/single_obs_kernel.py:_linear_torques": "a numba kernel (arrays one by one)",
+    "eval/leaderboard.py:run_leaderboard": "the leaderboard command's options, one keyword each",
+    "eval/evaluate.py:evaluate": "the evaluation's settings, one keyword each (the leaderboard passes them through)",
+    "eval/worst_case.py:worst_case_gain": "the search's settings, one keyword each",
+    "eval/compare.py:compare": "the compare command's options, one keyword each",
+}
+
+
+def test_functions_fit_on_a_screen_and_take_few_parameters():
+    found = {}
+    for path in SOURCES:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                a = node.args
+                bound = int(bool(a.args) and a.args[0].arg in ("self", "cls"))
+                params = len(a.posonlyargs) + len(a.args) + len(a.kwonlyargs) - bound
+                lines = node.end_lineno - node.lineno + 1
+                if lines > 60 or params > 10:
+                    found[f"{path.relative_to(ROOT)}:{node.name}"] = (lines, params)
+    assert set(found) <= set(LONG_OR_WIDE), {k: v for k, v in found.items() if k not in LONG_OR_WIDE}
+    assert set(LONG_OR_WIDE) <= set(found), f"no longer long or wide, drop from the list: {set(LONG_OR_WIDE) - set(found)}"
