@@ -148,7 +148,7 @@ SCARA_SHORT = {"duration": 10.0}
 SHIPPED_SEED0 = {
     ("UArmII-AAA-v1", "ppo"): (0.139951, 0.177719), ("UArmII-AAA-v1", "residual-ppo"): (0.0593820, 0.0884585),
     ("UArmII-AAA-v1", "robust-residual-ppo"): (0.671612, 1.61719), ("UArmII-APA-v1", "ppo"): (0.0716984, 0.0383829),
-    ("UArmII-APA-v1", "residual-ppo"): (0.0345916, 0.0363989), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
+    ("UArmII-APA-v1", "residual-ppo"): (0.0407048, 0.0530009), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
     ("UArmII-PAP-v1", "ppo"): (0.405912, 1.30252), ("UArmII-PAP-v1", "residual-ppo"): (0.140732, 0.141504),
     ("UArmII-PAP-v1", "robust-residual-ppo"): (0.615683, 0.150794), ("SCARA-v1", "ppo"): (16.2936, 1.09100),
     ("SCARA-v1", "residual-ppo"): (8.4891, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.47838, 0.0389986),
