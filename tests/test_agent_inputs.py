@@ -110,6 +110,7 @@ def test_an_agent_with_features_and_normalised_observations_acts_alike_in_traini
 
     from robustarms.baselines.residual import compose
     from robustarms.eval.load_policy import load_policy
+    from robustarms.train.config import RunConfig
     from robustarms.train.train import make_train_env, train
 
     hp = tmp_path / "hp.yml"
@@ -121,8 +122,9 @@ def test_an_agent_with_features_and_normalised_observations_acts_alike_in_traini
     loaded = load_policy(str(run), gym.make(AAA))
     assert isinstance(loaded.policy.model, AgentPolicy) and loaded.policy.model.inputs.mean is not None
     assert loaded.policy.model.inputs.progress is progress_input
-    venv = make_train_env(AAA, 2, 7, None, 0.1, True, 0.99, {}, features="error_integral", normalize_obs=True,
-                          reward={"bonus_weight": 0.1}, progress_input=progress_input)
+    venv = make_train_env(RunConfig("ppo", AAA, seed=7, n_envs=2, scale=0.1, normalize_reward=True, env_kwargs={},
+                                    features="error_integral", normalize_obs=True, reward={"bonus_weight": 0.1},
+                                    progress_input=progress_input))
     venv = VecNormalize.load(str(run / "vecnormalize.pkl"), venv.venv)
     venv.training = False
     model = loaded.policy.model.model
@@ -243,6 +245,7 @@ def test_an_agent_deciding_every_k_steps_acts_alike_in_training_and_through_load
 
     from robustarms.baselines.residual import compose
     from robustarms.eval.load_policy import load_policy
+    from robustarms.train.config import RunConfig
     from robustarms.train.train import make_train_env, train
 
     hp = tmp_path / "hp.yml"
@@ -252,8 +255,8 @@ def test_an_agent_deciding_every_k_steps_acts_alike_in_training_and_through_load
                 eval_episodes=1)
     loaded = load_policy(str(run), gym.make(AAA))
     assert loaded.policy.model.inputs.action_repeat == 3
-    venv = make_train_env(AAA, 2, 7, None, 0.1, True, 0.99, {}, features="error_integral", normalize_obs=True,
-                          action_repeat=3)
+    venv = make_train_env(RunConfig("ppo", AAA, seed=7, n_envs=2, scale=0.1, normalize_reward=True, env_kwargs={},
+                                    features="error_integral", normalize_obs=True, action_repeat=3))
     venv = VecNormalize.load(str(run / "vecnormalize.pkl"), venv.venv)
     venv.training = False
     model, env = loaded.policy.model.model, gym.make(AAA)
@@ -333,9 +336,10 @@ def test_nominal_episodes_run_a_fraction_of_the_episodes_with_no_load_and_no_dis
 
 def test_with_action_repeat_the_training_reward_sums_the_env_s_k_rewards_and_charges_the_terms_k_times():
     from robustarms.baselines.residual import compose
+    from robustarms.train.config import RunConfig
     from robustarms.train.train import make_train_env
 
-    venv = make_train_env(AAA, 1, 5, None, 0.1, reward={"abs_weight": 0.01}, action_repeat=3)
+    venv = make_train_env(RunConfig("ppo", AAA, seed=5, scale=0.1, reward={"abs_weight": 0.01}, action_repeat=3))
     env = gym.make(AAA)
     venv.reset()
     obs, _ = env.reset(seed=5)

@@ -239,7 +239,6 @@ def test_the_index_arithmetic_check_sees_it():
 # functions allowed past 60 lines or 10 parameters, and why (the rest of the package keeps to both)
 LONG_OR_WIDE = {
     "envs/arm_env.py:__init__": "every keyword of the env, validated in one place (grouping them is TaskSpec's work)",
-    "train/train.py:make_train_env": "the training env's keywords from the config, one per option (typed configs next)",
     "train/train.py:train": "the train command's options, one keyword each (typed configs next)",
     "envs/task_kernel.py:_outcome": "a numba kernel: its arrays are passed one by one (no objects in nopython mode)",
     "baselines/single_obs_kernel.py:_hinf_torques": "a numba kernel (arrays one by one)",

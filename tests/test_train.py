@@ -123,7 +123,7 @@ def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_p
     from robustarms.train.train import plan
 
     stored = yaml.safe_load((run / "config.yml").read_text())
-    assert _differences(stored, plan("sac", AAA, 200, hyperparams=str(hp))) == []
+    assert _differences(stored, plan("sac", AAA, 200, hyperparams=str(hp)).to_dict()) == []
     with pytest.raises(ValueError, match="already holds a trained model"):
         train("sac", AAA, timesteps=200, **kw)
     run = train("sac", AAA, timesteps=400, resume=True, **kw)
@@ -199,7 +199,7 @@ def test_every_shipped_agent_s_configuration_is_what_the_package_hyperparameter_
             c = yaml.safe_load((Path(models_folder()) / env_id.split("/")[1] / name / "config.yml").read_text())
             planned = plan(c["algo"], env_id, timesteps=c["timesteps"] if c["residual"] else None, seed=c["seed"],
                            residual=c["residual"], robust=c["robust"] is not None)
-            assert _differences(c, planned) == [], (env_id, name)
+            assert _differences(c, planned.to_dict()) == [], (env_id, name)
 
 
 @pytest.mark.parametrize("env_id", [e for e in E.ALL_IDS if shipped_agents(e)])
@@ -232,7 +232,7 @@ def test_a_widened_plain_action_range_covers_the_torque_pd_needs_at_nominal_cond
     from robustarms.eval.rollout import rollout_batched
     from robustarms.train.train import plan
 
-    scale = plan(algo, env_id)["scale"]
+    scale = plan(algo, env_id).scale
     kw = {"load": 0.0, "disturbance": "none"}
     env = gym.make(env_id, **kw)
     r = rollout_batched(BatchedArmEnv(env_id, 1, **kw), load_policy("pd", env), [0])
@@ -442,8 +442,8 @@ def test_robust_runs_draw_every_episode_themselves_whatever_the_entry_s_nominal_
 
     f = tmp_path / "hp.yml"
     f.write_text("default: {policy: MlpPolicy, nominal_fraction: 0.25}\n")
-    assert plan("ppo", AAA, hyperparams=str(f))["nominal_fraction"] == 0.25
-    assert plan("ppo", AAA, hyperparams=str(f), robust=True)["nominal_fraction"] == 0.0
+    assert plan("ppo", AAA, hyperparams=str(f)).nominal_fraction == 0.25
+    assert plan("ppo", AAA, hyperparams=str(f), robust=True).nominal_fraction == 0.0
 
 
 def test_a_tiny_run_writes_its_learning_curve(tmp_path):
@@ -496,9 +496,9 @@ def test_a_residual_entry_overrides_the_hyperparameters_of_residual_runs_only(tm
     hp.write_text("default: {policy: MlpPolicy, features: error, gamma: 0.9,\n"
                   "  residual: {features: error_integral, normalize_obs: true}}\n")
     plain, res = plan("ppo", AAA, hyperparams=str(hp)), plan("ppo", AAA, residual="pd", hyperparams=str(hp))
-    assert (plain["features"], plain["normalize_obs"]) == ("error", False)
-    assert (res["features"], res["normalize_obs"]) == ("error_integral", True)
-    assert plain["hyperparameters"] == res["hyperparameters"] == {"policy": "MlpPolicy", "gamma": 0.9}
+    assert (plain.features, plain.normalize_obs) == ("error", False)
+    assert (res.features, res.normalize_obs) == ("error_integral", True)
+    assert plain.hyperparameters == res.hyperparameters == {"policy": "MlpPolicy", "gamma": 0.9}
 
 
 def test_a_linear_schedule_anneals_from_its_value_to_zero_over_the_run(tmp_path):
@@ -549,5 +549,5 @@ def test_a_robust_sweep_plans_the_robust_kind_and_scores_on_validation_seeds(tmp
     assert [j["robust"] for j in todo] == [True, True] and len(jobs(spec)) == 2
     from robustarms.train.train import plan, run_folder
 
-    assert plan("ppo", AAA, 64, 0, "pd", robust=True)["robust"]  # what prepare planned
+    assert plan("ppo", AAA, 64, 0, "pd", robust=True).robust  # what prepare planned
     assert run_folder(str(tmp_path / "runs"), "ppo", AAA, 0, "pd", True).parent.name == "robust-residual-ppo"

@@ -8,6 +8,7 @@ sb3 = pytest.importorskip("stable_baselines3")
 from stable_baselines3.common.env_checker import check_env  # noqa: E402
 from stable_baselines3.common.vec_env import VecNormalize  # noqa: E402
 
+from robustarms.train.config import RunConfig  # noqa: E402
 from robustarms.train.train import make_train_env  # noqa: E402
 from robustarms.train.vec_env import BatchedVecEnv  # noqa: E402
 
@@ -18,8 +19,8 @@ def _lockstep(env_id, n, steps, residual=None, scale=1.0, env_kwargs=None, seed=
     """Steps the batched and the dummy training env side by side; the loads of the dummy's episodes go
     into ``loads`` (their first step's info)."""
     kw = {"env_kwargs": env_kwargs, "nominal_fraction": nominal_fraction}
-    batched = make_train_env(env_id, n, seed, residual, scale, vec_env="batched", **kw)
-    dummy = make_train_env(env_id, n, seed, residual, scale, vec_env="dummy", **kw)
+    config = RunConfig("ppo", env_id, seed=seed, n_envs=n, residual=residual, scale=scale, **kw)
+    batched, dummy = make_train_env(config, vec_env="batched"), make_train_env(config, vec_env="dummy")
     ob, od = batched.reset(), dummy.reset()
     np.testing.assert_allclose(ob, od, rtol=0, atol=1e-12)
     rng = np.random.default_rng(0)
@@ -75,9 +76,10 @@ ROBUST = {"probability": 0.5, "adversary_fraction": 0.25}
 ])
 def test_make_train_env_refuses_what_its_envs_cannot_do(kwargs, message):
     """Called directly (as the tests and scripts do, not through ``plan``): each refusal names the setting."""
-    kwargs = {"n_envs": 1, **kwargs}
+    kwargs = dict(kwargs)
+    vec_env = kwargs.pop("vec_env", "auto")
     with pytest.raises(ValueError, match=message):
-        make_train_env("robustarms/UArmII-AAA-v1", kwargs.pop("n_envs"), 0, None, 1.0, env_kwargs=SHORT, **kwargs)
+        make_train_env(RunConfig("ppo", "robustarms/UArmII-AAA-v1", env_kwargs=SHORT, **kwargs), vec_env=vec_env)
 
 
 def test_divergence_ends_like_dummy_vec_env():
@@ -96,12 +98,14 @@ def test_passes_sb3_checks_and_trains_ppo_and_sac():
     venv = BatchedVecEnv("robustarms/UArmII-AAA-v1", 4, env_kwargs=SHORT)
     assert venv.get_attr("dt") == [0.005] * 4 and venv.env_method("reference")[0][0].shape == (3,)
     check_env(venv.venv.proto, warn=False)
-    venv = make_train_env("robustarms/UArmII-AAA-v1", 8, 0, None, 0.1, normalize_reward=True, env_kwargs=SHORT)
+    venv = make_train_env(RunConfig("ppo", "robustarms/UArmII-AAA-v1", n_envs=8, scale=0.1, normalize_reward=True,
+                                    env_kwargs=SHORT))
     assert isinstance(venv, VecNormalize)
     ppo = sb3.PPO("MlpPolicy", venv, n_steps=16, batch_size=32, n_epochs=1, device="cpu", seed=0)
     ppo.learn(512)  # 64 steps per instance: every one ends a 50-step episode
     assert ppo.num_timesteps == 512 and len(ppo.ep_info_buffer) >= 8  # VecMonitor reported episodes
-    sac = sb3.SAC("MlpPolicy", make_train_env("robustarms/UArmII-AAA-v1", 4, 0, None, 0.1, env_kwargs=SHORT),
+    sac = sb3.SAC("MlpPolicy", make_train_env(RunConfig("sac", "robustarms/UArmII-AAA-v1", n_envs=4, scale=0.1,
+                                                        env_kwargs=SHORT)),
                   learning_starts=32, batch_size=16, device="cpu", seed=0)
     sac.learn(128)
     assert sac.num_timesteps == 128 and sac.replay_buffer.size() > 0

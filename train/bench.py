@@ -27,14 +27,12 @@ def train_rate(algo: str, kind: str, steps: int) -> float:
 
     torch.set_num_threads(1)
     config = plan(algo, ENV)  # the shipped settings of ENV, as `robustarms train` resolves them
-    hp = dict(config["hyperparameters"])
+    hp = dict(config.hyperparameters)
     n_envs, over = LAYOUTS[algo][kind]
     hp.update(over)
     if "learning_starts" in hp:
         hp["learning_starts"] = min(hp["learning_starts"], 200)
-    venv = make_train_env(ENV, n_envs, 0, None, config["scale"], config["normalize_reward"], hp.get("gamma", 0.99),
-                          config["env_kwargs"], vec_env="batched" if kind == "batched" else "dummy",
-                          features=config["features"], reward=config["reward"], normalize_obs=config["normalize_obs"])
+    venv = make_train_env(config, n_envs, vec_env="batched" if kind == "batched" else "dummy")
     model = getattr(sb3, algo.upper())(env=venv, seed=0, device="cpu", verbose=0, **hp)
     warm = n_envs * hp.get("n_steps", 1) if algo == "ppo" else 400
     model.learn(warm)

@@ -171,7 +171,7 @@ def prepare(spec: dict, refresh: bool = False) -> list[dict]:
                 stored = yaml.safe_load((run / "config.yml").read_text(encoding="utf-8")) or {}
             except (OSError, yaml.YAMLError):
                 stored = {}
-            diff = _differences(stored, planned)
+            diff = _differences(stored, planned.to_dict())
             job["reuse"] = not diff
             if diff:
                 stale.append((run, diff))

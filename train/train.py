@@ -31,6 +31,7 @@ from robustarms.baselines.agent_inputs import AgentInputs
 from robustarms.envs.observation import ObsLayout
 
 from . import ALGOS
+from .config import RunConfig
 from .residual import DEFAULT_SCALE, check_scale
 from .robust import check_robust
 from .shaping import (
@@ -87,7 +88,7 @@ def _typed(hp: dict, key: str, default, kind: str):
 
 def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, residual: str | None = None,
          scale: float | None = None, device: str = "auto", hyperparams: str | None = None,
-         stored: dict | None = None, robust: bool = False) -> dict:
+         stored: dict | None = None, robust: bool = False) -> RunConfig:
     """The whole configuration of a run (``config.yml``), resolved and checked before anything is built:
     the hyperparameter file's entry split into the environment, action, input and reward choices and the
     algorithm's own arguments. ``stored`` (a resumed run's config) gives the total when ``timesteps`` is None."""
@@ -143,7 +144,7 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
         config["nominal_fraction"] = 0.0
     schedules(hp)  # a malformed lin_<value> is refused here
     config["hyperparameters"] = hp
-    return config
+    return RunConfig(**config)
 
 
 SCHEDULED = ("learning_rate", "clip_range")
@@ -211,12 +212,9 @@ def _readable_zip(path: Path) -> bool:
         return False
 
 
-def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, scale: float,
-                   normalize_reward: bool = False, gamma: float = 0.99, env_kwargs: dict | None = None,
-                   vec_env: str = "auto", features: str = "raw", reward: dict | None = None,
-                   normalize_obs: bool = False, robust: dict | None = None, stagger: bool = False,
-                   progress_input: bool = True, action_repeat: int = 1, nominal_fraction: float = 0.0):
-    """The training VecEnv: with ``n_envs > 1`` (``vec_env="auto"``) the batched env
+def make_train_env(config: RunConfig, n_envs: int | None = None, vec_env: str = "auto"):
+    """The training VecEnv of ``config`` (``n_envs``: another count of instances, for the bench): with
+    ``n_envs > 1`` (``vec_env="auto"``) the batched env
     (:class:`~robustarms.train.vec_env.BatchedVecEnv` under ``VecMonitor``, the N instances in one
     physics call), else a ``DummyVecEnv`` of monitored single envs (``vec_env="dummy"`` forces it; they
     give the same transitions). ``normalize_reward`` wraps it in VecNormalize on rewards only (the
@@ -231,63 +229,75 @@ def make_train_env(env_id: str, n_envs: int, seed: int, residual: str | None, sc
     control steps, on single envs: an instance of the batched env cannot stop mid-repeat where its
     episode ends. ``nominal_fraction`` runs that share of the episodes at the benchmark's nominal conditions
     (:class:`~robustarms.train.shaping.NominalEpisodes`; not with ``robust``)."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    c = config
+    n_envs = c.n_envs if n_envs is None else n_envs
+    if vec_env not in ("auto", "dummy", "batched"):
+        raise ValueError(f"vec_env must be auto, dummy or batched, found {vec_env!r}")
+    if c.action_repeat > 1 and vec_env == "batched":
+        raise ValueError(f"action_repeat {c.action_repeat} needs single envs (vec_env auto or dummy), found vec_env='batched'")
+    batched = c.robust is None and c.action_repeat == 1 and (vec_env == "batched" or (vec_env == "auto" and n_envs > 1))
+    if c.nominal_fraction and c.robust is not None:
+        raise ValueError(f"nominal_fraction {c.nominal_fraction} cannot be used with robust randomization")
+    if c.stagger and not batched:
+        raise ValueError("stagger needs the batched env: n_envs > 1, no robust randomization and action_repeat 1 "
+                         f"(found n_envs={n_envs}, vec_env={vec_env!r}, robust={c.robust is not None}, "
+                         f"action_repeat={c.action_repeat})")
+    venv = _instances(c, n_envs, batched)
+    venv.seed(c.seed)
+    n = ObsLayout.of_size(venv.observation_space.shape[0]).n
+    if c.reward is not None and any(v for k, v in check_reward(c.reward).items() if k != "bonus_width_deg"):
+        venv = TrainingReward(venv, n, c.reward, c.action_repeat)
+    if c.features != "raw" or not c.progress_input:
+        dt = gym.make(c.env_id, **(c.env_kwargs or {})).unwrapped.dt
+        venv = FeatureVecEnv(venv, AgentInputs(n, check_features(c.features), dt, progress=c.progress_input,
+                                               action_repeat=c.action_repeat))
+    if c.normalizing:
+        venv = VecNormalize(venv, norm_obs=bool(c.normalize_obs), norm_reward=bool(c.normalize_reward), gamma=c.gamma)
+    return venv
+
+
+def _instances(c: RunConfig, n_envs: int, batched: bool):
+    """The training instances before the input and reward wrappers: the batched env (under VecMonitor), or
+    a DummyVecEnv of monitored single envs (the robust kind's randomized ones, or plain)."""
     from stable_baselines3.common.monitor import Monitor
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor, VecNormalize
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
 
     from robustarms.baselines import make_policy
 
     from .residual import ResidualWrapper
     from .vec_env import BatchedVecEnv
 
-    if vec_env not in ("auto", "dummy", "batched"):
-        raise ValueError(f"vec_env must be auto, dummy or batched, found {vec_env!r}")
-    if action_repeat > 1 and vec_env == "batched":
-        raise ValueError(f"action_repeat {action_repeat} needs single envs (vec_env auto or dummy), found vec_env='batched'")
-    batched = robust is None and action_repeat == 1 and (vec_env == "batched" or (vec_env == "auto" and n_envs > 1))
-    if nominal_fraction and robust is not None:
-        raise ValueError(f"nominal_fraction {nominal_fraction} cannot be used with robust randomization")
-    if stagger and not batched:
-        raise ValueError("stagger needs the batched env: n_envs > 1, no robust randomization and action_repeat 1 "
-                         f"(found n_envs={n_envs}, vec_env={vec_env!r}, robust={robust is not None}, "
-                         f"action_repeat={action_repeat})")
+    env_id, residual, scale, env_kwargs = c.env_id, c.residual, c.scale, c.env_kwargs
 
     def single(env, plant):
         """One training env: the nominal episodes, the residual (or scaled) action over ``plant``'s base law,
         the repeat, the monitor."""
-        if nominal_fraction:
-            env = NominalEpisodes(env, nominal_fraction)
+        if c.nominal_fraction:
+            env = NominalEpisodes(env, c.nominal_fraction)
         if residual or scale != 1.0:
             env = ResidualWrapper(env, make_policy(residual, plant) if residual else None, scale)
-        return Monitor(ActionRepeat(env, action_repeat) if action_repeat > 1 else env)
+        return Monitor(ActionRepeat(env, c.action_repeat) if c.action_repeat > 1 else env)
 
-    if robust is not None:
+    if c.robust is not None:
         from .robust import RandomizedEnv
 
         def make():
-            env = RandomizedEnv(env_id, env_kwargs, robust["probability"], robust["adversary_fraction"])
+            env = RandomizedEnv(env_id, env_kwargs, c.robust["probability"], c.robust["adversary_fraction"])
             return single(env, env.env)
 
-        venv = DummyVecEnv([make] * n_envs)
-    elif batched:
+        return DummyVecEnv([make] * n_envs)
+    if batched:
         base = make_policy(residual, gym.make(env_id, **(env_kwargs or {}))) if residual else None
-        venv = VecMonitor(BatchedVecEnv(env_id, n_envs, base, scale, env_kwargs, stagger=stagger,
-                                             nominal_fraction=nominal_fraction))
-    else:
-        def make():
-            env = gym.make(env_id, **(env_kwargs or {}))
-            return single(env, env)
+        return VecMonitor(BatchedVecEnv(env_id, n_envs, base, scale, env_kwargs, stagger=c.stagger,
+                                        nominal_fraction=c.nominal_fraction))
 
-        venv = DummyVecEnv([make] * n_envs)
-    venv.seed(seed)
-    n = ObsLayout.of_size(venv.observation_space.shape[0]).n
-    if reward is not None and any(v for k, v in check_reward(reward).items() if k != "bonus_width_deg"):
-        venv = TrainingReward(venv, n, reward, action_repeat)
-    if features != "raw" or not progress_input:
-        venv = FeatureVecEnv(venv, AgentInputs(n, check_features(features), gym.make(env_id, **(env_kwargs or {})).unwrapped.dt,
-                                               progress=progress_input, action_repeat=action_repeat))
-    if normalize_reward or normalize_obs:
-        venv = VecNormalize(venv, norm_obs=bool(normalize_obs), norm_reward=bool(normalize_reward), gamma=gamma)
-    return venv
+    def make():
+        env = gym.make(env_id, **(env_kwargs or {}))
+        return single(env, env)
+
+    return DummyVecEnv([make] * n_envs)
 
 
 def agent_inputs(venv, env_id: str, env_kwargs: dict, features: str, normalize_obs: bool, progress_input: bool = True,
@@ -410,9 +420,9 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     config = plan(algo, env_id, timesteps, seed, residual, scale, device, hyperparams, stored, robust)
     with run_lock(run):
         changed = _check_unchanged(run, stored, config, override) if resume else []
-        latest = _check_resumable(run, config["timesteps"], resume, explicit=timesteps is not None)
-        if resume and timesteps is None and latest[0] >= config["timesteps"]:
-            print(f"{run} is complete: {latest[0]} steps of the {config['timesteps']} planned; nothing to train "
+        latest = _check_resumable(run, config.timesteps, resume, explicit=timesteps is not None)
+        if resume and timesteps is None and latest[0] >= config.timesteps:
+            print(f"{run} is complete: {latest[0]} steps of the {config.timesteps} planned; nothing to train "
                   f"(--timesteps N extends it)", file=sys.stderr)
             return run
         _say_rounding(config)
@@ -420,23 +430,18 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
                       eval_freq, eval_episodes)
 
 
-def _train(run: Path, config: dict, latest, override: list[str], resume: bool, checkpoint_freq: int,
+def _train(run: Path, config: RunConfig, latest, override: list[str], resume: bool, checkpoint_freq: int,
            progress: bool, eval_freq: int, eval_episodes: int) -> Path:
-    algo, env_id, seed, residual, device = (config[k] for k in ("algo", "env_id", "seed", "residual", "device"))
-    hp = dict(config["hyperparameters"])
-    learning_starts = int(hp.get("learning_starts", SB3_LEARNING_STARTS))  # off-policy runs only
-    if algo in ("sac", "td3") and config["timesteps"] <= learning_starts:
-        warnings.warn(f"{algo}: {config['timesteps']} timesteps do not exceed learning_starts="
+    algo, env_id, device = config.algo, config.env_id, config.device
+    learning_starts = int(config.hyperparameters.get("learning_starts", SB3_LEARNING_STARTS))  # off-policy runs only
+    if algo in ("sac", "td3") and config.timesteps <= learning_starts:
+        warnings.warn(f"{algo}: {config.timesteps} timesteps do not exceed learning_starts="
                       f"{learning_starts}; the run will make no gradient step", stacklevel=2)
     import torch
 
     torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
-    venv = make_train_env(env_id, config["n_envs"], seed, residual, config["scale"], config["normalize_reward"],
-                          hp.get("gamma", 0.99), config["env_kwargs"], features=config["features"],
-                          reward=config["reward"], normalize_obs=config["normalize_obs"], robust=config["robust"],
-                          stagger=config["stagger"], progress_input=config["progress_input"],
-                          action_repeat=config["action_repeat"], nominal_fraction=config["nominal_fraction"])
-    normalizing = config["normalize_reward"] or config["normalize_obs"]
+    venv = make_train_env(config)
+    normalizing = config.normalizing
     if latest is not None and normalizing and latest[2] is not None:  # the statistics saved with that state
         from stable_baselines3.common.vec_env import VecNormalize
 
@@ -450,16 +455,14 @@ def _train(run: Path, config: dict, latest, override: list[str], resume: bool, c
     run.mkdir(parents=True, exist_ok=True)
     _write_config(run, config, resume)
     done, start = int(model.num_timesteps), time.perf_counter()
-    plain_inputs = (config["features"] == "raw" and not config["normalize_obs"] and config["progress_input"]
-                    and config["action_repeat"] == 1)
-    inputs = None if plain_inputs else (lambda: agent_inputs(model.get_env(), env_id, config["env_kwargs"], config["features"],
-                                                             config["normalize_obs"], config["progress_input"],
-                                                             config["action_repeat"]))
+    inputs = None if config.plain_inputs else (lambda: agent_inputs(model.get_env(), env_id, config.env_kwargs,
+                                                                    config.features, config.normalize_obs,
+                                                                    config.progress_input, config.action_repeat))
     callbacks = _callbacks(config, run, checkpoint_freq, hasattr(model, "replay_buffer"), normalizing, progress,
                            done, eval_freq, eval_episodes, inputs)
     try:
-        if config["timesteps"] > done:
-            model.learn(total_timesteps=config["timesteps"] - done, reset_num_timesteps=False, callback=callbacks,
+        if config.timesteps > done:
+            model.learn(total_timesteps=config.timesteps - done, reset_num_timesteps=False, callback=callbacks,
                         tb_log_name="tb")
     except KeyboardInterrupt:  # keep what was learned: the saved state resumes from here
         _finish(run, model, venv, config, normalizing, inputs, done, start, resume)
@@ -524,13 +527,14 @@ NOT_OVERRIDABLE = {"algo", "env_id", "seed", "residual", "robust", "features", "
                    "normalize_obs", "normalize_reward", "scale"}
 
 
-def _check_unchanged(run: Path, stored: dict | None, config: dict, override: bool) -> list[str]:
+def _check_unchanged(run: Path, stored: dict | None, config: RunConfig, override: bool) -> list[str]:
     """The keys of ``config`` that differ from the resumed run's stored configuration (hyperparameters
     key by key). Refused unless ``override``; keys no loaded model can take are refused always."""
     if stored is None:
         return []
     from .sweep import _differences
 
+    config = config.to_dict()
     changed = [k for k in _differences(stored, config) if k not in RESUMABLE_CHANGES]
     if "hyperparameters" in changed:
         old, new = stored.get("hyperparameters") or {}, config["hyperparameters"]
@@ -554,20 +558,20 @@ def _get(config: dict, dotted: str):
     return (config.get(head) or {}).get(key) if key else config.get(head)
 
 
-def _overrides(config: dict, changed: list[str]) -> dict:
+def _overrides(config: RunConfig, changed: list[str]) -> dict:
     """SB3 ``custom_objects`` setting the overridden algorithm hyperparameters on the loaded model
     (environment-side keys take effect by the env being built from the new configuration)."""
-    hp = schedules(config["hyperparameters"])
+    hp = schedules(dict(config.hyperparameters))
     return {k.split(".", 1)[1]: hp[k.split(".", 1)[1]] for k in changed
             if k.startswith("hyperparameters.") and k.split(".", 1)[1] in hp}
 
 
-def _say_rounding(config: dict) -> None:
+def _say_rounding(config: RunConfig) -> None:
     """PPO collects whole rollouts of n_steps × n_envs: say so when the total is not a multiple."""
-    if config["algo"] != "ppo":
+    if config.algo != "ppo":
         return
-    rollout = int(config["hyperparameters"].get("n_steps", 2048)) * config["n_envs"]
-    total = config["timesteps"]
+    rollout = int(config.hyperparameters.get("n_steps", 2048)) * config.n_envs
+    total = config.timesteps
     if total % rollout:
         up = -(-total // rollout) * rollout
         print(f"ppo: {total} steps round up to {up}, whole rollouts of n_steps x n_envs = {rollout} steps",
@@ -612,55 +616,55 @@ def _load_model(algo: str, path: Path, venv, device: str, run: Path, learning_st
     return model
 
 
-def _new_model(algo: str, config: dict, venv, run: Path):
+def _new_model(algo: str, config: RunConfig, venv, run: Path):
     import stable_baselines3 as sb3
     from stable_baselines3.common.noise import NormalActionNoise
 
     # a copy: SB3 writes into the policy_kwargs it is given (use_sde), and config.yml must stay the plan
-    hp, extra = schedules(copy.deepcopy(config["hyperparameters"])), {}
-    if config["action_noise_std"] is not None:
+    hp, extra = schedules(copy.deepcopy(config.hyperparameters)), {}
+    if config.action_noise_std is not None:
         n = venv.action_space.shape[0]
-        extra["action_noise"] = NormalActionNoise(np.zeros(n), float(config["action_noise_std"]) * np.ones(n))
+        extra["action_noise"] = NormalActionNoise(np.zeros(n), float(config.action_noise_std) * np.ones(n))
     try:  # bad hyperparameters, types or device fail here, before a run folder exists
-        return getattr(sb3, algo.upper())(env=venv, seed=config["seed"], device=config["device"],
+        return getattr(sb3, algo.upper())(env=venv, seed=config.seed, device=config.device,
                                           tensorboard_log=str(run / "tb"), verbose=0, **hp, **extra)
     except (TypeError, ValueError, RuntimeError, AssertionError) as e:
         given = ", ".join(f"{k}={v!r}" for k, v in hp.items())
-        raise ValueError(f"{algo} cannot be built with these hyperparameters ({given}, device={config['device']!r}): "
+        raise ValueError(f"{algo} cannot be built with these hyperparameters ({given}, device={config.device!r}): "
                          f"{type(e).__name__}: {e}") from None
 
 
-def _write_config(run: Path, config: dict, resume: bool) -> None:
-    _atomic(run / "config.yml", yaml.safe_dump(config, sort_keys=False))
+def _write_config(run: Path, config: RunConfig, resume: bool) -> None:
+    _atomic(run / "config.yml", yaml.safe_dump(config.to_dict(), sort_keys=False))
     command = (" ".join(shlex.quote(a) for a in ["robustarms"] + sys.argv[1:])
-               if os.path.basename(sys.argv[0]).startswith("robustarms") else f"train({config})")
+               if os.path.basename(sys.argv[0]).startswith("robustarms") else f"train({config.to_dict()})")
     history = (run / "command.txt").read_text(encoding="utf-8") if resume and (run / "command.txt").exists() else ""
     _atomic(run / "command.txt", history + command + "\n")  # every command that trained this run, in order
 
 
-def _callbacks(config: dict, run: Path, checkpoint_freq: int, buffers: bool, normalizing: bool, progress: bool,
+def _callbacks(config: RunConfig, run: Path, checkpoint_freq: int, buffers: bool, normalizing: bool, progress: bool,
                done: int, eval_freq: int, eval_episodes: int, inputs):
     from stable_baselines3.common.callbacks import CallbackList
 
     from .curves import learning_curve_callback
 
-    name = policy_name(config["algo"], config["residual"], config["robust"] is not None)
-    curve = learning_curve_callback(config["env_id"], config["env_kwargs"], config["residual"], config["scale"],
+    name = policy_name(config.algo, config.residual, config.robust is not None)
+    curve = learning_curve_callback(config.env_id, config.env_kwargs, config.residual, config.scale,
                                     eval_freq if eval_freq > 0 else 2**62, eval_episodes, run,
-                                    f"{name} on {config['env_id']}, seed {config['seed']}", inputs)
-    callbacks = [_checkpoints(max(1, checkpoint_freq // config["n_envs"]), run / "checkpoints", buffers, normalizing),
-                 _Progress(config["timesteps"], done, progress), curve]
-    rb = config["robust"]
+                                    f"{name} on {config.env_id}, seed {config.seed}", inputs)
+    callbacks = [_checkpoints(max(1, checkpoint_freq // config.n_envs), run / "checkpoints", buffers, normalizing),
+                 _Progress(config.timesteps, done, progress), curve]
+    rb = config.robust
     if rb is not None and rb["adversary_every"] > 0 and rb["adversary_fraction"] > 0:
         from .robust import adversary_callback
 
-        callbacks.append(adversary_callback(config["env_id"], config["env_kwargs"], rb["adversary_every"],
-                                            rb["population"], rb["iterations"], lambda: curve.policy(), config["seed"],
+        callbacks.append(adversary_callback(config.env_id, config.env_kwargs, rb["adversary_every"],
+                                            rb["population"], rb["iterations"], lambda: curve.policy(), config.seed,
                                             run))
     return CallbackList(callbacks)
 
 
-def _finish(run: Path, model, venv, config: dict, normalizing: bool, inputs, done: int, start: float, resume: bool) -> None:
+def _finish(run: Path, model, venv, config: RunConfig, normalizing: bool, inputs, done: int, start: float, resume: bool) -> None:
     """The run folder's end state: model, statistics, inputs, how to load it, and the wall time."""
     tmp = run / ".model.tmp.zip"
     model.save(tmp)
@@ -669,10 +673,10 @@ def _finish(run: Path, model, venv, config: dict, normalizing: bool, inputs, don
         venv.save(str(run / "vecnormalize.pkl"))
     if inputs is not None:  # what the agent sees, for load_policy
         _atomic(run / "inputs.json", json.dumps(inputs().to_dict()) + "\n")
-    residual, scale, robust = config["residual"], config["scale"], config["robust"] is not None
+    residual, scale, robust = config.residual, config.scale, config.robust is not None
     kind = "robust" if robust else "residual" if residual else "rl"
-    for name, text in (("algo.txt", config["algo"]), ("kind.txt", kind),
-                       ("name.txt", policy_name(config["algo"], residual, robust))):
+    for name, text in (("algo.txt", config.algo), ("kind.txt", kind),
+                       ("name.txt", policy_name(config.algo, residual, robust))):
         _atomic(run / name, text + "\n")
     if residual or scale != 1.0:
         _atomic(run / "residual.json", json.dumps({"base": residual, "scale": scale}) + "\n")
