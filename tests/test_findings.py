@@ -64,3 +64,5 @@ def test_the_readme_headline_holds_on_the_committed_leaderboard():
     rms = [f for f in findings.findings(rows) if f["column"] == "rms_error_deg" and "UArmII" in f["env_id"]
            and f["learned"] is not None]
     assert len(rms) >= 4 and all(f["verdict"] == "classical" for f in rms), [(f["env_id"], f["verdict"]) for f in rms]
+    won = [(f["env_id"], f["column"]) for f in findings.findings(rows) if f["verdict"] == "learned"]
+    assert won == [("robustarms/UArmII-AAP-v1", "l2_gain_worst")], won  # "the one number a learned recipe wins"
