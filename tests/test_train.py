@@ -150,7 +150,7 @@ SHIPPED_SEED0 = {
     ("UArmII-AAA-v1", "robust-residual-ppo"): (0.671612, 1.61719), ("UArmII-APA-v1", "ppo"): (0.0716984, 0.0383829),
     ("UArmII-APA-v1", "residual-ppo"): (0.0407048, 0.0530009), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
     ("UArmII-PAP-v1", "ppo"): (0.405912, 1.30252), ("UArmII-PAP-v1", "residual-ppo"): (0.140732, 0.141504),
-    ("UArmII-PAP-v1", "robust-residual-ppo"): (0.615683, 0.150794), ("SCARA-v1", "ppo"): (16.2936, 1.09100),
+    ("UArmII-PAP-v1", "robust-residual-ppo"): (0.479739, 1.26288), ("SCARA-v1", "ppo"): (16.2936, 1.09100),
     ("SCARA-v1", "residual-ppo"): (8.49183, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.47838, 0.0389986),
     ("UArmII-AAP-v1", "residual-ppo"): (0.126676, 0.0960807), ("UArmII-PAA-v1", "residual-ppo"): (0.0643786, 0.0748503),
     ("UArmII-APP-v1", "residual-ppo"): (0.543024, 0.405941), ("UArmII-PPA-v1", "residual-ppo"): (0.628694, 0.490519),

@@ -1,7 +1,7 @@
 algo: ppo
 env_id: robustarms/UArmII-PAP-v1
-seed: 0
-timesteps: 250000
+seed: 2
+timesteps: 500000
 residual: pd
 device: auto
 n_envs: 4
