@@ -146,7 +146,7 @@ def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_p
 # float32, five of them (APA/AAP/APP ppo, AAP/APP sac) came out differently on an AVX2 EPYC than where pinned.
 SCARA_SHORT = {"duration": 10.0}
 SHIPPED_SEED0 = {
-    ("UArmII-AAA-v1", "ppo"): (0.139951, 0.177719), ("UArmII-AAA-v1", "residual-ppo"): (0.0593820, 0.0884585),
+    ("UArmII-AAA-v1", "ppo"): (0.339422, 0.397883), ("UArmII-AAA-v1", "residual-ppo"): (0.0593820, 0.0884585),
     ("UArmII-AAA-v1", "robust-residual-ppo"): (0.728805, 1.66983), ("UArmII-APA-v1", "ppo"): (0.0716984, 0.0383829),
     ("UArmII-APA-v1", "residual-ppo"): (0.0407048, 0.0530009), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
     ("UArmII-PAP-v1", "ppo"): (0.405912, 1.30252), ("UArmII-PAP-v1", "residual-ppo"): (0.140732, 0.141504),

@@ -1,6 +1,6 @@
 algo: ppo
 env_id: robustarms/UArmII-AAA-v1
-seed: 1
+seed: 2
 timesteps: 500000
 residual: null
 device: auto
