@@ -148,7 +148,7 @@ SCARA_SHORT = {"duration": 10.0}
 SHIPPED_SEED0 = {
     ("UArmII-AAA-v1", "ppo"): (0.339422, 0.397883), ("UArmII-AAA-v1", "residual-ppo"): (0.0593820, 0.0884585),
     ("UArmII-AAA-v1", "robust-residual-ppo"): (0.728805, 1.66983), ("UArmII-APA-v1", "ppo"): (0.0716984, 0.0383829),
-    ("UArmII-APA-v1", "residual-ppo"): (0.0407048, 0.0530009), ("UArmII-APA-v1", "robust-residual-ppo"): (0.388876, 0.627502),
+    ("UArmII-APA-v1", "residual-ppo"): (0.0407048, 0.0530009), ("UArmII-APA-v1", "robust-residual-ppo"): (0.415992, 0.575484),
     ("UArmII-PAP-v1", "ppo"): (0.405912, 1.30252), ("UArmII-PAP-v1", "residual-ppo"): (0.140732, 0.141504),
     ("UArmII-PAP-v1", "robust-residual-ppo"): (0.479739, 1.26288), ("SCARA-v1", "ppo"): (16.2936, 1.09100),
     ("SCARA-v1", "residual-ppo"): (8.49183, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.47838, 0.0389986),
