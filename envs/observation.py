@@ -10,6 +10,7 @@ progress in [0, 1] (at ``PHASE * n + 1``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -40,8 +41,9 @@ class ObsLayout:
     def size(self) -> int:
         return BLOCKS * self.n + 2
 
-    @property
+    @cached_property
     def slices(self) -> dict[str, slice]:
+        """Field name → its slice (computed once per layout: the task reads it every step)."""
         n = self.n
         out = {f: slice(i * n, (i + 1) * n) for i, f in enumerate(OBS_FIELDS[:BLOCKS])}
         out["phase"] = slice(PHASE * n, PHASE * n + 1)

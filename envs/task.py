@@ -144,6 +144,7 @@ class Task:
                  divergence_penalty: float, max_speed: float, reference: str = "measured"):
         self.table, self.num, self.n, self.dt = table, int(num), table.n, float(dt)
         self.layout = ObsLayout(self.n)
+        self._ref_span = self.layout.span("q_ref", "qdd_ref")  # read every step: once here
         self.episode_steps = int(episode_steps)
         self.active, self.torque_limits = np.asarray(active, bool), np.asarray(torque_limits, float)
         self._active_idx = np.flatnonzero(self.active)
@@ -289,7 +290,7 @@ class Task:
         return r[:, :n], r[:, n:2 * n], r[:, 2 * n:]
 
     def _keep_reference(self, obs: np.ndarray) -> None:
-        self._ref_now = obs[:, self.layout.span("q_ref", "qdd_ref")].copy()  # a copy: the caller may change its observation
+        self._ref_now = obs[:, self._ref_span].copy()  # a copy: the caller may change its observation
 
     def observation(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """(N, 7n + 2): q, q̇, the reference, the controlled and locked masks, phase index, progress."""
