@@ -11,6 +11,7 @@ search's worst-case gain) counts as its point.
 from __future__ import annotations
 
 import math
+from collections import Counter
 
 import robustarms.envs as E
 
@@ -73,19 +74,19 @@ def findings(rows: list[dict]) -> list[dict]:
     return out
 
 
-def summary(rows: list[dict]) -> str:
-    """The findings in a few sentences, counted from the rows (so that no number in the prose goes stale)."""
-    found = findings(rows)
+def summary(rows: list[dict], found: list[dict] | None = None) -> str:
+    """The findings in a few sentences, counted from the rows (so that no number in the prose goes stale);
+    ``found``: :func:`findings` of ``rows`` where the caller has it."""
+    found = findings(rows) if found is None else found
     v1 = [r for r in rows if r["env_id"] in E.ENV_IDS]
     learned = [r for r in v1 if r["kind"] in AGENT_KINDS]
     recipes = [r for r in learned if str(r.get("preview")) not in ("1", "True")]
     with_recipe = [e.split("/")[-1] for e in E.ENV_IDS if any(r["env_id"] == e for r in recipes)]
     ranked = [f for f in found if f["verdict"] in ("classical", "learned", "overlap")]
     count = {v: sum(f["verdict"] == v for f in ranked) for v in ("classical", "learned", "overlap")}
-    per = "; ".join(f"{what}: {sum(f['verdict'] == 'classical' for f in ranked if f['number'] == what)} classical, "
-                    f"{sum(f['verdict'] == 'learned' for f in ranked if f['number'] == what)} learned, "
-                    f"{sum(f['verdict'] == 'overlap' for f in ranked if f['number'] == what)} overlap"
-                    for _, what, _ in NUMBERS)
+    by = {what: Counter(f["verdict"] for f in ranked if f["number"] == what) for _, what, _ in NUMBERS}
+    per = "; ".join(f"{what}: {c['classical']} classical, {c['learned']} learned, {c['overlap']} overlap"
+                    for what, c in by.items())
     return (f"The v1 rows: {len(v1)}, of which {len(learned)} learned ({len(recipes)} recipes of >= 5 training seeds, "
             f"{len(learned) - len(recipes)} single-seed previews). Ids with a learned recipe: "
             f"{', '.join(with_recipe) or 'none yet'}. Of their {len(ranked)} (id, number) comparisons the best classical "
@@ -94,9 +95,10 @@ def summary(rows: list[dict]) -> str:
 
 
 def to_markdown(rows: list[dict]) -> str:
-    lines = [summary(rows), "| id | number | best classical row | best learned recipe | better (95 % intervals apart) "
-             "| best single-seed preview (not ranked) |", "|---|---|---|---|---|---|"]
-    for f in findings(rows):
+    found = findings(rows)
+    lines = [summary(rows, found), "| id | number | best classical row | best learned recipe | better (95 % intervals "
+             "apart) | best single-seed preview (not ranked) |", "|---|---|---|---|---|---|"]
+    for f in found:
         c = _cell(f["classical"], f["column"]) if f["classical"] else "–"
         l_ = _cell(f["learned"], f["column"]) if f["learned"] else "–"
         p = _cell(f["preview"], f["column"]) if f["preview"] else "–"

@@ -64,7 +64,7 @@ def _leveled(name: str, key: str, levels: tuple, label: str, seeded: bool, per_r
     """A category of one perturbation at ``levels`` (its training range: from none to the largest level)."""
     def settings(robot):
         scale = robot.random_amplitude if per_robot else 1.0
-        return [({}, {key: v * scale if per_robot else v}, label.format(v * scale)) for v in levels]
+        return [({}, {key: v * scale}, label.format(v * scale)) for v in levels]
     return Category(name, key, settings, seeded, {key: (0.0, float(max(levels)), "perturbation")}, per_robot)
 
 

@@ -60,14 +60,19 @@ def check_address(backend: str, address: str | None) -> None:
                          f"--backend {backend})")
 
 
-def positive_int(text: str) -> int:
+def _integer(text: str, low: int) -> int:
+    """``text`` as an integer >= ``low``, or argparse's error naming both."""
     try:
         value = int(text)
     except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, found {text!r}")
+        value = low - 1
+    if value < low:
+        raise argparse.ArgumentTypeError(f"expected an integer >= {low}, found {text!r}")
     return value
+
+
+def positive_int(text: str) -> int:
+    return _integer(text, 1)
 
 
 def check_writable(path: str | None, what: str, folder: bool = False) -> None:
@@ -102,10 +107,4 @@ def check_distinct(outputs: dict[str, str | None], inputs: dict[str, str | None]
 
 
 def seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = -1
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, found {text!r}")
-    return value
+    return _integer(text, 0)
