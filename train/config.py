@@ -85,6 +85,3 @@ class RunConfig:
     def to_dict(self) -> dict:
         """``config.yml``'s content (a deep copy: the run may not change it through the dict)."""
         return dataclasses.asdict(self)
-
-    def replace(self, **changes) -> "RunConfig":
-        return dataclasses.replace(self, **changes)
