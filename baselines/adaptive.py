@@ -53,7 +53,7 @@ class AdaptivePolicy(PhasePolicy):
 
     def __init__(self, env, omega=None, rate=None, null_space_damping: float = NULL_SPACE_DAMPING):
         super().__init__(env, null_space_damping)
-        u = env.unwrapped
+        u = self.task
         tuned = adaptive_tuning(u)
         self.omega = float(tuned.omega if omega is None else omega)
         self.rate = np.asarray(tuned.rate if rate is None else rate, float)

@@ -1,6 +1,7 @@
 """Analytic policies with stable-baselines3's call shape, batched over observations.
 
-A policy reads only the observation and what the task declares (``env.unwrapped``: the nominal
+A policy reads only the observation and what the task declares (its :class:`~robustarms.envs.task_spec.TaskSpec`,
+given as the spec or an env: the nominal
 model, the phase plan's joint sets, which joints are active, the torque limits) — never the true
 plant, the drawn load or the disturbance. Each computes a control acceleration of the controlled
 joints, which :func:`active_torques` turns into torques of the active joints.
@@ -9,6 +10,8 @@ joints, which :func:`active_torques` turns into torques of the active joints.
 from __future__ import annotations
 
 import numpy as np
+
+from robustarms.envs.task_spec import task_of
 
 from .hinf_design import hinf_design, hinf_integral_design
 from .integral import ErrorIntegral, saturated
@@ -41,7 +44,7 @@ class PhasePolicy:
         if not (np.isfinite(null_space_damping) and null_space_damping >= 0):
             raise ValueError(f"null_space_damping must be a finite number >= 0 (1/s), found {null_space_damping!r}")
         self.null_space_damping = float(null_space_damping)
-        u = env.unwrapped
+        self.task = u = task_of(env)
         self.nominal, self.layout, self.plan = u.nominal, u.layout, u.plan
         self.active, self.torque_limits, self.n = np.asarray(u.active), np.asarray(u.torque_limits), u.n
         self.structures = [PhaseStructure(u.n, tuple(self.active), ph.controlled, ph.locked) for ph in u.plan]
@@ -162,7 +165,7 @@ class PIDPolicy(PhasePolicy):
 
     def __init__(self, env, omega=None, kp=None, kd=None, ki=None, null_space_damping: float = NULL_SPACE_DAMPING):
         super().__init__(env, null_space_damping)
-        w = pid_omega(env.unwrapped) if omega is None else float(omega)
+        w = pid_omega(self.task) if omega is None else float(omega)
         if not (np.isfinite(w) and w > 0):
             raise ValueError(f"omega must be a finite number > 0 (rad/s), found {omega!r}")
         self.omega = w
@@ -201,7 +204,7 @@ class HInfPolicy(PhasePolicy):
     def __init__(self, env, weights=None, null_space_damping: float = NULL_SPACE_DAMPING):
         super().__init__(env, null_space_damping)
         if weights is None:
-            weights = self.default_weights(env.unwrapped)
+            weights = self.default_weights(self.task)
         if len(weights) != len(self.plan):
             raise ValueError(f"weights: expected one {self.WEIGHT_NAMES} per phase ({len(self.plan)}) but found {len(weights)}")
         self.weights = list(weights)
@@ -214,8 +217,8 @@ class HInfPolicy(PhasePolicy):
             mats = [x * np.eye(m) if np.ndim(x) == 0 else np.asarray(x, float) for x in mats]
             self.designs.append(self._design(m, g, *mats))
 
-    def default_weights(self, unwrapped) -> list:
-        return hinf_weights(unwrapped)
+    def default_weights(self, task) -> list:
+        return hinf_weights(task)
 
     @staticmethod
     def _design(m, g, Q1, Q2, R) -> dict:
@@ -295,11 +298,11 @@ class HInfIntegralPolicy(HInfPolicy):
             raise ValueError("hinf-i: give weights or omega (which sets the weights), not both")
         if omega is not None and not (np.isfinite(omega) and omega > 0):
             raise ValueError(f"omega must be a finite number > 0 (rad/s), found {omega!r}")
-        self.omega = hinf_i_omega(env.unwrapped) if omega is None else float(omega)
+        self.omega = hinf_i_omega(task_of(env)) if omega is None else float(omega)
         super().__init__(env, weights, null_space_damping)
 
-    def default_weights(self, unwrapped) -> list:
-        return hinf_i_weights(unwrapped, self.omega)
+    def default_weights(self, task) -> list:
+        return hinf_i_weights(task, self.omega)
 
     @staticmethod
     def _design(m, g, Q1, Q2, Q3, R) -> dict:
@@ -346,7 +349,7 @@ class LinBrandtPolicy(PhasePolicy):
 
         from .lin_brandt import lin_brandt_design, state_weight, uncertainty_bound
 
-        u = env.unwrapped
+        u = self.task
         tuned = lin_brandt_tuning(u)
         self.omega = tuned.omega if omega is None else float(omega)
         design = design_load if design_load is not None else tuned.design_load

@@ -13,6 +13,8 @@ from typing import Callable
 
 import numpy as np
 
+from robustarms.envs.task_spec import task_of
+
 KINDS = ("analytic", "baseline")
 
 
@@ -84,12 +86,15 @@ def policy_entry(name: str) -> PolicyEntry:
 
 
 def make_policy(name: str, env, **kwargs):
-    """The registered policy ``name`` built for ``env`` (a robustarms environment, wrapped or not)."""
+    """The registered policy ``name`` built for ``env`` (a :class:`~robustarms.envs.task_spec.TaskSpec`, or a
+    robustarms environment, wrapped or not)."""
     entry = policy_entry(name)
-    unwrapped = getattr(env, "unwrapped", env)
-    if not hasattr(unwrapped, "plan_table"):
-        raise ValueError(f"policy {name!r} needs a robustarms environment (robustarms/…), found {type(unwrapped).__name__}")
-    return entry.factory.from_env(env, **kwargs)
+    try:
+        task = task_of(env)
+    except ValueError:
+        u = getattr(env, "unwrapped", env)
+        raise ValueError(f"policy {name!r} needs a robustarms environment (robustarms/…), found {type(u).__name__}") from None
+    return entry.factory.from_env(task, **kwargs)
 
 
 def refuse_non_finite(observation, who: str) -> None:

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robustarms.envs.task_spec import task_of
+
 from .lin_brandt import PAPER_P
 
 # (γ, Q1, Q2, R) per phase, each a multiple of the identity (Siqueira & Terra Section 5; docs/design.md §5).
@@ -63,23 +65,23 @@ LIN_BRANDT = {
 }
 
 
-def tuning_key(unwrapped) -> tuple[str, str | None]:
-    """``(robot name, configuration or None)`` of an unwrapped robustarms environment."""
-    return unwrapped.robot.name, getattr(unwrapped, "config", None)
+def tuning_key(task) -> tuple[str, str | None]:
+    """``(robot name, configuration or None)`` of a robustarms task."""
+    return task.robot.name, getattr(task, "config", None)
 
 
-def hinf_weights(unwrapped) -> list:
+def hinf_weights(task) -> list:
     """Default (γ, Q1, Q2, R) of every phase: the table's entry for the environment's named plan, else
     for its configuration, when it has one per phase of the plan; else ``DEFAULT_WEIGHTS`` for each
     phase (custom plans, unlisted configs)."""
-    n_phases = len(unwrapped.plan)
-    key = tuning_key(unwrapped)
-    listed = HINF_WEIGHTS.get(key + (getattr(unwrapped, "plan_name", None),), HINF_WEIGHTS.get(key))
+    n_phases = len(task.plan)
+    key = tuning_key(task)
+    listed = HINF_WEIGHTS.get(key + (getattr(task, "plan_name", None),), HINF_WEIGHTS.get(key))
     return list(listed) if listed is not None and len(listed) == n_phases else [DEFAULT_WEIGHTS] * n_phases
 
 
-def lin_brandt_tuning(unwrapped) -> LinBrandtTuning:
-    name = unwrapped.robot.name
+def lin_brandt_tuning(task) -> LinBrandtTuning:
+    name = task.robot.name
     if name not in LIN_BRANDT:
         raise ValueError(f"no Lin–Brandt tuning for the robot {name!r}; add it to LIN_BRANDT (known: {', '.join(LIN_BRANDT)})")
     return LIN_BRANDT[name]
@@ -96,8 +98,8 @@ PID_OMEGA = {("UArmII", None): 20.0, ("SCARA", None): 20.0}
 HINF_I_OMEGA = {("UArmII", None): 20.0, ("SCARA", None): 10.0}
 
 
-def _omega(table: dict, table_name: str, unwrapped) -> float:
-    name, config = tuning_key(unwrapped)
+def _omega(table: dict, table_name: str, task) -> float:
+    name, config = tuning_key(task)
     for key in ((name, config), (name, None)):
         if key in table:
             return table[key]
@@ -105,17 +107,17 @@ def _omega(table: dict, table_name: str, unwrapped) -> float:
                      f"(known: {', '.join(sorted({k[0] for k in table}))})")
 
 
-def pid_omega(unwrapped) -> float:
+def pid_omega(task) -> float:
     """The PID's pole ω (rad/s) on this environment (:data:`PID_OMEGA`)."""
-    return _omega(PID_OMEGA, "PID_OMEGA", unwrapped)
+    return _omega(PID_OMEGA, "PID_OMEGA", task)
 
 
-def hinf_i_omega(unwrapped) -> float:
+def hinf_i_omega(task) -> float:
     """The integral H∞ law's pole ω (rad/s) on this environment (:data:`HINF_I_OMEGA`)."""
-    return _omega(HINF_I_OMEGA, "HINF_I_OMEGA", unwrapped)
+    return _omega(HINF_I_OMEGA, "HINF_I_OMEGA", task)
 
 
-def hinf_i_weights(unwrapped, omega: float | None = None) -> list:
+def hinf_i_weights(task, omega: float | None = None) -> list:
     """(γ, Q1, Q2, Q3, R) of every phase of the integral H∞ law by pole placement at ω: on z1 = 0 the integral
     obeys Q1 p² + S2 p + Q3 = 0 with S2² = Q2² + 2 Q1 Q3,
     a double pole at −ω for Q1 = 1, Q2 = √2 ω, Q3 = ω² (ω: :data:`HINF_I_OMEGA`); z1 decays as M_cc⁻¹R⁻¹,
@@ -124,8 +126,8 @@ def hinf_i_weights(unwrapped, omega: float | None = None) -> list:
     Why a matrix: with a scalar R = 1 / (ω m̄) (m̄ the mean eigenvalue of M0) the AAA's lightest direction
     (eigenvalues of M0 from 0.0027 to 0.32 kg·m²) decays ~10× faster than ω, chatters at the 5 ms period with the torques
     saturated, and the plan ends 0.85° off (success 0.7); with the matrix R every direction decays at ω."""
-    w = hinf_i_omega(unwrapped) if omega is None else float(omega)
-    u = unwrapped
+    w = hinf_i_omega(task) if omega is None else float(omega)
+    u = task
     q0 = np.atleast_2d(np.asarray(u.q0, float))
     out = []
     for ph in u.plan:
@@ -152,8 +154,8 @@ ADAPTIVE = {
 }
 
 
-def adaptive_tuning(unwrapped) -> AdaptiveTuning:
-    return _omega(ADAPTIVE, "ADAPTIVE", unwrapped)
+def adaptive_tuning(task) -> AdaptiveTuning:
+    return _omega(ADAPTIVE, "ADAPTIVE", task)
 
 
 # Gains found by `robustarms tune` (robustarms.eval.tune) on training seeds within a stated budget of
@@ -186,9 +188,9 @@ def tuned_name(law: str) -> str:
 
 
 def tuned_kwargs(law: str, env) -> dict:
-    """The keyword arguments ``robustarms tune`` found for ``law`` on ``env``'s id (made by ``gym.make``)."""
-    spec = getattr(getattr(env, "unwrapped", env), "spec", None) or getattr(env, "spec", None)
-    env_id = getattr(spec, "id", None)
+    """The keyword arguments ``robustarms tune`` found for ``law`` on ``env``'s id (a spec made from an id,
+    or an env made by ``gym.make``)."""
+    env_id = task_of(env).env_id
     entries = TUNED.get(tuned_name(law), {})
     if env_id not in entries:
         raise ValueError(f"{tuned_name(law)}: no tuned gains for {env_id!r} (tuned: {', '.join(sorted(entries)) or 'none'}); "

@@ -17,11 +17,9 @@ this for every id, through autoreset and brake switching. Autoreset follows Gymn
 
 from __future__ import annotations
 
-import copy
 import os
 from typing import Sequence
 
-import gymnasium as gym
 import mujoco
 import numpy as np
 from gymnasium.utils import seeding
@@ -30,6 +28,7 @@ from gymnasium.vector.utils import batch_space
 from mujoco import rollout
 
 from .arm_env import RESET_OPTIONS
+from .task_spec import TaskSpec
 
 _CONTROL = int(mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_QFRC_APPLIED | mujoco.mjtState.mjSTATE_EQ_ACTIVE)
 INSTANCE_KWARGS = ("load", "mass_scale", "inertia_scale", "friction_scale", "disturbance")
@@ -85,37 +84,38 @@ class BatchedArmEnv(VectorEnv):
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
-    def __init__(self, env_id: str, num_envs: int, threads: int | None = None,
+    def __init__(self, env_id: str | TaskSpec, num_envs: int, threads: int | None = None,
                  instance_kwargs: Sequence[dict] | None = None, **kwargs):
         if not (isinstance(num_envs, (int, np.integer)) and not isinstance(num_envs, bool) and 1 <= num_envs <= MAX_ENVS):
             raise ValueError(f"num_envs must be an integer in [1, {MAX_ENVS}], found {num_envs!r}")
-        self.spec_id, self.kwargs = env_id, dict(kwargs)
-        proto = gym.make(env_id, **kwargs).unwrapped
-        self.proto = proto
-        self._protos = self._instance_protos(env_id, int(num_envs), instance_kwargs, kwargs)
-        self.num_envs, self.n, self.dt = int(num_envs), proto.n, proto.dt
-        self.single_observation_space, self.single_action_space = proto.observation_space, proto.action_space
+        task = env_id.derive(**kwargs) if isinstance(env_id, TaskSpec) and kwargs else \
+            env_id if isinstance(env_id, TaskSpec) else TaskSpec.make(env_id, **kwargs)
+        self.task_spec = task
+        self.spec_id, self.kwargs = task.env_id, dict(kwargs)
+        self._specs = self._instance_specs(int(num_envs), instance_kwargs)
+        self.num_envs, self.n, self.dt = int(num_envs), task.n, task.dt
+        self.single_action_space, self.single_observation_space = task.action_space, task.observation_space
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
-        self.layout, self.obs_slices, self.plan = proto.layout, proto.obs_slices, proto.plan
-        self.active, self.torque_limits = np.asarray(proto.active), np.asarray(proto.torque_limits)
-        self.task = proto.make_task(self.num_envs)
+        self.layout, self.obs_slices, self.plan = task.layout, task.layout.slices, task.plan
+        self.active, self.torque_limits = task.active, task.torque_limits
+        self.task = task.make_task(self.num_envs)
         N = self.num_envs
-        self.physics = [proto.make_physics(u.plant_params) for u in self._protos]
+        self.physics = [task.make_physics(u.plant_at(u.load_range[0])) for u in self._specs]
         self._models = [p.model for p in self.physics]
         self._threads = int(threads or DEFAULT_THREADS or os.cpu_count() or 1)
         self._datas = [mujoco.MjData(self._models[0]) for _ in range(self._threads)]
         self._out = None
-        self._disturbances = [copy.deepcopy(u.disturbance) for u in self._protos]
+        self._disturbances = [u.make_disturbance() for u in self._specs]
         self._rngs = [None] * N
         self.q, self.qd = np.zeros((N, self.n)), np.zeros((N, self.n))
         self._autoreset = np.zeros(N, bool)
 
-    def _instance_protos(self, env_id: str, N: int, instance_kwargs, kwargs) -> list:
-        """The unwrapped env each instance draws its plant from: ``proto`` itself, or one per distinct
-        override (made once each: a sweep of 9 settings × 2 repetitions builds 9)."""
+    def _instance_specs(self, N: int, instance_kwargs) -> list[TaskSpec]:
+        """The spec each instance draws its plant from: the batch's own, or one per distinct override
+        (made once each: a sweep of 9 settings × 2 repetitions builds 9)."""
         if instance_kwargs is None:
-            return [self.proto] * N
+            return [self.task_spec] * N
         instance_kwargs = list(instance_kwargs)
         if len(instance_kwargs) != N:
             raise ValueError(f"instance_kwargs: expected {N} dicts (one per instance), found {len(instance_kwargs)}")
@@ -126,7 +126,7 @@ class BatchedArmEnv(VectorEnv):
                 raise ValueError(f"instance_kwargs may set only {', '.join(INSTANCE_KWARGS)}; found {sorted(bad)}")
             key = repr(sorted(ik.items()))
             if key not in made:
-                made[key] = gym.make(env_id, **{**kwargs, **ik}).unwrapped if ik else self.proto
+                made[key] = self.task_spec.derive(**ik) if ik else self.task_spec
         return [made[repr(sorted(ik.items()))] for ik in instance_kwargs]
 
     # --- the task's state, as the single env exposes it --------------------------------------------
@@ -148,7 +148,7 @@ class BatchedArmEnv(VectorEnv):
 
     @property
     def locked(self) -> np.ndarray:
-        return self.proto.plan_table.locked[self.task.phase]
+        return self.task_spec.plan_table.locked[self.task.phase]
 
     def reference(self):
         """(q_ref, q̇_ref, q̈_ref) of every instance, (N, n) each."""
@@ -161,7 +161,7 @@ class BatchedArmEnv(VectorEnv):
     def set_disturbance(self, i: int, disturbance) -> None:
         """Replace instance ``i``'s own disturbance from its next reset on (any spec ``make_disturbance``
         accepts), e.g. the robustness suite's torque pulses."""
-        self._disturbances[i] = self._protos[i].make_disturbance(disturbance)
+        self._disturbances[i] = self._specs[i].make_disturbance(disturbance)
 
     def instance_np_random(self, i: int) -> np.random.Generator:
         """Instance ``i``'s generator (made unseeded if it has none yet, as Gymnasium's ``np_random``);
@@ -226,11 +226,11 @@ class BatchedArmEnv(VectorEnv):
         return [q0] * N
 
     def _reset_one(self, i: int, seed, options: dict, disturbance) -> None:
-        u = self._protos[i]
+        u = self._specs[i]
         if seed is not None or self._rngs[i] is None:
             self._rngs[i], _ = seeding.np_random(seed)
         dist = self._disturbances[i] if disturbance is None else u.make_disturbance(disturbance)
-        load, q0, w = u.draw_episode(self._rngs[i], options, dist)
+        load, q0, w = u.draw_episode(self._rngs[i], options, dist, self.task.times)
         ph = self.physics[i]
         ph.set_params(u.plant_at(load))
         ph.reset(q0)
@@ -240,7 +240,7 @@ class BatchedArmEnv(VectorEnv):
 
     def _enter_phase(self, i: int, k: int) -> None:
         was = self.locked[i] if self.task.phase[i] >= 0 else np.zeros(self.n, bool)
-        lock = self.proto.plan_table.locked[k]
+        lock = self.task_spec.plan_table.locked[k]
         if np.any(lock != was):  # the impulse first: the reference starts after it
             ph = self.physics[i]
             ph.data.qpos[:], ph.data.qvel[:], ph.data.time = self.q[i], self.qd[i], self.task.time[i]
@@ -278,7 +278,7 @@ class BatchedArmEnv(VectorEnv):
     def _physics_step(self, torque, w, run) -> np.ndarray:
         """Advance the instances ``run`` one control period; returns (N,) False where MuJoCo found the
         state unstable (and reset it)."""
-        nstep = self.proto.frame_skip
+        nstep = self.task_spec.frame_skip
         clock = np.full((self.num_envs, 1), _CLOCK)
         state = np.concatenate([clock, self.q, self.qd], axis=1)
         control = np.concatenate([torque, w, self.locked.astype(float)], axis=1)[:, None, :]

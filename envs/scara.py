@@ -11,6 +11,7 @@ from . import vector_entry
 from .arm_env import LATEST, VERSIONS, ArmEnv
 from .params import SCARA
 from .plans import Phase
+from .task_spec import SPEC_FACTORIES, TaskSpec
 
 START = np.deg2rad([60.0, -30.0])
 EPISODE_SECONDS = 80.0
@@ -85,18 +86,27 @@ class SCARAEnv(ArmEnv, EzPickle):
                  hold_time: float = 0.0, **kwargs):
         EzPickle.__init__(self, plan=plan, duration=duration, q0=q0, nominal_load=nominal_load, hold_time=hold_time,
                           **kwargs)
-        self.check_keywords(kwargs, ("plan", "duration", "q0", "nominal_load", "hold_time"))
+        super().__init__(self.task_spec(plan, duration, q0, nominal_load, hold_time, **kwargs))
+
+    @classmethod
+    def task_spec(cls, plan="default", duration: float = EPISODE_SECONDS, q0=START, nominal_load: float = 0.5,
+                  hold_time: float = 0.0, **kwargs) -> TaskSpec:
+        """The :class:`TaskSpec` of this environment with these arguments (the class's own, and
+        :meth:`TaskSpec.build`'s through ``kwargs``)."""
+        cls.check_keywords(kwargs, ("plan", "duration", "q0", "nominal_load", "hold_time"))
         if isinstance(plan, str):
             if plan != "default":
                 raise ValueError(f"plan must be 'default' or a sequence of phases, found {plan!r}")
             plan = (Phase((0, 1), duration, profile="step"),)
-        super().__init__(active=(True, True), plan=plan, q0=q0, nominal_load=nominal_load, hold_time=hold_time, **kwargs)
+        return TaskSpec.build(cls.robot, active=(True, True), plan=plan, q0=q0, nominal_load=nominal_load,
+                              hold_time=hold_time, **kwargs)
 
 
 def register_ids() -> None:
     """Register ``robustarms/SCARA-v<k>`` for every version (no TimeLimit: the environment truncates itself)."""
     for version, env_id in IDS.items():
         if env_id not in registry:
+            SPEC_FACTORIES[env_id] = SCARAEnv.task_spec
             register(id=env_id, entry_point="robustarms.envs.scara:SCARAEnv", kwargs=dict(VERSIONS[version]),
                      vector_entry_point=vector_entry.entry_point(env_id))
 

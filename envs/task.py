@@ -19,11 +19,11 @@ from __future__ import annotations
 import numpy as np
 from gymnasium.error import ResetNeeded
 
+from . import reward
 from . import task_kernel as kernel
 from .observation import ObsLayout
 from .plans import Phase, departure_profile, quintic_profile
 
-TERMS = ("reward_tracking", "reward_velocity", "reward_torque", "reward_divergence")  # info keys, in this order
 REFERENCES = ("measured", "rest")  # where a phase's quintic starts: the measured state, or at rest
 _PHASE_EPS = 1e-9  # s: a phase ends when the step time reaches its end within this (exact multiples of dt)
 
@@ -126,9 +126,9 @@ class Task:
     torque_limits : ndarray, shape (n,)
         N·m at action ±1.
     weights : dict
-        ``tracking``, ``velocity``, ``torque`` reward weights.
-    divergence_penalty, max_speed : float
-        Reward on divergence; the joint speed (rad/s) above which an episode has diverged.
+        The weight of every reward term (:data:`~.reward.REWARD_TERMS`, by name).
+    max_speed : float
+        The joint speed (rad/s) above which an episode has diverged.
     reference : {"measured", "rest"}
         Each phase's quintic starts from the controlled joints' measured position and velocity at
         phase entry (C¹-continuous), or from their position at rest (the paper's literal reading).
@@ -141,7 +141,7 @@ class Task:
     """
 
     def __init__(self, table: PlanTable, num: int, dt: float, episode_steps: int, active, torque_limits, weights: dict,
-                 divergence_penalty: float, max_speed: float, reference: str = "measured"):
+                 max_speed: float, reference: str = "measured"):
         self.table, self.num, self.n, self.dt = table, int(num), table.n, float(dt)
         self.layout = ObsLayout(self.n)
         self._ref_span = self.layout.span("q_ref", "qdd_ref")  # read every step: once here
@@ -149,7 +149,8 @@ class Task:
         self.active, self.torque_limits = np.asarray(active, bool), np.asarray(torque_limits, float)
         self._active_idx = np.flatnonzero(self.active)
         self._active_limits = self.torque_limits[self._active_idx]
-        self.weights, self.divergence_penalty, self.max_speed = dict(weights), float(divergence_penalty), float(max_speed)
+        self.weights, self.max_speed = dict(weights), float(max_speed)
+        self._reward_table = reward.kernel_table(self.weights)
         if reference not in REFERENCES:
             raise ValueError(f"reference must be one of {', '.join(REFERENCES)}, found {reference!r}")
         self.measured = reference == "measured"
@@ -169,11 +170,9 @@ class Task:
         self._timing[:, kernel.DURATION] = 1.0
         self._ends = np.full(N, np.inf)  # when the phase hands over to the next (inf in the last phase)
         self._has_step = bool(table.step.any())
-        self._params = np.zeros(7)
-        self._params[[kernel.W_TRACKING, kernel.W_VELOCITY, kernel.W_TORQUE]] = [
-            self.weights["tracking"], self.weights["velocity"], self.weights["torque"]]
-        self._params[[kernel.PENALTY, kernel.MAX_SPEED, kernel.MEASURED, kernel.EPISODE_STEPS]] = [
-            self.divergence_penalty, self.max_speed, float(self.measured), self.episode_steps]
+        self._params = np.zeros(3)
+        self._params[[kernel.MAX_SPEED, kernel.MEASURED, kernel.EPISODE_STEPS]] = [
+            self.max_speed, float(self.measured), self.episode_steps]
         self._ref_now = None  # the reference part of the last observation (see current_reference)
         self.compiled = kernel.AVAILABLE  # False: the numpy path (the reference the kernels are tested against)
 
@@ -320,12 +319,13 @@ class Task:
         """
         if not self.compiled:
             return self.outcome_numpy(q, qd, a, stable, run)
-        N = len(q)
-        obs, terms, flags, e = np.empty((N, self.layout.size)), np.empty((5, N)), np.empty((2, N), bool), np.empty((N, self.n))
+        N, K = len(q), len(self._reward_table[0])
+        obs, terms, e = np.empty((N, self.layout.size)), np.empty((K + 1, N)), np.empty((N, self.n))
+        flags = np.empty((2, N), bool)
         kernel.outcome(q, qd, a, np.asarray(stable, bool), run, self.time, self.step_count, self.phase, self._masks,
-                       self._ref, self._timing, self._params, obs, terms, flags, e)
+                       self._ref, self._timing, self._params, self._reward_table, obs, terms, flags, e)
         self._keep_reference(obs)
-        return obs, terms[4], dict(zip(TERMS, terms[:4], strict=True)), flags[0], flags[1], e
+        return obs, terms[K], dict(zip(reward.info_keys(), terms[:K], strict=True)), flags[0], flags[1], e
 
     def outcome_numpy(self, q: np.ndarray, qd: np.ndarray, a: np.ndarray, stable: np.ndarray, run: np.ndarray):
         """:meth:`outcome` in numpy."""
@@ -334,10 +334,7 @@ class Task:
         if diverged.any():
             obs = np.nan_to_num(obs, nan=0.0, posinf=1e6, neginf=-1e6)
         e, ed = self.errors(obs)
-        w, add = self.weights, np.add.reduce
-        values = (-w["tracking"] * add(e**2, axis=1), -w["velocity"] * add(ed**2, axis=1), -w["torque"] * add(a**2, axis=1),
-                  np.where(diverged, -self.divergence_penalty, 0.0))
-        terms = dict(zip(TERMS, values, strict=True))
+        terms = reward.terms_numpy(self.weights, e, ed, a, diverged)
         truncated = run & ~diverged & (self.step_count >= self.episode_steps)
         return obs, sum(terms.values()), terms, diverged, truncated, e
 

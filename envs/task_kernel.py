@@ -24,6 +24,7 @@ from robustarms.environment import settle_numba_cache
 
 from .observation import CONTROLLED, PHASE, Q_REF, QD, QD_REF, QDD_REF, Q
 from .plans import departure_profile, quintic_profile
+from .reward import DIVERGED, ERROR, ERROR_RATE
 
 try:
     from numba import njit
@@ -31,8 +32,9 @@ except ImportError:  # pragma: no cover - numba is a dependency; without it the 
     njit = None
 
 AVAILABLE = njit is not None
-# params of outcome(): the reward weights, the divergence bound, the reference mode, the horizon
-W_TRACKING, W_VELOCITY, W_TORQUE, PENALTY, MAX_SPEED, MEASURED, EPISODE_STEPS = range(7)
+# params of outcome(): the divergence bound, the reference mode, the horizon (the reward's weights are the
+# term table's, envs/reward.py)
+MAX_SPEED, MEASURED, EPISODE_STEPS = range(3)
 # what controls() returns
 OK, NOT_FINITE, PAST_END = range(3)
 # columns of the timing table: phase start (s), duration (s), 1.0 where the profile is a step
@@ -78,13 +80,15 @@ def _advance(run, step_count, time, dt, ends):
     return due[:k]
 
 
-def _outcome(q, qd, a, stable, run, time, step_count, phase, masks, ref, timing, params, obs, terms, flags, e):
+def _outcome(q, qd, a, stable, run, time, step_count, phase, masks, ref, timing, params, reward_table, obs, terms,
+             flags, e):
     """After a physics step, per instance ``i``: the observation row (q, q̇, q_ref, q̇_ref, q̈_ref,
     masks, phase, progress), ``flags[:, i] = (diverged, truncated)``, the tracking error ``e[i]`` and
-    the reward terms and their sum ``terms[:, i] = (tracking, velocity, torque, divergence, reward)``. As
-    ``Task.outcome_numpy``."""
+    the reward terms of ``reward_table = (signal, power, weight)`` (envs/reward.py) and their sum
+    ``terms[:, i] = (term 0, …, term K−1, reward)``. As ``Task.outcome_numpy``."""
     N, n = q.shape
     measured = params[MEASURED] > 0.5
+    ed = np.empty(n)
     for i in range(N):
         T = timing[i, DURATION]
         tau = min(max((time[i] - timing[i, START]) / T, 0.0), 1.0)
@@ -116,29 +120,38 @@ def _outcome(q, qd, a, stable, run, time, step_count, phase, masks, ref, timing,
             for j in range(row.shape[0]):
                 x = row[j]
                 row[j] = 0.0 if np.isnan(x) else (1e6 if x == np.inf else (-1e6 if x == -np.inf else x))
-        track = vel = 0.0
         for j in range(n):
             on = masks[i, j] > 0.5
             e[i, j] = row[Q * n + j] - row[Q_REF * n + j] if on else 0.0
-            ed = row[QD * n + j] - row[QD_REF * n + j] if on else 0.0
-            track += e[i, j] ** 2
-            vel += ed**2
-        effort = 0.0
-        for j in range(a.shape[1]):
-            effort += a[i, j] ** 2
-        terms[0, i] = -params[W_TRACKING] * track
-        terms[1, i] = -params[W_VELOCITY] * vel
-        terms[2, i] = -params[W_TORQUE] * effort
-        terms[3, i] = -params[PENALTY] if diverged else 0.0
-        terms[4, i] = terms[0, i] + terms[1, i] + terms[2, i] + terms[3, i]  # the reward
+            ed[j] = row[QD * n + j] - row[QD_REF * n + j] if on else 0.0
+        _reward_terms(reward_table, e[i], ed, a[i], diverged, terms, i)
         flags[0, i] = diverged
         flags[1, i] = run[i] and not diverged and step_count[i] >= params[EPISODE_STEPS]
+
+
+def _reward_terms(reward_table, e, ed, a, diverged, terms, i):
+    """``terms[k, i]`` of every term k of the table and their sum in ``terms[K, i]`` (as reward.terms_numpy)."""
+    signal, power, weight = reward_table
+    total = 0.0
+    for k in range(len(signal)):
+        if signal[k] == DIVERGED:
+            value = -weight[k] if diverged else 0.0
+        else:
+            x = e if signal[k] == ERROR else (ed if signal[k] == ERROR_RATE else a)
+            acc = 0.0
+            for j in range(len(x)):
+                acc += x[j] ** 2 if power[k] == 2 else abs(x[j])
+            value = -weight[k] * acc
+        terms[k, i] = value
+        total = value if k == 0 else total + value
+    terms[len(signal), i] = total  # the reward
 
 
 if AVAILABLE:
     settle_numba_cache(os.path.dirname(os.path.abspath(__file__)))
     _quintic = njit(cache=True)(quintic_profile)
     _departure = njit(cache=True)(departure_profile)
+    _reward_terms = njit(cache=True)(_reward_terms)
     controls = njit(cache=True)(_controls)
     advance = njit(cache=True)(_advance)
     outcome = njit(cache=True)(_outcome)

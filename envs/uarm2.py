@@ -14,6 +14,7 @@ from . import vector_entry
 from .arm_env import LATEST, VERSIONS, ArmEnv
 from .params import UARM2
 from .plans import Phase, validate_plan
+from .task_spec import SPEC_FACTORIES, TaskSpec
 
 CONFIGS = ("AAA", "AAP", "APA", "PAA", "APP", "PAP", "PPA")
 SETPOINT = float(np.deg2rad(20.0))  # the paper's set-point of every joint
@@ -153,7 +154,7 @@ class UArmIIEnv(ArmEnv, EzPickle):
     ``reward_tracking = −tracking_weight·Σ_c (q − q_ref)²``, ``reward_velocity =
     −velocity_weight·Σ_c (q̇ − q̇_ref)²`` over the controlled joints (rad), ``reward_torque =
     −torque_weight·Σ a²`` on the normalized action, and ``−divergence_penalty`` on divergence. Each
-    term is in ``info``.
+    term is in ``info``; the terms are the rows of ``REWARD_TERMS`` (``envs/reward.py``).
 
     ## Starting State
     At rest at ``q0`` (default 0), plus uniform noise of ``reset_noise_scale`` rad (default 0, so that
@@ -211,12 +212,17 @@ class UArmIIEnv(ArmEnv, EzPickle):
 
     def __init__(self, config: str = "AAA", plan="default", setpoint=SETPOINT, **kwargs):
         EzPickle.__init__(self, config=config, plan=plan, setpoint=setpoint, **kwargs)
-        self.check_keywords(kwargs, ("config", "plan", "setpoint"))
-        self.config = config
-        self.plan_name = plan if isinstance(plan, str) else None  # a named plan, or None for a custom one
+        super().__init__(self.task_spec(config, plan, setpoint, **kwargs))
+
+    @classmethod
+    def task_spec(cls, config: str = "AAA", plan="default", setpoint=SETPOINT, **kwargs) -> TaskSpec:
+        """The :class:`TaskSpec` of this environment with these arguments (the class's own, and
+        :meth:`TaskSpec.build`'s through ``kwargs``)."""
+        cls.check_keywords(kwargs, ("config", "plan", "setpoint"))
         active = active_mask(config)
         named = (lambda sp, q0: paper_plan(config, plan, sp, q0)) if isinstance(plan, str) else plan
-        super().__init__(active=active, plan=named, setpoint=setpoint, **kwargs)
+        return TaskSpec.build(cls.robot, active=active, plan=named, setpoint=setpoint, config=config,
+                              plan_name=plan if isinstance(plan, str) else None, **kwargs)
 
 
 def register_ids() -> None:
@@ -225,22 +231,30 @@ def register_ids() -> None:
     for version, ids in IDS.items():
         for config, env_id in zip(CONFIGS, ids, strict=True):
             if env_id not in registry:
+                SPEC_FACTORIES[env_id] = registered_spec
                 register(id=env_id, entry_point="robustarms.envs.uarm2:make_registered",
                          vector_entry_point=vector_entry.entry_point(env_id),
                          kwargs={"id_config": config, **VERSIONS[version]})
 
 
-def make_registered(id_config: str, config: str | None = None, **kwargs) -> "UArmIIEnv":
-    """The registered ids' entry point: the id fixes the configuration, so a ``config`` keyword that
-    contradicts it (``gym.make("robustarms/UArmII-AAA-v1", config="PAP")``, which would run PAP under
-    the AAA id) is refused."""
-    if config is not None and config not in CONFIGS:
-        return UArmIIEnv(config, **kwargs)  # refused there, with the valid configurations
-    if config is not None and config != id_config:
+def _registered_config(id_config: str, config: str | None) -> str:
+    """The id fixes the configuration, so a ``config`` keyword that contradicts it
+    (``gym.make("robustarms/UArmII-AAA-v1", config="PAP")``, which would run PAP under the AAA id) is
+    refused; an unknown one is refused by :func:`active_mask`, with the valid configurations."""
+    if config is not None and config in CONFIGS and config != id_config:
         raise ValueError(f"config={config!r} contradicts the id, whose configuration is {id_config}; "
-                         f"make robustarms/UArmII-{config}-v{LATEST} instead" if config in CONFIGS else
-                         f"config={config!r} contradicts the id, whose configuration is {id_config}")
-    return UArmIIEnv(id_config, **kwargs)
+                         f"make robustarms/UArmII-{config}-v{LATEST} instead")
+    return id_config if config is None else config
+
+
+def make_registered(id_config: str, config: str | None = None, **kwargs) -> "UArmIIEnv":
+    """The registered ids' entry point (see :func:`_registered_config`)."""
+    return UArmIIEnv(_registered_config(id_config, config), **kwargs)
+
+
+def registered_spec(id_config: str, config: str | None = None, **kwargs) -> TaskSpec:
+    """The registered ids' :class:`TaskSpec` (what :func:`make_registered` runs)."""
+    return UArmIIEnv.task_spec(_registered_config(id_config, config), **kwargs)
 
 
 LATEST_IDS = IDS[LATEST]

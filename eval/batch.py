@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robustarms.envs.batched import BatchedArmEnv
+from robustarms.envs.task_spec import TaskSpec
 
 from .perturbations import BatchedPerturbations
 from .rollout import rollout_batched
@@ -47,14 +48,14 @@ def take(rec: dict, rows: slice) -> dict:
             for k, v in rec.items()}
 
 
-def run_parts(env_id: str, policy, parts: dict[str, Part], env_kwargs: dict | None = None, progress=None) -> dict[str, dict]:
-    """Every part of ``parts`` in one rollout; returns each part's record under its name."""
+def run_parts(task: TaskSpec, policy, parts: dict[str, Part], progress=None) -> dict[str, dict]:
+    """Every part of ``parts`` on ``task`` in one rollout; returns each part's record under its name."""
     names = list(parts)
     sizes = [len(parts[n].seeds) for n in names]
     fill = lambda values, n, empty: values if values is not None else [empty] * n  # noqa: E731
     kwargs = [kw for name, n in zip(names, sizes, strict=True) for kw in fill(parts[name].instance_kwargs, n, {})]
     specs = [s for name, n in zip(names, sizes, strict=True) for s in fill(parts[name].specs, n, {})]
-    venv = BatchedArmEnv(env_id, sum(sizes), instance_kwargs=kwargs if any(kwargs) else None, **(env_kwargs or {}))
+    venv = BatchedArmEnv(task, sum(sizes), instance_kwargs=kwargs if any(kwargs) else None)
     venv = BatchedPerturbations(venv, specs) if any(specs) else venv
     keys = sorted({k for p in parts.values() for k in p.options})
     options = {k: [x for name, n in zip(names, sizes, strict=True) for x in fill(parts[name].options.get(k), n, None)]

@@ -25,6 +25,7 @@ from robustarms.arguments import (
     seed,
 )
 from robustarms.baselines import policy_names
+from robustarms.envs.task_spec import TaskSpec
 from robustarms.seeds import TEST, VALIDATION
 
 from . import results
@@ -171,7 +172,6 @@ def cmd_figures(args) -> int:
 
 
 def cmd_tune(args) -> int:
-    import gymnasium as gym
 
     from .tune import SEARCH, store, tune
 
@@ -190,7 +190,7 @@ def cmd_tune(args) -> int:
         check_budget(law, args.budget, args.population, args.search_episodes)
     for e in envs:
         check_env_id(e)
-        gym.make(e, **kwargs)  # bad keywords fail here
+        TaskSpec.make(e, **kwargs)  # bad keywords fail here
     for e in envs:
         for law in laws:
             r = tune(e, law, args.budget, args.population, args.search_episodes, args.seed, kwargs, progress=not args.quiet)

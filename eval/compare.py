@@ -5,13 +5,13 @@ from __future__ import annotations
 import math
 import os
 
-import gymnasium as gym
 from tqdm.auto import tqdm
 
 from robustarms.baselines import policy_names
+from robustarms.envs.task_spec import TaskSpec
 
 from . import results
-from .evaluate import check_env_id, check_episodes, tracking_and_l2
+from .evaluate import check_episodes, tracking_and_l2
 from .load_policy import load_policy
 from .metrics import aggregate, columns, episode_metrics
 from .plots import episode_figure, error_figure
@@ -35,17 +35,15 @@ def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: i
     registry's default policies defined on ``env_id``. ``video`` adds ``<policy>.mp4`` (episode ``seed``
     rendered, :mod:`.video`) and, with several policies, ``side_by_side.mp4``. Returns
     ``{"rows": [...], "files": [...]}``."""
-    check_env_id(env_id)
+    task = TaskSpec.make(env_id, **dict(env_kwargs or {}))  # the id and its keywords, checked once, before any work
     if video:
         from .video import check_fps, check_video
 
         check_video()
         fps = check_fps(fps)
-    policies = policy_names(default=True, env_id=env_id) if policies is None else policies
+    policies = policy_names(default=True, env_id=task.env_id) if policies is None else policies
     episodes = check_episodes(episodes)
-    env_kwargs = dict(env_kwargs or {})
-    probe = gym.make(env_id, **env_kwargs)
-    loaded = [load_policy(p, probe, force) for p in policies]  # every name/path is checked before any work
+    loaded = [load_policy(p, task, force) for p in policies]  # every name/path is checked before any work
     if not loaded:
         raise ValueError("compare needs at least one policy")
     out = os.path.join(out, env_id.split("/")[-1])
@@ -55,18 +53,18 @@ def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: i
         seen[pol.name] = seen.get(pol.name, 0) + 1
         if seen[pol.name] > 1:
             pol.name = f"{pol.name}-{seen[pol.name]}"
-    rows = [_row(env_id, pol, episodes, seed, env_kwargs, full, records) for pol in
+    rows = [_row(task, pol, episodes, seed, full, records) for pol in
             tqdm(loaded, desc="policies", unit="policy", disable=not progress)]
     _remove_earlier(out)
     for pol in loaded:
         rec = records[pol.name]
         short = env_id.split("/")[-1]
         files.append(episode_figure(rec, 0, f"{short}, {pol.name}, seed {seed}, load ε = {rec['load'][0]:.2f}",
-                                    os.path.join(out, f"{_safe(pol.name)}.png"), plan=probe.unwrapped.plan))
+                                    os.path.join(out, f"{_safe(pol.name)}.png"), plan=task.plan))
     files.append(error_figure(records, 0, f"{env_id.split('/')[-1]}: tracking error, seed {seed}",
-                              os.path.join(out, "errors.png"), plan=probe.unwrapped.plan))
+                              os.path.join(out, "errors.png"), plan=task.plan))
     if video:
-        files += _videos(env_id, loaded, seed, env_kwargs, out, fps, progress)
+        files += _videos(task, loaded, seed, out, fps, progress)
     csv_path = os.path.join(out, "compare.csv")
     results.atomic_write(csv_path, results.to_csv(rows))
     files.insert(0, csv_path)
@@ -74,15 +72,14 @@ def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: i
     return {"rows": rows, "files": files}
 
 
-def _videos(env_id: str, loaded, seed: int, env_kwargs: dict, out: str, fps: float, progress: bool) -> list[str]:
+def _videos(task: TaskSpec, loaded, seed: int, out: str, fps: float, progress: bool) -> list[str]:
     """One MP4 per policy of episode ``seed``, and all of them tiled in ``side_by_side.mp4``."""
     from .video import grid, record, write_mp4
 
-    steps = gym.make(env_id, **env_kwargs).unwrapped.episode_steps
     videos, files = {}, []
-    with tqdm(total=steps * len(loaded), desc="video", unit="step", disable=not progress, leave=False) as bar:
+    with tqdm(total=task.episode_steps * len(loaded), desc="video", unit="step", disable=not progress, leave=False) as bar:
         for pol in loaded:
-            videos[pol.name] = record(env_id, pol, seed, env_kwargs, fps, title=pol.name, progress=bar)
+            videos[pol.name] = record(task.env_id, pol, seed, task.chosen, fps, title=pol.name, progress=bar)
             files.append(os.path.join(out, f"{_safe(pol.name)}.mp4"))
             write_mp4(files[-1], videos[pol.name], fps)
     if len(videos) > 1:
@@ -105,14 +102,14 @@ def _remove_earlier(out: str) -> None:
     os.remove(listing)
 
 
-def _row(env_id: str, pol, episodes: int, seed: int, env_kwargs: dict, full: bool, records: dict) -> dict:
+def _row(task: TaskSpec, pol, episodes: int, seed: int, full: bool, records: dict) -> dict:
     """One policy's compare row (its episodes' record kept in ``records`` for the figures)."""
-    rec, gain = tracking_and_l2(env_id, pol, [seed + i for i in range(episodes)], env_kwargs)
-    row = {"env_id": env_id, "policy": pol.name, "kind": pol.kind, "seed": seed, **aggregate(episode_metrics(rec))}
+    rec, gain = tracking_and_l2(task, pol, [seed + i for i in range(episodes)])
+    row = {"env_id": task.env_id, "policy": pol.name, "kind": pol.kind, "seed": seed, **aggregate(episode_metrics(rec))}
     row["l2_gain"] = gain
-    worst = worst_case_gain(env_id, pol, env_kwargs, seed=seed)["gain"] if full else math.nan
+    worst = worst_case_gain(task, pol, seed=seed)["gain"] if full else math.nan
     row["l2_gain_worst"] = max(worst, row["l2_gain"]) if full else math.nan
-    rob = robustness_suite(env_id, pol, env_kwargs, seed=seed) if full else {}
+    rob = robustness_suite(task, pol, seed=seed) if full else {}
     for c in ("robustness_score",) + CATEGORY_COLUMNS + ("robustness_error_deg",):
         row[c] = rob.get(c, math.nan)
     row.update(version=version(), created_at=utc_now())

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import math
 
-import gymnasium as gym
 import numpy as np
 from tqdm.auto import tqdm
 
 import robustarms.envs as E
-from robustarms.envs.batched import BatchedArmEnv
+from robustarms.envs.task_spec import TaskSpec, as_task
 
 from .batch import Part, run_parts
 from .intervals import INTERVAL_METRICS, episode_intervals
@@ -45,7 +44,8 @@ def l2_gain_nominal(venv, policy, seeds) -> float:
     reference (x̃(0) = 0; the SCARA, whose step reference starts away from the arm, starts on its
     targets and holds them), scored by :func:`disturbance_gain` against the same start without w.
     Largest over the episodes."""
-    options = {**on_reference_start(venv.proto), "load": venv.proto.nominal_load}
+    task = venv.unwrapped.task_spec
+    options = {**on_reference_start(task), "load": task.nominal_load}
     rec = rollout_batched(venv, policy, seeds, options)
     calm = rollout_batched(venv, policy, seeds, {**options, "disturbance": "none"})
     return _largest(disturbance_gain(rec, calm))
@@ -56,37 +56,38 @@ def _largest(gains) -> float:
     return float(np.max(gains)) if len(gains) else float("nan")
 
 
-def tracking_and_l2(env_id: str, policy, seeds, env_kwargs: dict, progress=None) -> tuple[dict, float]:
+def tracking_and_l2(env, policy, seeds, env_kwargs: dict | None = None, progress=None) -> tuple[dict, float]:
     """:func:`tracking_and_gains` with the largest gain (:func:`l2_gain_nominal`)."""
-    tracking, gains = tracking_and_gains(env_id, policy, seeds, env_kwargs, progress)
+    tracking, gains = tracking_and_gains(env, policy, seeds, env_kwargs, progress)
     return tracking, _largest(gains)
 
 
-def tracking_and_gains(env_id: str, policy, seeds, env_kwargs: dict, progress=None) -> tuple[dict, np.ndarray]:
+def tracking_and_gains(env, policy, seeds, env_kwargs: dict | None = None, progress=None) -> tuple[dict, np.ndarray]:
     """The tracking episodes' record and each seed's disturbance gain (:func:`tracking_batch`)."""
-    tracking, gains, _ = tracking_batch(env_id, policy, seeds, env_kwargs, progress)
+    tracking, gains, _ = tracking_batch(env, policy, seeds, env_kwargs, progress)
     return tracking, gains
 
 
-def tracking_parts(proto, seeds) -> dict[str, Part]:
+def tracking_parts(task: TaskSpec, seeds) -> dict[str, Part]:
     """The tracking episodes, the same seeds on the nominal load started on the reference (the L2
     gain's disturbed episodes), and one episode of that start without w (``calm``). One undisturbed
     episode stands for every seed's: on the nominal load without w an episode does not depend on its
     seed (tests/test_batched.py checks it on every id), and it is the very episode the worst-case
     search compares against (its seed is the first)."""
     E = len(seeds)
-    start = on_reference_start(proto).get("q0")
+    start = on_reference_start(task).get("q0")
     q0 = None if start is None else np.asarray(start, float)
-    nominal = proto.nominal_load
+    nominal = task.nominal_load
     return {"tracking": Part(list(seeds)),
             "disturbed": Part(list(seeds), {"load": [nominal] * E, "q0": [q0] * E}),
             "calm": Part([seeds[0]], {"load": [nominal], "q0": [q0], "disturbance": ["none"]})}
 
 
-def tracking_batch(env_id: str, policy, seeds, env_kwargs: dict, progress=None) -> tuple[dict, np.ndarray, dict]:
+def tracking_batch(env, policy, seeds, env_kwargs: dict | None = None, progress=None) -> tuple[dict, np.ndarray, dict]:
     """The tracking episodes' record, each seed's disturbance gain (:func:`l2_gain_nominal`'s episodes)
     and the undisturbed episode, from ONE batch of :func:`tracking_parts`."""
-    recs = run_parts(env_id, policy, tracking_parts(BatchedArmEnv(env_id, 1, **env_kwargs).proto, seeds), env_kwargs, progress)
+    task = as_task(env, env_kwargs)
+    recs = run_parts(task, policy, tracking_parts(task, seeds), progress)
     return recs["tracking"], disturbance_gain(recs["disturbed"], recs["calm"]), recs["calm"]
 
 
@@ -111,21 +112,21 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
     check_env_id(env_id)
     episodes = check_episodes(episodes)
     env_kwargs = dict(env_kwargs or {})
-    probe = gym.make(env_id, **env_kwargs)  # bad kwargs fail here, before any work
-    pol = load_policy(policy, probe, force)
+    task = TaskSpec.make(env_id, **env_kwargs)  # bad kwargs fail here, before any work
+    pol = load_policy(policy, task, force)
     total = 2 * episodes + 1 + (population * iterations if worst_case else 0) + (suite_size(repetitions) if robustness else 0)
     with tqdm(total=total, desc=f"{env_id.split('/')[-1]} {pol.name}", unit="ep", disable=not progress,
               leave=False) as bar:
         seeds = [seed + i for i in range(episodes)]
         # one batch: the tracking and L2 episodes, the worst-case search's first candidates, the suite
-        parts = tracking_parts(probe.unwrapped, seeds)
-        search = WorstCaseSearch(probe.unwrapped, population=population, iterations=iterations, seed=seed) if worst_case else None
-        suite = Suite(env_id, env_kwargs, repetitions, seed) if robustness else None
+        parts = tracking_parts(task, seeds)
+        search = WorstCaseSearch(task, population=population, iterations=iterations, seed=seed) if worst_case else None
+        suite = Suite(task, repetitions, seed) if robustness else None
         if search:
             parts["worst"] = search.part()
         if suite:
             parts["suite"] = suite.part()
-        recs = run_parts(env_id, pol, parts, env_kwargs, progress=bar)
+        recs = run_parts(task, pol, parts, progress=bar)
         gains = disturbance_gain(recs["disturbed"], recs["calm"])
         per_episode = {**episode_metrics(recs["tracking"]), "l2_gain": gains}  # episode i's gain: seed i, nominal load
         row = aggregate(per_episode)
@@ -133,7 +134,7 @@ def evaluate(env_id: str, policy: str, episodes: int = 10, seed: int = 0, env_kw
         # the environment's own random draws are bounded disturbances too: the worst case is at least their gain
         if search:
             search.tell(recs["worst"], recs["calm"])
-            row["l2_gain_worst"] = max(search.finish(env_id, pol, env_kwargs, recs["calm"], bar)["gain"], row["l2_gain"])
+            row["l2_gain_worst"] = max(search.finish(task, pol, recs["calm"], bar)["gain"], row["l2_gain"])
         else:
             row["l2_gain_worst"] = math.nan
         rob = suite.scores(recs["suite"]) if suite else {}

@@ -12,9 +12,8 @@ import json
 import os
 import time
 
-import gymnasium as gym
-
 from robustarms.baselines import policy_names
+from robustarms.envs.task_spec import TaskSpec
 from robustarms.extras import require
 from robustarms.seeds import TEST
 
@@ -58,7 +57,7 @@ def jobs(envs: list[str], policies: list[str] | None, settings: dict) -> list[tu
     if agents:
         require("rl", f"scoring the shipped agents ({', '.join(agents)}; --policies {','.join(policy_names(default=True))} "
                       f"scores the analytic laws alone)")
-    steps = {e: gym.make(e).unwrapped.episode_steps for e in envs}
+    steps = {e: TaskSpec.make(e).episode_steps for e in envs}
     out.sort(key=lambda j: -steps[j[0]])
     return out
 

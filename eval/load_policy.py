@@ -13,6 +13,7 @@ from robustarms.baselines import make_policy, policy_entry, policy_names, sb3_pr
 from robustarms.baselines.agent_inputs import AgentInputs, AgentPolicy
 from robustarms.baselines.registry import refuse_non_finite
 from robustarms.baselines.residual import ResidualPolicy
+from robustarms.envs.task_spec import task_of
 from robustarms.extras import require
 
 SB3_ALGOS = ("PPO", "SAC", "TD3")
@@ -57,7 +58,7 @@ def _read(folder: str, name: str) -> str | None:
 def load_policy(name_or_path: str, env, force: bool = False) -> LoadedPolicy:
     """Resolve a registered policy (``hinf``, ``lin-brandt``, ``pd``, …), a shipped agent's name (``sac``,
     ``ppo``, ``residual-sac``, …, from ``models/<env>/<name>/``) or the path of a saved SB3 model (``.zip``)
-    for ``env``.
+    for ``env`` (a :class:`~robustarms.envs.task_spec.TaskSpec` or a robustarms environment).
 
     A model's algorithm is read from ``algo.txt`` beside it (written by ``robustarms train``) or found by
     trying PPO, SAC and TD3; ``residual.json`` beside it makes it the residual over that analytic policy.
@@ -70,8 +71,9 @@ def load_policy(name_or_path: str, env, force: bool = False) -> LoadedPolicy:
     """
     if name_or_path in policy_names():
         return LoadedPolicy(make_policy(name_or_path, env), name_or_path, policy_entry(name_or_path).kind)
+    task = task_of(env)
     path = str(name_or_path)
-    env_id = env.spec.id if env.spec is not None else ""
+    env_id = task.env_id or ""
     shipped = path in shipped_agents(env_id)
     if shipped:
         path = os.path.join(models_folder(), env_id.split("/")[-1], path, "model.zip")
@@ -95,7 +97,7 @@ def load_policy(name_or_path: str, env, force: bool = False) -> LoadedPolicy:
             model = AgentPolicy(model, AgentInputs.from_dict(json.loads(inputs)))
         except (ValueError, KeyError, TypeError) as e:
             raise ValueError(f"{os.path.join(folder, 'inputs.json')} does not describe this model's inputs: {e}") from None
-    _check_spaces(model, env, path)
+    _check_spaces(model, task, path)
     kind = _read(folder, "kind.txt") or "rl"
     if kind not in AGENT_KINDS:
         raise ValueError(f"{os.path.join(folder, 'kind.txt')} says {kind!r}; an agent's kind is one of {', '.join(AGENT_KINDS)}")
@@ -107,7 +109,7 @@ def load_policy(name_or_path: str, env, force: bool = False) -> LoadedPolicy:
     residual = _read(folder, "residual.json")
     if residual:
         spec = _residual_spec(os.path.join(folder, "residual.json"), residual)
-        model = ResidualPolicy(model, make_policy(spec["base"], env) if spec["base"] else None, spec["scale"])
+        model = ResidualPolicy(model, make_policy(spec["base"], task) if spec["base"] else None, spec["scale"])
         kind = "residual" if spec["base"] and kind == "rl" else kind  # a robust residual stays robust
     return LoadedPolicy(model, name, kind)
 
@@ -171,13 +173,13 @@ def _load_sb3(path: str):
     raise ValueError(f"cannot load {path!r} as a stable-baselines3 model ({'; '.join(errors)})")
 
 
-def _check_spaces(model, env, path: str) -> None:
+def _check_spaces(model, task, path: str) -> None:
     # an agent behind AgentInputs reads the env's raw observation (its inputs' raw size)
     seen = (model.inputs.raw_size,) if isinstance(model, AgentPolicy) else tuple(model.observation_space.shape)
-    for what, mine, theirs in (("action", env.action_space.shape, model.action_space.shape),
-                               ("observation", env.observation_space.shape, seen)):
+    for what, mine, theirs in (("action", (task.action_size,), model.action_space.shape),
+                               ("observation", (task.observation_size,), seen)):
         if tuple(mine) != tuple(theirs):
-            raise ValueError(f"model {path!r} does not fit {env.spec.id if env.spec else env}: {what} shape expected "
+            raise ValueError(f"model {path!r} does not fit {task.env_id or 'this task'}: {what} shape expected "
                              f"{tuple(mine)} but found {tuple(theirs)}")
-    if hasattr(model.action_space, "low") and not np.allclose(model.action_space.low, env.action_space.low):
+    if hasattr(model.action_space, "low") and not np.allclose(model.action_space.low, -1.0):  # every id acts in [-1, 1]
         raise ValueError(f"model {path!r}: action bounds differ from the environment's")

@@ -209,7 +209,7 @@ class BatchedPerturbations(gym.vector.VectorWrapper):
     def __init__(self, venv, specs):
         super().__init__(venv)
         specs = [check_perturbation(s) for s in specs]
-        N, u = venv.num_envs, venv.proto
+        N, u = venv.num_envs, venv.task_spec
         if len(specs) != N:
             raise ValueError(f"specs: expected {N} (one per instance), found {len(specs)}")
         self.levels = {k: np.array([s.get(k, 0.0) for s in specs]) for k in PERTURBATIONS}

@@ -23,7 +23,7 @@ from typing import Callable
 
 import numpy as np
 
-from robustarms.envs.batched import BatchedArmEnv
+from robustarms.envs.task_spec import TaskSpec, as_task
 
 from .batch import Part, run_parts
 from .intervals import suite_intervals
@@ -83,7 +83,7 @@ CATEGORY_COLUMNS = tuple(c.column for c in CATEGORIES)
 assert all(c.wrapper is None or c.wrapper in WRAPPERS for c in CATEGORIES)
 
 
-def robustness_suite(env_id: str, policy, env_kwargs: dict | None = None, repetitions: int = 2, seed: int = 0,
+def robustness_suite(env, policy, env_kwargs: dict | None = None, repetitions: int = 2, seed: int = 0,
                      progress=None, once_unseeded: bool = True) -> dict:
     """Scores per category (``robustness_<category>``), ``robustness_score``, ``robustness_error_deg``,
     the per-setting successes (``robustness_detail``), the 95 % intervals of the two summary numbers
@@ -95,24 +95,23 @@ def robustness_suite(env_id: str, policy, env_kwargs: dict | None = None, repeti
     would be in a batch of its own; one loop instead of one per category). :class:`Suite` is the same
     suite as a part of a larger batch.
     """
-    suite = Suite(env_id, env_kwargs, repetitions, seed, once_unseeded)
-    return suite.scores(run_parts(env_id, policy, {"suite": suite.part()}, env_kwargs, progress)["suite"])
+    task = as_task(env, env_kwargs)
+    suite = Suite(task, repetitions, seed, once_unseeded)
+    return suite.scores(run_parts(task, policy, {"suite": suite.part()}, progress)["suite"])
 
 
 class Suite:
-    """The robustness suite of ``env_id`` as a batch part (:meth:`part`) and its scores from that part's
+    """The robustness suite of ``task`` as a batch part (:meth:`part`) and its scores from that part's
     record (:meth:`scores`). With ``once_unseeded`` an unseeded category's setting runs one episode (seed
     ``seed``) that stands for its ``repetitions`` (the same numbers: tests/test_robustness.py), 15 of the
     48 episodes fewer."""
 
-    def __init__(self, env_id: str, env_kwargs: dict | None = None, repetitions: int = 2, seed: int = 0,
-                 once_unseeded: bool = True):
+    def __init__(self, task: TaskSpec, repetitions: int = 2, seed: int = 0, once_unseeded: bool = True):
         if isinstance(repetitions, bool) or int(repetitions) != repetitions or int(repetitions) < 1:
             raise ValueError(f"repetitions must be an integer >= 1, found {repetitions!r}")
         self.repetitions, self.seed = int(repetitions), seed
-        probe = BatchedArmEnv(env_id, 1, **(env_kwargs or {})).proto
-        base = {"load": (env_kwargs or {}).get("load", probe.nominal_load), "disturbance": "none"}
-        self.per_cat = [cat.settings(probe.robot) for cat in CATEGORIES]
+        base = {"load": task.chosen.get("load", task.nominal_load), "disturbance": "none"}
+        self.per_cat = [cat.settings(task.robot) for cat in CATEGORIES]
         self.runs, self.where = [], []  # (instance kwargs, spec, seed) per run; per full-suite episode, its run
         for cat, settings in zip(CATEGORIES, self.per_cat, strict=True):
             for kw, spec, _ in settings:

@@ -29,12 +29,12 @@ def rollout_batched(venv, policy, seeds: Sequence[int], options: dict | None = N
     B, n = venv.num_envs, base.n
     if len(seeds) != B:
         raise ValueError(f"rollout_batched: expected {B} seeds, found {len(seeds)}")
-    T = base.proto.episode_steps
+    T = base.task_spec.episode_steps
     rec = {k: np.zeros((B, T, n)) for k in ("q", "qd", "q_ref", "qd_ref", "torque", "disturbance")}
     rec.update(time=np.zeros((B, T)), phase=np.zeros((B, T), int), controlled=np.zeros((B, T, n), bool),
                valid=np.zeros((B, T), bool), reward=np.zeros((B, T)))
     obs, _ = venv.reset(seed=list(seeds), options=options)
-    final_targets, loads = np.repeat(base.proto.final_targets[None], B, axis=0), base.load.copy()
+    final_targets, loads = np.repeat(base.task_spec.final_targets[None], B, axis=0), base.load.copy()
     running = np.ones(B, bool)
     diverged, steps = np.zeros(B, bool), np.zeros(B, int)
     for k in range(T):

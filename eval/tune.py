@@ -22,13 +22,13 @@ import os
 from dataclasses import dataclass
 from datetime import datetime, timezone
 
-import gymnasium as gym
 import numpy as np
 from tqdm.auto import tqdm
 
 from robustarms.baselines import policy_entry
 from robustarms.baselines.tuning import TUNED, TUNED_PATH, read_tuned, tuned_name
 from robustarms.envs.batched import BatchedArmEnv
+from robustarms.envs.task_spec import TaskSpec
 from robustarms.seeds import VALIDATION
 
 from .results import atomic_write
@@ -66,10 +66,10 @@ def check_budget(law: str, budget: int, population: int, episodes: int) -> int:
     return budget // (population * episodes)
 
 
-def episode_return(env_id: str, law: str, value: float, seeds: list[int], env_kwargs: dict) -> float:
+def episode_return(task: TaskSpec, law: str, value: float, seeds: list[int]) -> float:
     """Mean over ``seeds`` of the summed reward of ``law`` at ``SEARCH[law].key = value`` (one batched rollout)."""
-    venv = BatchedArmEnv(env_id, len(seeds), **env_kwargs)
-    policy = policy_entry(law).factory.from_env(gym.make(env_id, **env_kwargs), **{SEARCH[law].key: value})
+    venv = BatchedArmEnv(task, len(seeds))
+    policy = policy_entry(law).factory.from_env(task, **{SEARCH[law].key: value})
     rec = rollout_batched(venv, policy, seeds)
     return float(np.mean((rec["reward"] * rec["valid"]).sum(axis=1)))
 
@@ -83,7 +83,8 @@ def tune(env_id: str, law: str, budget: int = 160, population: int = 8, episodes
     iterations = check_budget(law, budget, population, episodes)
     env_kwargs = dict(env_kwargs or {})
     space = SEARCH[law]
-    probe = policy_entry(law).factory.from_env(gym.make(env_id, **env_kwargs))
+    task = TaskSpec.make(env_id, **env_kwargs)
+    probe = policy_entry(law).factory.from_env(task)
     default = float(getattr(probe, space.key))
     seeds = VALIDATION.seeds(episodes)
     rng = np.random.default_rng(seed)
@@ -99,7 +100,7 @@ def tune(env_id: str, law: str, budget: int = 160, population: int = 8, episodes
                 values[0], logs[0] = default, math.log(default)
             scores = []
             for v in values:
-                scores.append(episode_return(env_id, law, float(v), seeds, env_kwargs))
+                scores.append(episode_return(task, law, float(v), seeds))
                 bar.update(episodes)
             scores = np.where(np.isfinite(scores), scores, -np.inf)
             order = np.argsort(scores)[::-1]

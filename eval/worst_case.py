@@ -21,22 +21,25 @@ import numpy as np
 
 from robustarms.envs.batched import BatchedArmEnv
 from robustarms.envs.disturbances import PiecewiseConstant
+from robustarms.envs.task_spec import TaskSpec, as_task, task_of
 
 from .batch import Part, run_parts
 from .metrics import disturbance_gain
 from .rollout import rollout_batched
 
 
-def on_reference_start(unwrapped) -> dict:
-    """Reset options that start an episode on its reference (x̃(0) = 0), as the L2 gain requires.
+def on_reference_start(task) -> dict:
+    """Reset options that start an episode of ``task`` (a spec, or an env) on its reference (x̃(0) = 0),
+    as the L2 gain requires.
 
     Empty for tracking tasks (their reference starts where the arm rests); for a regulation task with
     a step reference (the SCARA) the arm starts at rest on its targets and holds them.
     """
-    q_ref, qd_ref, _ = unwrapped.reference()
-    if np.allclose(q_ref, unwrapped.q0) and not np.any(qd_ref):
+    task = task_of(task)
+    q_ref, qd_ref, _ = task.initial_reference()
+    if np.allclose(q_ref, task.q0) and not np.any(qd_ref):
         return {}
-    return {"q0": unwrapped.final_targets}
+    return {"q0": task.final_targets}
 
 
 class WorstCaseSearch:
@@ -44,19 +47,19 @@ class WorstCaseSearch:
     (episodes ``seed + 1000·it + i``) and :meth:`tell` scores their record, so that a caller may run the
     first iteration inside a larger batch (:func:`~robustarms.eval.evaluate.evaluate`)."""
 
-    def __init__(self, proto, amplitude: float | None = None, segments: int = 10, population: int = 8,
+    def __init__(self, task: TaskSpec, amplitude: float | None = None, segments: int = 10, population: int = 8,
                  iterations: int = 3, elite: int = 2, seed: int = 0):
         if min(segments, population, iterations, elite) < 1 or elite > population:
             raise ValueError(f"need segments, population, iterations >= 1 and 1 <= elite <= population; found "
                              f"{segments}, {population}, {iterations}, {elite}")
-        A = float(proto.robot.random_amplitude if amplitude is None else amplitude)
+        A = float(task.robot.random_amplitude if amplitude is None else amplitude)
         if not (np.isfinite(A) and A > 0):
             raise ValueError(f"amplitude must be > 0 N·m, found {amplitude!r}")
         self.A, self.population, self.iterations, self.elite, self.seed = A, population, iterations, elite, seed
-        self.start = {**on_reference_start(proto), "load": proto.nominal_load}
-        self.horizon = proto.episode_steps * proto.dt
+        self.start = {**on_reference_start(task), "load": task.nominal_load}
+        self.horizon = task.episode_steps * task.dt
         self.rng = np.random.default_rng(seed)
-        self.mean, self.std = np.zeros((proto.n, segments)), np.full((proto.n, segments), A)
+        self.mean, self.std = np.zeros((task.n, segments)), np.full((task.n, segments), A)
         self.best, self.history, self.it, self.cand = {"gain": -np.inf, "values": None}, [], 0, None
 
     @property
@@ -89,23 +92,23 @@ class WorstCaseSearch:
         self.history.append(self.best["gain"])
         self.it += 1
 
-    def finish(self, env_id: str, policy, env_kwargs: dict | None, calm: dict, progress=None) -> dict:
+    def finish(self, task: TaskSpec, policy, calm: dict, progress=None) -> dict:
         """Run the remaining iterations (one batch of ``population`` each); the search's result."""
         while not self.done:
             p = self.part()
-            self.tell(run_parts(env_id, policy, {"candidates": p}, env_kwargs, progress)["candidates"], calm)
+            self.tell(run_parts(task, policy, {"candidates": p}, progress)["candidates"], calm)
         return {**self.best, "amplitude": self.A, "episodes": self.population * self.iterations, "history": self.history}
 
 
-def worst_case_gain(env_id: str, policy, env_kwargs: dict | None = None, amplitude: float | None = None,
+def worst_case_gain(env, policy, env_kwargs: dict | None = None, amplitude: float | None = None,
                     segments: int = 10, population: int = 8, iterations: int = 3, elite: int = 2, seed: int = 0,
                     progress=None, calm: dict | None = None) -> dict:
     """Largest L2 gain found; returns ``gain`` and ``values`` (n, segments) of the worst disturbance,
     ``amplitude``, ``episodes`` and the best gain after each iteration (``history``). ``calm``: the
     undisturbed episode (seed ``seed``, this start, nominal load) where the caller has it already,
     else it is run here."""
-    proto = BatchedArmEnv(env_id, 1, **(env_kwargs or {})).proto
-    search = WorstCaseSearch(proto, amplitude, segments, population, iterations, elite, seed)
+    task = as_task(env, env_kwargs)
+    search = WorstCaseSearch(task, amplitude, segments, population, iterations, elite, seed)
     if calm is None:
-        calm = rollout_batched(BatchedArmEnv(env_id, 1, **(env_kwargs or {})), policy, [seed], search.calm_options())
-    return search.finish(env_id, policy, env_kwargs, calm, progress)
+        calm = rollout_batched(BatchedArmEnv(task, 1), policy, [seed], search.calm_options())
+    return search.finish(task, policy, calm, progress)

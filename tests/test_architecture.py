@@ -218,6 +218,88 @@ def test_a_metric_added_to_the_table_alone_reaches_every_column_table_and_curve(
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
 
 
+TOY_REWARD_TERM = r'''
+import gymnasium as gym, numpy as np
+import robustarms.envs.reward as R
+# the toy: an L1 effort term, one row of the table and nothing else
+R.REWARD_TERMS.append(R.RewardTerm("effort_abs", "effort_abs_weight", 0.0, R.ACTION, 1, "Σ |a|"))
+from robustarms.envs.batched import BatchedArmEnv
+env = gym.make("robustarms/UArmII-AAA-v1", effort_abs_weight=2.0)
+env.reset(seed=0)
+a = np.array([0.5, -0.25, 0.1], np.float32)
+_, r, _, _, info = env.step(a)
+assert np.isclose(info["reward_effort_abs"], -2.0 * np.abs(a.astype(float)).sum(), rtol=1e-12)
+assert np.isclose(r, sum(info[k] for k in R.info_keys()), rtol=1e-12)
+venv = BatchedArmEnv("robustarms/UArmII-AAA-v1", 2, effort_abs_weight=2.0)
+venv.reset(seed=0)
+venv.task.compiled = False  # the numpy path reads the same table
+_, r_np, _, _, info_np = venv.step(np.tile(a, (2, 1)))
+assert np.allclose(info_np["reward_effort_abs"], info["reward_effort_abs"], rtol=1e-12) and np.isclose(r_np[0], r)
+try:
+    gym.make("robustarms/UArmII-AAA-v1", effort_abs_weight=-1.0)
+except ValueError as e:
+    assert "effort_abs_weight must be a finite number >= 0" in str(e)
+else:
+    raise AssertionError("a negative weight was accepted")
+print("ok")
+'''
+
+
+def test_a_reward_term_added_to_the_table_alone_reaches_both_step_paths_and_the_keywords():
+    """README's "Where to add a reward term": one ``RewardTerm`` row of ``envs/reward.py`` gives its env
+    keyword (validated), its ``info`` entry and its share of the reward, compiled and numpy alike."""
+    out = subprocess.run([sys.executable, "-c", TOY_REWARD_TERM], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+TOY_CATEGORY = r'''
+import robustarms.eval.robustness as rob
+# the toy: a long observation delay, one Category line and nothing else
+rob.CATEGORIES = rob.CATEGORIES + (rob._leveled("long_delay", "delay", (0.05,), "delay={} s", seeded=False),)
+rob.CATEGORY_COLUMNS = tuple(c.column for c in rob.CATEGORIES)  # derived so in the module itself
+from robustarms.eval import results
+from robustarms.train import robust
+assert "robustness_long_delay" in results.COLUMNS and "robustness_long_delay" in results.WRITTEN
+assert robust.RANGES["delay"] == (0.0, 0.05, "perturbation")  # the robust kind trains across the new level too
+from robustarms.baselines import make_policy
+from robustarms.envs.task_spec import TaskSpec
+task = TaskSpec.make("robustarms/UArmII-AAA-v1")
+r = rob.robustness_suite(task, make_policy("pd", task), repetitions=1)
+assert "robustness_long_delay" in r and r["robustness_detail"]["long_delay"].keys() == {"delay=0.05 s"}
+print("ok")
+'''
+
+
+def test_a_robustness_category_added_by_one_line_reaches_the_suite_the_columns_and_the_robust_ranges():
+    """README's "Where to add a perturbation": a ``Category`` line of ``eval/robustness.py`` over a perturbation of
+    ``eval/perturbations.py`` gives the suite's settings, the CSV column and the robust kind's training range."""
+    out = subprocess.run([sys.executable, "-c", TOY_CATEGORY], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+# Where a gym env is built outside envs/: only where one is stepped or rendered, never to learn what a task is
+# (that is the TaskSpec's: TaskSpec.make(id, **kwargs)). Each file's count of `gym.make(` calls, and why.
+GYM_MAKE_ALLOWED = {
+    "eval/bench.py": (4, "measures the single env through gym.make"),
+    "eval/commands.py": (1, "the video command renders a single env"),
+    "eval/video.py": (1, "renders a single env"),
+    "train/robust.py": (2, "the robust kind steps randomized single envs"),
+    "train/train.py": (1, "the DummyVecEnv path trains on single envs"),
+}
+
+
+def test_no_gym_env_is_built_as_configuration():
+    found = {}
+    for path in SOURCES:
+        rel = str(path.relative_to(ROOT))
+        calls = sum(1 for node in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
+                    if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "make"
+                    and isinstance(node.func.value, ast.Name) and node.func.value.id == "gym")
+        if calls and not rel.startswith("envs/"):
+            found[rel] = calls
+    assert found == {k: n for k, (n, _) in GYM_MAKE_ALLOWED.items()}, found
+
+
 OBS_ARITHMETIC = re.compile(r"\b(obs|row|x|observation)\[[^\]]*\b[1-7] \* (self\.)?n\b|// 7\b|7 \* (self\.)?n \+ 2")
 
 
@@ -238,7 +320,7 @@ def test_the_index_arithmetic_check_sees_it():
 
 # functions allowed past 60 lines or 10 parameters, and why (the rest of the package keeps to both)
 LONG_OR_WIDE = {
-    "envs/arm_env.py:__init__": "every keyword of the env, validated in one place (grouping them is TaskSpec's work)",
+    "envs/task_spec.py:build": "every keyword gym.make takes, validated in one place (they stay flat: they are gym.make's)",
     "train/train.py:train": "the train command's options, one keyword each (typed configs next)",
     "envs/task_kernel.py:_outcome": "a numba kernel: its arrays are passed one by one (no objects in nopython mode)",
     "baselines/single_obs_kernel.py:_hinf_torques": "a numba kernel (arrays one by one)",

@@ -167,7 +167,7 @@ def test_an_undisturbed_episode_on_the_nominal_load_does_not_depend_on_its_seed(
     kwargs = {"duration": 5.0} if "SCARA" in env_id else {}
     venv = BatchedArmEnv(env_id, 3, **kwargs)
     policy = make_policy("pd", gym.make(env_id, **kwargs))
-    options = {**on_reference_start(venv.proto), "load": venv.proto.nominal_load, "disturbance": "none"}
+    options = {**on_reference_start(venv.task_spec), "load": venv.task_spec.nominal_load, "disturbance": "none"}
     rec = rollout_batched(venv, policy, [0, 1_000_003, 2_000_000], options)
     for k in ("q", "qd", "torque"):
         np.testing.assert_array_equal(rec[k][0], rec[k][1], err_msg=k)

@@ -15,6 +15,7 @@ from robustarms.baselines import HInfIntegralPolicy, hinf_integral_design, make_
 from robustarms.baselines.adaptive import AdaptivePolicy
 from robustarms.envs.batched import BatchedArmEnv
 from robustarms.envs.disturbances import PiecewiseConstant
+from robustarms.envs.task_spec import TaskSpec
 from robustarms.seeds import VALIDATION
 
 STATEFUL = ("pid", "hinf-i", "adaptive")
@@ -237,9 +238,9 @@ def test_tune_spends_its_budget_on_training_seeds_and_its_result_is_a_policy(tmp
     seen = []
     real = tune_module.episode_return
 
-    def spy(env_id, law, value, seeds, env_kwargs):
+    def spy(task, law, value, seeds):
         seen.append((value, tuple(seeds)))
-        return real(env_id, law, value, seeds, env_kwargs)
+        return real(task, law, value, seeds)
 
     monkeypatch.setattr(tune_module, "episode_return", spy)
     out = tmp_path / "tuned.json"
@@ -251,7 +252,7 @@ def test_tune_spends_its_budget_on_training_seeds_and_its_result_is_a_policy(tmp
     assert seen[0][0] == 20.0  # the default ω is the first candidate: the result is never worse on these seeds
     entry = json.loads(out.read_text())["pid-tuned"][env_id]
     assert entry["budget_episodes"] == 12 and entry["key"] == "omega" and 2.0 <= entry["value"] <= 80.0
-    best = max(seen, key=lambda v: real(env_id, "pid", v[0], list(v[1]), {}))[0]
+    best = max(seen, key=lambda v: real(TaskSpec.make(env_id), "pid", v[0], list(v[1])))[0]
     assert entry["value"] == pytest.approx(best)
     # a file given with --out is not the package's: the registered pid-tuned is unchanged by it
     from robustarms.baselines.tuning import TUNED

@@ -94,8 +94,8 @@ def test_worst_case_search_beats_the_paper_disturbance_improves_and_replays():
     from robustarms.eval.rollout import rollout_batched
 
     venv = BatchedArmEnv("robustarms/UArmII-AAA-v0", 1)
-    horizon = venv.proto.episode_steps * venv.proto.dt
-    start = {"load": venv.proto.nominal_load}
+    horizon = venv.task_spec.episode_steps * venv.task_spec.dt
+    start = {"load": venv.task_spec.nominal_load}
     rec = rollout_batched(venv, policy, [0], {**start, "disturbance": [PiecewiseConstant(worst["values"], horizon)]})
     calm = rollout_batched(BatchedArmEnv("robustarms/UArmII-AAA-v0", 1), policy, [0], {**start, "disturbance": "none"})
     assert disturbance_gain(rec, calm)[0] == pytest.approx(worst["gain"], rel=1e-9)
@@ -136,7 +136,7 @@ def test_evaluate_is_deterministic_and_its_l2_gain_is_the_episodes_own_ratio():
     # l2_gain recomputed by hand: the nominal load, the same seeds' disturbances, minus the same episodes without w
     policy = HInfPolicy.from_env(gym.make(env_id))
     venv = BatchedArmEnv(env_id, 2)
-    nominal = {"load": venv.proto.nominal_load}
+    nominal = {"load": venv.task_spec.nominal_load}
     rec = rollout_batched(venv, policy, [4, 5], nominal)
     calm = rollout_batched(venv, policy, [4, 5], {**nominal, "disturbance": "none"})
     gains = []
@@ -161,11 +161,11 @@ def test_the_scara_l2_path_starts_on_its_targets_and_the_worst_case_is_at_least_
 
     env_id, short = "robustarms/SCARA-v1", {"duration": 2.0}  # 200 control steps instead of 8000
     venv = BatchedArmEnv(env_id, 1, **short)
-    start = on_reference_start(venv.proto)
-    np.testing.assert_array_equal(start["q0"], venv.proto.final_targets)
-    assert not np.allclose(venv.proto.q0, venv.proto.final_targets)  # the tracking episodes start elsewhere
+    start = on_reference_start(venv.task_spec)
+    np.testing.assert_array_equal(start["q0"], venv.task_spec.final_targets)
+    assert not np.allclose(venv.task_spec.q0, venv.task_spec.final_targets)  # the tracking episodes start elsewhere
     rec = rollout_batched(venv, HInfPolicy.from_env(gym.make(env_id, **short)), [0], {**start, "disturbance": "none"})
-    np.testing.assert_allclose(rec["q_ref"][0], np.broadcast_to(venv.proto.final_targets, rec["q_ref"][0].shape))
+    np.testing.assert_allclose(rec["q_ref"][0], np.broadcast_to(venv.task_spec.final_targets, rec["q_ref"][0].shape))
     assert np.abs(rec["q"][0] - rec["q_ref"][0]).max() < 1e-9  # without w nothing moves it off the targets
     kw = dict(episodes=1, env_kwargs=short, robustness=False, population=2, iterations=1, progress=False)
     for found in (0.0, 99.0):

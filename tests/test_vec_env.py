@@ -1,5 +1,6 @@
 """The SB3 VecEnv over the batched env gives DummyVecEnv's transitions, and SB3 trains on it."""
 
+import gymnasium as gym
 import numpy as np
 import pytest
 
@@ -96,8 +97,8 @@ def test_full_infos_carry_the_envs_info_per_instance():
 
 def test_passes_sb3_checks_and_trains_ppo_and_sac():
     venv = BatchedVecEnv("robustarms/UArmII-AAA-v1", 4, env_kwargs=SHORT)
-    assert venv.get_attr("dt") == [0.005] * 4 and venv.env_method("reference")[0][0].shape == (3,)
-    check_env(venv.venv.proto, warn=False)
+    assert venv.get_attr("dt") == [0.005] * 4 and venv.env_method("initial_reference")[0][0].shape == (3,)
+    check_env(gym.make("robustarms/UArmII-AAA-v1", **SHORT), warn=False)  # the single env each instance is
     venv = make_train_env(RunConfig("ppo", "robustarms/UArmII-AAA-v1", n_envs=8, scale=0.1, normalize_reward=True,
                                     env_kwargs=SHORT))
     assert isinstance(venv, VecNormalize)
@@ -115,7 +116,7 @@ def test_stagger_cuts_each_first_episode_so_the_instances_spread_over_the_episod
     n = 4
     stag = BatchedVecEnv("robustarms/UArmII-AAA-v1", n, scale=0.1, env_kwargs=SHORT, stagger=True)
     plain = BatchedVecEnv("robustarms/UArmII-AAA-v1", n, scale=0.1, env_kwargs=SHORT)
-    T = stag.venv.proto.episode_steps
+    T = stag.venv.task_spec.episode_steps
     for v in (stag, plain):
         v.seed(5)
     os_, op = stag.reset(), plain.reset()

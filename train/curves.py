@@ -69,20 +69,21 @@ def learning_curve_callback(env_id: str, env_kwargs: dict, residual: str | None,
     """An SB3 callback that evaluates and records the curve (see the module docstring); ``inputs``
     (None: the raw observation) returns the agent's current
     :class:`~robustarms.baselines.agent_inputs.AgentInputs`."""
-    import gymnasium as gym
     from stable_baselines3.common.callbacks import BaseCallback
 
     from robustarms.baselines import make_policy
     from robustarms.baselines.agent_inputs import AgentPolicy
     from robustarms.baselines.residual import ResidualPolicy
     from robustarms.envs.batched import BatchedArmEnv
+    from robustarms.envs.task_spec import TaskSpec
 
     class Curve(BaseCallback):
         def _on_training_start(self) -> None:
             self.rows = read_curve(folder / "learning_curve.csv")
             self.next = (self.num_timesteps // every + 1) * every
-            self.venv = BatchedArmEnv(env_id, episodes, **env_kwargs)
-            self.base = make_policy(residual, gym.make(env_id, **env_kwargs)) if residual else None
+            task = TaskSpec.make(env_id, **env_kwargs)
+            self.venv = BatchedArmEnv(task, episodes)
+            self.base = make_policy(residual, task) if residual else None
 
         def policy(self):
             """The model in training as it is evaluated: its inputs, then the residual composition."""

@@ -25,6 +25,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
+from robustarms.envs.task_spec import TaskSpec
 from robustarms.eval.perturbations import perturb
 from robustarms.eval.robustness import CATEGORIES
 
@@ -129,7 +130,7 @@ def adversary_callback(env_id: str, env_kwargs: dict, every: int, population: in
                 self.next += every
                 res = worst_case_gain(env_id, policy_fn(), env_kwargs, population=population, iterations=iterations,
                                       seed=seed + len(self.found))
-                probe = gym.make(env_id, **env_kwargs).unwrapped
+                probe = TaskSpec.make(env_id, **env_kwargs)
                 signal = PiecewiseConstant(res["values"], probe.episode_steps * probe.dt)
                 self.training_env.env_method("set_adversary", signal)
                 self.found.append({"steps": int(self.num_timesteps), "gain": float(res["gain"])})

@@ -29,6 +29,7 @@ import robustarms.envs as E
 from robustarms.baselines import policy_names
 from robustarms.baselines.agent_inputs import AgentInputs
 from robustarms.envs.observation import ObsLayout
+from robustarms.envs.task_spec import TaskSpec
 
 from . import ALGOS
 from .config import RunConfig
@@ -133,7 +134,7 @@ def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, re
         scale = hp_scale if hp_scale is not None else DEFAULT_SCALE
     config["scale"] = check_scale(scale)
     try:  # the env keywords are the env's to check (unknown or bad values name themselves)
-        gym.make(env_id, **config["env_kwargs"]).close()
+        TaskSpec.make(env_id, **config["env_kwargs"])
     except TypeError as e:
         raise ValueError(f"hyperparameter env_kwargs for {env_id}: {e}") from None
     if config["stagger"] and (config["n_envs"] < 2 or config["robust"] is not None or config["action_repeat"] > 1):
@@ -250,7 +251,7 @@ def make_train_env(config: RunConfig, n_envs: int | None = None, vec_env: str = 
     if c.reward is not None and any(v for k, v in check_reward(c.reward).items() if k != "bonus_width_deg"):
         venv = TrainingReward(venv, n, c.reward, c.action_repeat)
     if c.features != "raw" or not c.progress_input:
-        dt = gym.make(c.env_id, **(c.env_kwargs or {})).unwrapped.dt
+        dt = TaskSpec.make(c.env_id, **(c.env_kwargs or {})).dt
         venv = FeatureVecEnv(venv, AgentInputs(n, check_features(c.features), dt, progress=c.progress_input,
                                                action_repeat=c.action_repeat))
     if c.normalizing:
@@ -289,7 +290,7 @@ def _instances(c: RunConfig, n_envs: int, batched: bool):
 
         return DummyVecEnv([make] * n_envs)
     if batched:
-        base = make_policy(residual, gym.make(env_id, **(env_kwargs or {}))) if residual else None
+        base = make_policy(residual, TaskSpec.make(env_id, **(env_kwargs or {}))) if residual else None
         return VecMonitor(BatchedVecEnv(env_id, n_envs, base, scale, env_kwargs, stagger=c.stagger,
                                         nominal_fraction=c.nominal_fraction))
 
@@ -306,7 +307,7 @@ def agent_inputs(venv, env_id: str, env_kwargs: dict, features: str, normalize_o
     VecNormalize statistics, as evaluation will apply them."""
     from stable_baselines3.common.vec_env import VecNormalize
 
-    env = gym.make(env_id, **(env_kwargs or {})).unwrapped
+    env = TaskSpec.make(env_id, **(env_kwargs or {}))
     stats = venv.obs_rms if normalize_obs and isinstance(venv, VecNormalize) else None
     return AgentInputs(env.n, features, env.dt, None if stats is None else stats.mean.copy(),
                        None if stats is None else stats.var.copy(),

@@ -87,7 +87,7 @@ class BatchedVecEnv(VecEnv):
         self._reset_seeds()
         self._reset_options()
         if self.stagger:
-            T, N = self.venv.proto.episode_steps, self.num_envs
+            T, N = self.venv.task_spec.episode_steps, self.num_envs
             self._cut = T - (np.arange(N) * T) // N  # instance 0 runs its whole first episode
             self._steps = np.zeros(N, dtype=np.int64)
         return self._obs.copy()
@@ -148,16 +148,16 @@ class BatchedVecEnv(VecEnv):
     def get_images(self) -> Sequence[np.ndarray | None]:
         return [None] * self.num_envs
 
-    # every instance runs the same task: attributes and methods are the prototype env's
+    # every instance runs the same task: attributes and methods are its TaskSpec's
     def get_attr(self, attr_name: str, indices=None) -> list[Any]:
-        return [getattr(self.venv.proto, attr_name) for _ in self._get_indices(indices)]
+        return [getattr(self.venv.task_spec, attr_name) for _ in self._get_indices(indices)]
 
     def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
         raise AttributeError(f"BatchedVecEnv cannot set {attr_name!r}: its instances share one task; "
                              f"pass it as an environment keyword argument instead")
 
     def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs) -> list[Any]:
-        method = getattr(self.venv.proto, method_name)
+        method = getattr(self.venv.task_spec, method_name)
         return [method(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
 
     def env_is_wrapped(self, wrapper_class, indices=None) -> list[bool]:
