@@ -27,8 +27,8 @@ class Tuned:
     def from_env(self, env, **kwargs):
         return policy_entry(self.law).factory.from_env(env, **{**tuned_kwargs(self.law, env), **kwargs})
 
-    def defined_on(self, env_id: str) -> bool:
-        return env_id in TUNED.get(tuned_name(self.law), {})
+    def defined_on(self, task) -> bool:
+        return task.env_id in TUNED.get(tuned_name(self.law), {})
 
 
 for _law in TUNABLE:

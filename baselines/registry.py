@@ -13,7 +13,7 @@ from typing import Callable
 
 import numpy as np
 
-from robustarms.envs.task_spec import task_of
+from robustarms.envs.task_spec import as_task, task_of
 
 KINDS = ("analytic", "baseline")
 
@@ -35,8 +35,9 @@ class PolicyEntry:
     residual_base : bool
         Whether an agent may be trained as a residual over it (``train --residual NAME``).
     defined_on : callable, optional
-        ``defined_on(env_id)``: whether it exists for that id (a tuned law, only where it was tuned);
-        None: every id. The default lists of ``compare`` and ``leaderboard`` leave it out elsewhere.
+        ``defined_on(task)``: whether it exists for that task (a
+        :class:`~robustarms.envs.task_spec.TaskSpec`; a tuned law, only on the ids it was tuned on);
+        None: every task. The default lists of ``compare`` and ``leaderboard`` leave it out elsewhere.
     """
 
     name: str
@@ -71,12 +72,13 @@ def unregister_policy(name: str) -> None:
 
 
 def policy_names(*, default: bool | None = None, residual_base: bool | None = None,
-                 env_id: str | None = None) -> tuple[str, ...]:
+                 env_id=None) -> tuple[str, ...]:
     """Registered names in registration order, optionally only the default ones or residual bases, or
-    those defined on ``env_id``."""
+    those defined on ``env_id`` (an id, or its :class:`~robustarms.envs.task_spec.TaskSpec`)."""
+    task = None if env_id is None else as_task(env_id)
     return tuple(e.name for e in _REGISTRY.values()
                  if (default is None or e.default == default) and (residual_base is None or e.residual_base == residual_base)
-                 and (env_id is None or e.defined_on is None or e.defined_on(env_id)))
+                 and (task is None or e.defined_on is None or e.defined_on(task)))
 
 
 def policy_entry(name: str) -> PolicyEntry:

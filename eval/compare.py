@@ -41,7 +41,7 @@ def compare(env_id: str = DEFAULT_ENV, policies=None, episodes: int = 5, seed: i
 
         check_video()
         fps = check_fps(fps)
-    policies = policy_names(default=True, env_id=task.env_id) if policies is None else policies
+    policies = policy_names(default=True, env_id=task) if policies is None else policies
     episodes = check_episodes(episodes)
     loaded = [load_policy(p, task, force) for p in policies]  # every name/path is checked before any work
     if not loaded:
