@@ -150,7 +150,7 @@ class Task:
         self._active_idx = np.flatnonzero(self.active)
         self._active_limits = self.torque_limits[self._active_idx]
         self.weights, self.max_speed = dict(weights), float(max_speed)
-        self._reward_table = reward.kernel_table(self.weights)
+        self._reward_table, self._term_keys = reward.kernel_table(self.weights), reward.info_keys()
         if reference not in REFERENCES:
             raise ValueError(f"reference must be one of {', '.join(REFERENCES)}, found {reference!r}")
         self.measured = reference == "measured"
@@ -319,13 +319,13 @@ class Task:
         """
         if not self.compiled:
             return self.outcome_numpy(q, qd, a, stable, run)
-        N, K = len(q), len(self._reward_table[0])
+        N, K = len(q), len(self._term_keys)
         obs, terms, e = np.empty((N, self.layout.size)), np.empty((K + 1, N)), np.empty((N, self.n))
         flags = np.empty((2, N), bool)
         kernel.outcome(q, qd, a, np.asarray(stable, bool), run, self.time, self.step_count, self.phase, self._masks,
                        self._ref, self._timing, self._params, self._reward_table, obs, terms, flags, e)
         self._keep_reference(obs)
-        return obs, terms[K], dict(zip(reward.info_keys(), terms[:K], strict=True)), flags[0], flags[1], e
+        return obs, terms[K], dict(zip(self._term_keys, terms[:K], strict=True)), flags[0], flags[1], e
 
     def outcome_numpy(self, q: np.ndarray, qd: np.ndarray, a: np.ndarray, stable: np.ndarray, run: np.ndarray):
         """:meth:`outcome` in numpy."""

@@ -1,18 +1,23 @@
 algo: ppo
 env_id: robustarms/SCARA-v1
-seed: 0
+seed: 1
 timesteps: 500000
 residual: pd
 device: auto
 n_envs: 4
+stagger: false
 action_noise_std: null
 normalize_reward: true
 normalize_obs: true
 features: error_integral
+progress_input: true
+action_repeat: 1
+nominal_fraction: 0.0
 reward:
   abs_weight: 0.0
   bonus_weight: 0.0
   bonus_width_deg: 1.0
+  locked_weight: 0.0
 robust:
   probability: 0.5
   adversary_every: 200000
