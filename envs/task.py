@@ -151,6 +151,7 @@ class Task:
         self._active_limits = self.torque_limits[self._active_idx]
         self.weights, self.max_speed = dict(weights), float(max_speed)
         self._reward_table, self._term_keys = reward.kernel_table(self.weights), reward.info_keys()
+        self._ed = np.empty(self.n)  # the compiled step's scratch
         if reference not in REFERENCES:
             raise ValueError(f"reference must be one of {', '.join(REFERENCES)}, found {reference!r}")
         self.measured = reference == "measured"
@@ -323,7 +324,7 @@ class Task:
         obs, terms, e = np.empty((N, self.layout.size)), np.empty((K + 1, N)), np.empty((N, self.n))
         flags = np.empty((2, N), bool)
         kernel.outcome(q, qd, a, np.asarray(stable, bool), run, self.time, self.step_count, self.phase, self._masks,
-                       self._ref, self._timing, self._params, self._reward_table, obs, terms, flags, e)
+                       self._ref, self._timing, self._params, self._reward_table, obs, terms, flags, e, self._ed)
         self._keep_reference(obs)
         return obs, terms[K], dict(zip(self._term_keys, terms[:K], strict=True)), flags[0], flags[1], e
 

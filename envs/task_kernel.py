@@ -81,14 +81,14 @@ def _advance(run, step_count, time, dt, ends):
 
 
 def _outcome(q, qd, a, stable, run, time, step_count, phase, masks, ref, timing, params, reward_table, obs, terms,
-             flags, e):
+             flags, e, ed):
     """After a physics step, per instance ``i``: the observation row (q, q̇, q_ref, q̇_ref, q̈_ref,
     masks, phase, progress), ``flags[:, i] = (diverged, truncated)``, the tracking error ``e[i]`` and
     the reward terms of ``reward_table = (signal, power, weight)`` (envs/reward.py) and their sum
-    ``terms[:, i] = (term 0, …, term K−1, reward)``. As ``Task.outcome_numpy``."""
+    ``terms[:, i] = (term 0, …, term K−1, reward)``; ``ed`` (n,) is scratch for one instance's error rate
+    (passed in rather than allocated on every call). As ``Task.outcome_numpy``."""
     N, n = q.shape
     measured = params[MEASURED] > 0.5
-    ed = np.empty(n)
     for i in range(N):
         T = timing[i, DURATION]
         tau = min(max((time[i] - timing[i, START]) / T, 0.0), 1.0)
