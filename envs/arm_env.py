@@ -18,8 +18,7 @@ from gymnasium.error import ResetNeeded
 from robustarms.environment import check_rendering
 
 from .observation import OBS_FIELDS, ObsLayout  # noqa: F401  (re-exported: robustarms.envs.arm_env.ObsLayout)
-from .params import ArmParams, Robot
-from .task import Task
+from .params import Robot
 from .task_spec import TaskSpec
 
 # What each version of the ids changed, as the keyword arguments that bring the older behaviour back:
@@ -78,19 +77,6 @@ class ArmEnv(gym.Env):
             raise ValueError(f"unknown keyword argument{'s' if len(unknown) > 1 else ''} {', '.join(map(repr, unknown))} "
                              f"for {cls.__name__}; valid: {', '.join(sorted(set(base) | set(own)))}")
 
-    # --- what the batched env shares (the spec's) ----------------------------------------------
-    def make_task(self, num: int) -> Task:
-        return self.task_spec.make_task(num)
-
-    def plant_at(self, load: float) -> ArmParams:
-        return self.task_spec.plant_at(load)
-
-    def make_disturbance(self, spec, amplitude=None):
-        return self.task_spec.make_disturbance(spec, amplitude)
-
-    def make_physics(self, params: ArmParams):
-        return self.task_spec.make_physics(params)
-
     # --- MuJoCo handles as in Gymnasium's MujocoEnv -------------------------------------------
     @property
     def model(self):
@@ -103,7 +89,7 @@ class ArmEnv(gym.Env):
     # --- episode state ---------------------------------------------------------------------------
     def _start_episode(self, q0: np.ndarray, load: float, w: np.ndarray) -> None:
         self.load = load
-        self.plant_params = self.plant_at(load)
+        self.plant_params = self.task_spec.plant_at(load)
         self.physics.set_params(self.plant_params)
         self.physics.reset(q0)
         self.task.start(0, q0, load, w)
@@ -144,7 +130,7 @@ class ArmEnv(gym.Env):
             raise ValueError(f"unknown reset options {sorted(unknown)}; allowed: {', '.join(RESET_OPTIONS)}")
         # options["disturbance"] replaces the environment's disturbance for this episode only (the
         # adversarial search and the torque-pulse wrapper use it): any spec make_disturbance accepts.
-        dist = self.make_disturbance(options["disturbance"]) if "disturbance" in options else None
+        dist = self.task_spec.make_disturbance(options["disturbance"]) if "disturbance" in options else None
         load, q0, w = self.task_spec.draw_episode(self.np_random, options, self.disturbance if dist is None else dist,
                                                   self.task.times)
         self._start_episode(q0, load, w)

@@ -72,7 +72,9 @@ def test_a_spec_is_frozen_and_its_arrays_are_read_only():
     for arr in (spec.active, spec.setpoint, spec.q0, spec.torque_limits, spec.final_targets):
         with pytest.raises(ValueError):
             arr[0] = 1
-    assert gym.make(AAA).unwrapped.q0 is not None  # an env's copy of the spec is the same description
+    env_q0 = gym.make(AAA).unwrapped.q0  # an env's attributes are its spec's, read-only as well
+    with pytest.raises(ValueError):
+        env_q0[0] = 1
 
 
 def test_derive_changes_only_what_it_names_and_refuses_an_unknown_keyword():
