@@ -12,6 +12,7 @@ normalize_obs: true
 features: error_fine
 progress_input: true
 action_repeat: 10
+nominal_fraction: 0.0
 reward:
   abs_weight: 0.01
   bonus_weight: 0.0
