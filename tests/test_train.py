@@ -551,3 +551,28 @@ def test_a_robust_sweep_plans_the_robust_kind_and_scores_on_validation_seeds(tmp
 
     assert plan("ppo", AAA, 64, 0, "pd", robust=True).robust  # what prepare planned
     assert run_folder(str(tmp_path / "runs"), "ppo", AAA, 0, "pd", True).parent.name == "robust-residual-ppo"
+
+
+@pytest.mark.parametrize("algo", ["sac", "ppo", "td3"])
+def test_multi_tensor_optimizer_updates_train_bitwise_as_the_per_parameter_ones(tmp_path, algo, monkeypatch):
+    """The speed-up (torch's ``foreach`` Adam) changes no number: the same run with it and without ends
+    with bitwise equal networks after the same gradient steps, and the saved optimizers say which update
+    each run used."""
+    import stable_baselines3 as sb3
+    import torch
+
+    import robustarms.train.train as T
+
+    extra = "n_steps: 64, n_epochs: 2" if algo == "ppo" else "learning_starts: 50"
+    hp = tmp_path / "hp.yml"
+    hp.write_text(f"default: {{policy: MlpPolicy, batch_size: 32, {extra}, policy_kwargs: {{net_arch: [16, 16]}}}}\n")
+    kw = dict(seed=0, hyperparams=str(hp), progress=False, eval_freq=0, eval_episodes=1)
+    cls = getattr(sb3, algo.upper())
+    fast = cls.load(train(algo, AAA, timesteps=256, out=str(tmp_path / "fast"), **kw) / "model.zip", device="cpu")
+    monkeypatch.setattr(T, "multi_tensor_updates", lambda model: [])
+    plain = cls.load(train(algo, AAA, timesteps=256, out=str(tmp_path / "plain"), **kw) / "model.zip", device="cpu")
+    assert fast._n_updates == plain._n_updates > 0
+    pa, pb = (torch.cat([p.detach().flatten() for p in m.policy.parameters()]) for m in (fast, plain))
+    assert torch.equal(pa, pb)
+    opt_fast, opt_plain = (m.policy.optimizer if algo == "ppo" else m.critic.optimizer for m in (fast, plain))
+    assert opt_fast.param_groups[0]["foreach"] is True and opt_plain.param_groups[0]["foreach"] is not True

@@ -450,6 +450,7 @@ def _train(run: Path, config: RunConfig, latest, override: list[str], resume: bo
     custom = _overrides(config, override)
     model = (_load_model(algo, latest[1], venv, device, run, learning_starts, custom) if latest
              else _new_model(algo, config, venv, run))
+    multi_tensor_updates(model)
     for k, v in custom.items():  # config.yml records these: check that the model took them
         if isinstance(v, (int, float)) and getattr(model, k, v) != v:
             raise ValueError(f"--override: {algo} did not take {k}={v!r} (it kept {getattr(model, k)!r})")
@@ -633,6 +634,25 @@ def _new_model(algo: str, config: RunConfig, venv, run: Path):
         given = ", ".join(f"{k}={v!r}" for k, v in hp.items())
         raise ValueError(f"{algo} cannot be built with these hyperparameters ({given}, device={config.device!r}): "
                          f"{type(e).__name__}: {e}") from None
+
+
+def multi_tensor_updates(model) -> list:
+    """Switch the model's Adam optimizers to torch's multi-tensor (``foreach``) update: the same arithmetic
+    on every parameter, bitwise (tests/test_train.py), in a few calls rather than one per parameter tensor.
+    Why: on these small MLPs an update is call overhead, not arithmetic; a SAC gradient step here took
+    4.0 ms against 4.6-5.2 ms (batch 256, [64, 64], one thread). Set after a checkpoint is loaded too: the
+    saved optimizer state carries the flag it was saved with. Returns the optimizers switched."""
+    import torch
+
+    holders = [model, model.policy] + [getattr(model.policy, k) for k in ("actor", "critic") if hasattr(model.policy, k)]
+    optimizers = {id(v): v for h in holders for v in vars(h).values() if isinstance(v, torch.optim.Optimizer)}
+    switched = []
+    for opt in optimizers.values():
+        if all("foreach" in g for g in opt.param_groups):
+            for g in opt.param_groups:
+                g["foreach"] = True
+            switched.append(opt)
+    return switched
 
 
 def _write_config(run: Path, config: RunConfig, resume: bool) -> None:
