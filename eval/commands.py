@@ -143,6 +143,9 @@ def cmd_recipe(args) -> int:
     envs = names(args.envs, "--envs") if args.envs is not None else list(E.ENV_IDS)
     for e in envs:
         E.check_id(e)
+    if args.action == "walls":
+        print(recipes.walls_markdown(recipes.walls(envs)), end="")
+        return 0
     todo = [(e, n) for e, n in recipes.recipes(envs) if args.names is None or n in names(args.names, "--names")]
     if not todo:
         raise ValueError(f"no recipe (models/<id>/<name>/{recipes.RECIPE}) on {', '.join(envs)}"
@@ -324,8 +327,9 @@ def _add_recipe(sub) -> None:
                        formatter_class=HELP, description=(
                            "A recipe is one configuration trained from >= 5 seeds (docs/seeds.md); the leaderboard's\n"
                            "row for it is the IQM over its seeds, each scored on the test seeds."))
-    actions = p.add_subparsers(dest="action", required=True, metavar="{ship,score}",
-                               help="ship: runs into a recipe folder; score: its seeds on the test seeds")
+    actions = p.add_subparsers(dest="action", required=True, metavar="{ship,score,walls}",
+                               help="ship: runs into a recipe folder; score: its seeds on the test seeds; "
+                                    "walls: what the recipes cost to train")
     q = actions.add_parser("ship", help="copy >= 5 finished runs of one configuration into models/<id>/<name>/seeds/",
                            formatter_class=HELP, description=(
                                "Copy >= 5 finished runs of one configuration (only --seed differs) into\n"
@@ -342,6 +346,12 @@ def _add_recipe(sub) -> None:
     q.add_argument("--population", type=population, default=8, help="worst-case search: candidates per iteration")
     q.add_argument("--iterations", type=positive_int, default=3, help="worst-case search: iterations")
     common(q, 30, TEST.start, "; the leaderboard's test seeds")
+    q.set_defaults(func=cmd_recipe)
+    q = actions.add_parser("walls", help="the training wall of every shipped learned agent's recipe (Markdown)",
+                           formatter_class=HELP, description=(
+                               "Each recipe's summed training walls (recipe.json); a single-seed preview's run times\n"
+                               "5 as the estimate of its recipe; the totals. docs/seeds.md shows this table."))
+    q.add_argument("--envs", default=None, help="comma-separated ids (default: all)")
     q.set_defaults(func=cmd_recipe)
 
 

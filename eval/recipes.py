@@ -199,6 +199,42 @@ def recipes(env_ids: list[str]) -> list[tuple[str, str]]:
     return [(e, n) for e in env_ids for n in _names(e) if is_recipe(e, n)]
 
 
+def walls(env_ids: list[str]) -> list[dict]:
+    """What training every shipped learned agent of ``env_ids`` cost, in seconds of one process: a recipe's
+    seeds' summed ``train.json`` walls (``recipe.json``), and for a single-seed preview its one run's wall
+    times ``RECIPE_SEEDS``, an estimate of its recipe (``measured`` False). The walls were measured with
+    other runs sharing the two cores, so they overstate a run alone."""
+    rows = []
+    for e in env_ids:
+        for n in _names(e):
+            folder = recipe_folder(e, n)
+            if is_recipe(e, n):
+                w = read_recipe(e, n)["train_wall_s"]
+                rows.append({"env_id": e, "name": n, "seeds": len(w), "wall_s": sum(float(v) for v in w.values()),
+                             "measured": True})
+            elif (folder / "model.zip").is_file():
+                one = _wall(folder)
+                rows.append({"env_id": e, "name": n, "seeds": 1, "measured": False,
+                             "wall_s": None if one is None else RECIPE_SEEDS * float(one)})
+    return rows
+
+
+def walls_markdown(rows: list[dict]) -> str:
+    """``walls`` as the Markdown table docs/seeds.md shows, with the totals."""
+    lines = ["| id | agent | recipe | training (h of one process) |", "|---|---|---|---|"]
+    for r in rows:
+        hours = "–" if r["wall_s"] is None else f"{r['wall_s'] / 3600:.2f}"
+        what = f"{r['seeds']} seeds, measured" if r["measured"] else f"a preview: {RECIPE_SEEDS} × its one run (estimate)"
+        lines.append(f"| {r['env_id'].split('/')[-1]} | {r['name']} | {what} | {hours} |")
+    done = sum(r["wall_s"] for r in rows if r["measured"])
+    left = sum(r["wall_s"] or 0.0 for r in rows if not r["measured"])
+    n_done = sum(r["measured"] for r in rows)
+    lines += ["", f"Recipes trained: {n_done} of {len(rows)}, {done / 3600:.1f} h measured; the {len(rows) - n_done} "
+                  f"previews' recipes ≈ {left / 3600:.1f} h more (estimated); the whole set ≈ {(done + left) / 3600:.1f} h "
+                  f"of one process, ≈ {(done + left) / 7200:.1f} h with two runs side by side."]
+    return "\n".join(lines) + "\n"
+
+
 def _names(env_id: str) -> list[str]:
     d = Path(models_folder()) / env_id.split("/")[-1]
     return sorted(p.name for p in d.iterdir() if p.is_dir()) if d.is_dir() else []

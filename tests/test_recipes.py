@@ -112,3 +112,30 @@ def test_every_shipped_recipe_is_whole_and_ships_its_median_validation_seed():
         assert sorted(r["policy"] for r in rows) == sorted(f"{name}-seed{s}" for s in record["seeds"])
         assert all(int(r["seed"]) == TEST.start and int(r["episodes"]) == 30 for r in rows), (env_id, name)
     assert found, "no recipe shipped"
+
+
+def test_recipe_walls_sum_a_recipe_s_seeds_and_estimate_a_preview_as_five_of_its_runs(runs, models):
+    import shutil
+
+    recipes.ship(AAA, "ppo", [str(r) for r in runs])
+    shutil.copytree(runs[0], models / "UArmII-AAA-v1" / "sac")  # a single-seed agent: a preview
+    walls = [json.loads((r / "train.json").read_text())["wall_s"] for r in runs]
+    got = {r["name"]: r for r in recipes.walls([AAA])}
+    assert got["ppo"]["measured"] and got["ppo"]["seeds"] == 5 and got["ppo"]["wall_s"] == pytest.approx(sum(walls))
+    assert not got["sac"]["measured"] and got["sac"]["wall_s"] == pytest.approx(5 * walls[0])
+    text = recipes.walls_markdown(list(got.values()))
+    assert f"Recipes trained: 1 of 2, {sum(walls) / 3600:.1f} h measured" in text
+    assert f"the whole set ≈ {(sum(walls) + 5 * walls[0]) / 3600:.1f} h" in text
+
+
+def test_docs_seeds_shows_the_current_recipe_walls():
+    """docs/seeds.md's table is `robustarms recipe walls` on the shipped models (regenerate it after a ship)."""
+    import re
+    from pathlib import Path
+
+    import robustarms.envs as E
+
+    doc = (Path(__file__).parents[1] / "docs" / "seeds.md").read_text(encoding="utf-8")
+    block = re.search(r"<!-- recipe walls:[^\n]*-->\n(.*?)<!-- end recipe walls -->", doc, re.S)
+    assert block, "docs/seeds.md has no recipe walls block"
+    assert block.group(1) == recipes.walls_markdown(recipes.walls(list(E.ENV_IDS)))
