@@ -144,7 +144,12 @@ def cmd_recipe(args) -> int:
     for e in envs:
         E.check_id(e)
     if args.action == "walls":
-        print(recipes.walls_markdown(recipes.walls(envs)), end="")
+        table = recipes.walls_markdown(recipes.walls(envs))
+        if args.update:
+            recipes.update_walls_block(args.update, table)
+            print(f"updated the recipe walls table in {args.update}")
+        else:
+            print(table, end="")
         return 0
     todo = [(e, n) for e, n in recipes.recipes(envs) if args.names is None or n in names(args.names, "--names")]
     if not todo:
@@ -352,6 +357,8 @@ def _add_recipe(sub) -> None:
                                "Each recipe's summed training walls (recipe.json); a single-seed preview's run times\n"
                                "5 as the estimate of its recipe; the totals. docs/seeds.md shows this table."))
     q.add_argument("--envs", default=None, help="comma-separated ids (default: all)")
+    q.add_argument("--update", default=None, metavar="MD",
+                   help="replace the table between the recipe-walls markers of this Markdown file (docs/seeds.md)")
     q.set_defaults(func=cmd_recipe)
 
 

@@ -129,13 +129,24 @@ def test_recipe_walls_sum_a_recipe_s_seeds_and_estimate_a_preview_as_five_of_its
 
 
 def test_docs_seeds_shows_the_current_recipe_walls():
-    """docs/seeds.md's table is `robustarms recipe walls` on the shipped models (regenerate it after a ship)."""
-    import re
+    """docs/seeds.md's table is `robustarms recipe walls` on the shipped models (after a ship:
+    `robustarms recipe walls --update docs/seeds.md`)."""
     from pathlib import Path
 
     import robustarms.envs as E
 
     doc = (Path(__file__).parents[1] / "docs" / "seeds.md").read_text(encoding="utf-8")
-    block = re.search(r"<!-- recipe walls:[^\n]*-->\n(.*?)<!-- end recipe walls -->", doc, re.S)
-    assert block, "docs/seeds.md has no recipe walls block"
-    assert block.group(1) == recipes.walls_markdown(recipes.walls(list(E.ENV_IDS)))
+    start, end = doc.find(recipes.WALLS_BLOCK[0]), doc.find(recipes.WALLS_BLOCK[1])
+    assert 0 <= start < end, "docs/seeds.md has no recipe walls block"
+    assert doc[start + len(recipes.WALLS_BLOCK[0]):end] == recipes.walls_markdown(recipes.walls(list(E.ENV_IDS)))
+
+
+def test_the_walls_block_is_replaced_in_place_and_a_file_without_it_refused(tmp_path):
+    md = tmp_path / "x.md"
+    md.write_text("before\n" + recipes.WALLS_BLOCK[0] + "old\n" + recipes.WALLS_BLOCK[1] + "\nafter\n")
+    recipes.update_walls_block(str(md), "new\n")
+    assert md.read_text() == "before\n" + recipes.WALLS_BLOCK[0] + "new\n" + recipes.WALLS_BLOCK[1] + "\nafter\n"
+    md.write_text("no block\n")
+    with pytest.raises(ValueError, match="no recipe walls block"):
+        recipes.update_walls_block(str(md), "new\n")
+    assert md.read_text() == "no block\n"
