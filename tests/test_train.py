@@ -147,7 +147,7 @@ def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_p
 SCARA_SHORT = {"duration": 10.0}
 SHIPPED_SEED0 = {
     ("UArmII-AAA-v1", "ppo"): (0.339422, 0.397883), ("UArmII-AAA-v1", "residual-ppo"): (0.0593820, 0.0884585),
-    ("UArmII-AAA-v1", "robust-residual-ppo"): (0.728805, 1.66983), ("UArmII-APA-v1", "ppo"): (0.0716984, 0.0383829),
+    ("UArmII-AAA-v1", "robust-residual-ppo"): (0.728805, 1.66983), ("UArmII-APA-v1", "ppo"): (0.129035, 0.0867883),
     ("UArmII-APA-v1", "residual-ppo"): (0.0407048, 0.0530009), ("UArmII-APA-v1", "robust-residual-ppo"): (0.415992, 0.575484),
     ("UArmII-PAP-v1", "ppo"): (0.405912, 1.30252), ("UArmII-PAP-v1", "residual-ppo"): (0.140732, 0.141504),
     ("UArmII-PAP-v1", "robust-residual-ppo"): (0.479739, 1.26288), ("SCARA-v1", "ppo"): (15.3033, 0.512489),

@@ -1,6 +1,6 @@
 algo: ppo
 env_id: robustarms/UArmII-APA-v1
-seed: 2
+seed: 3
 timesteps: 2000000
 residual: null
 device: auto
