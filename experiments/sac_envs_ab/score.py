@@ -4,7 +4,7 @@
 
 Each run: 30 episodes from the first validation seed under the env's own randomization (tracking numbers
 and the nominal-load L2 gain; no worst-case search or robustness suite), with its training wall time and
-the arm (its n_envs). Prints one line per run and the arms' means.
+the arm (its n_envs and gradient steps per env step). Prints one line per run and the arms' means.
 """
 
 import argparse
@@ -32,18 +32,21 @@ def main(argv=None) -> int:
         config = yaml.safe_load((run / "config.yml").read_text())
         r = evaluate(config["env_id"], str(run / "model.zip"), episodes=a.episodes, seed=VALIDATION.start,
                      worst_case=False, robustness=False, progress=False)
-        row = {"run": str(run), "env_id": config["env_id"], "n_envs": config["n_envs"], "seed": config["seed"],
+        hp = config["hyperparameters"]
+        updates = hp.get("gradient_steps", 1) / (hp.get("train_freq", 1) * config["n_envs"])
+        row = {"run": str(run), "env_id": config["env_id"], "n_envs": config["n_envs"],
+               "updates_per_env_step": updates, "seed": config["seed"],
                "train_wall_s": json.loads((run / "train.json").read_text())["wall_s"],
                **{k: float(r[k]) for k in NUMBERS}}
         rows.append(row)
-        print({k: row[k] for k in ("n_envs", "seed", "train_wall_s", *NUMBERS)}, flush=True)
+        print({k: row[k] for k in ("n_envs", "updates_per_env_step", "seed", "train_wall_s", *NUMBERS)}, flush=True)
     with open(a.out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    for n in sorted({r["n_envs"] for r in rows}):
-        arm = [r for r in rows if r["n_envs"] == n]
-        print(f"n_envs {n}: {len(arm)} seeds, mean " + ", ".join(f"{k} {np.mean([r[k] for r in arm]):.4g}"
+    for n, u in sorted({(r["n_envs"], r["updates_per_env_step"]) for r in rows}):
+        arm = [r for r in rows if (r["n_envs"], r["updates_per_env_step"]) == (n, u)]
+        print(f"n_envs {n}, {u:g} updates per env step: {len(arm)} seeds, mean " + ", ".join(f"{k} {np.mean([r[k] for r in arm]):.4g}"
                                                              for k in ("train_wall_s", *NUMBERS)))
     return 0
 
