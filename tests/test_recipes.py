@@ -150,3 +150,5 @@ def test_the_walls_block_is_replaced_in_place_and_a_file_without_it_refused(tmp_
     with pytest.raises(ValueError, match="no recipe walls block"):
         recipes.update_walls_block(str(md), "new\n")
     assert md.read_text() == "no block\n"
+    with pytest.raises(ValueError, match="no such file"):
+        recipes.update_walls_block(str(tmp_path / "missing.md"), "new\n")
