@@ -1,6 +1,6 @@
 """Score the SAC envs A/B's runs on the validation seeds (issue 34, item 4; docs/seeds.md: choices are made there).
 
-    python experiments/sac_envs_ab/score.py OUT/1env/sac/UArmII-AAA-v1_{0,1,2} OUT/8env/sac/UArmII-AAA-v1_{0,1,2} --out results.csv
+    python experiments/sac_envs_ab/score.py OUT/1env/sac/UArmII-AAA-v1_{0,1} OUT/8env/sac/UArmII-AAA-v1_0 --out results.csv
 
 Each run: 30 episodes from the first validation seed under the env's own randomization (tracking numbers
 and the nominal-load L2 gain; no worst-case search or robustness suite), with its training wall time and
@@ -46,8 +46,8 @@ def main(argv=None) -> int:
         w.writerows(rows)
     for n, u in sorted({(r["n_envs"], r["updates_per_env_step"]) for r in rows}):
         arm = [r for r in rows if (r["n_envs"], r["updates_per_env_step"]) == (n, u)]
-        print(f"n_envs {n}, {u:g} updates per env step: {len(arm)} seeds, mean " + ", ".join(f"{k} {np.mean([r[k] for r in arm]):.4g}"
-                                                             for k in ("train_wall_s", *NUMBERS)))
+        means = ", ".join(f"{k} {np.mean([r[k] for r in arm]):.4g}" for k in ("train_wall_s", *NUMBERS))
+        print(f"n_envs {n}, {u:g} updates per env step: {len(arm)} seeds, mean {means}")
     return 0
 
 
