@@ -322,6 +322,7 @@ def test_the_index_arithmetic_check_sees_it():
 LONG_OR_WIDE = {
     "envs/task_spec.py:build": "every keyword gym.make takes, validated in one place (they stay flat: they are gym.make's)",
     "train/train.py:train": "the train command's options, one keyword each (typed configs next)",
+    "train/train.py:plan": "train's options that shape a run, one keyword each as train takes them",
     "envs/task_kernel.py:_outcome": "a numba kernel: its arrays are passed one by one (no objects in nopython mode)",
     "baselines/single_obs_kernel.py:_hinf_torques": "a numba kernel (arrays one by one)",
     "baselines/single_obs_kernel.py:_hinf_rows": "a numba kernel (arrays one by one)",

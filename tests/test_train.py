@@ -501,6 +501,47 @@ def test_a_residual_entry_overrides_the_hyperparameters_of_residual_runs_only(tm
     assert plain.hyperparameters == res.hyperparameters == {"policy": "MlpPolicy", "gamma": 0.9}
 
 
+def test_params_over_the_file_plan_what_a_whole_copy_of_the_file_with_those_keys_changed_plans(tmp_path):
+    """--params is the package entry with some keys changed and nothing else: the SAC envs A/B's arm C, a
+    copy of sac.yml with two lines changed, is the same plan as the package file and two params."""
+    from robustarms.train.train import parse_params, plan
+
+    arm_c = Path(__file__).parents[1] / "experiments" / "sac_envs_ab" / "sac_8env_half.yml"
+    v1 = "robustarms/UArmII-AAA-v1"
+    params = parse_params(["n_envs:8", "train_freq:1"])
+    assert params == {"n_envs": 8, "train_freq": 1}  # typed, as YAML reads them
+    assert plan("sac", v1, params=params).to_dict() == plan("sac", v1, hyperparams=str(arm_c)).to_dict()
+    assert plan("sac", v1, params=params) != plan("sac", v1)
+    assert parse_params(["policy_kwargs:{net_arch: [256, 256]}", "ent_coef:auto_0.01"]) == {
+        "policy_kwargs": {"net_arch": [256, 256]}, "ent_coef": "auto_0.01"}
+    # over a residual run's own entry too
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, features: error, residual: {features: error_integral}}\n")
+    assert plan("ppo", AAA, residual="pd", hyperparams=str(hp), params={"features": "raw"}).features == "raw"
+    for items, message in ((["train_freq"], "key:value .e.g. train_freq:1., found 'train_freq'"),
+                           ([":1"], "found ':1'"), (["gamma:"], "found 'gamma:'"),
+                           (["gamma:0.9", "gamma:0.8"], "gives 'gamma' twice"),
+                           (["policy_kwargs:{net_arch: [1"], "policy_kwargs.*not valid YAML")):
+        with pytest.raises(ValueError, match=message):
+            parse_params(items)
+    with pytest.raises(ValueError, match="params cannot hold 'residual'"):
+        plan("ppo", AAA, params={"residual": {"gamma": 0.9}})
+    with pytest.raises(ValueError, match="hyperparameter n_envs must be a positive int, found 0"):
+        train("sac", AAA, out=str(tmp_path / "out"), params={"n_envs": 0}, progress=False)
+    assert not (tmp_path / "out").exists()  # refused before any run folder
+
+
+def test_a_sweep_s_params_reach_every_job_s_plan_and_bad_ones_are_refused_naming_the_file(tmp_path):
+    from robustarms.train.sweep import jobs, load_sweep
+
+    spec = tmp_path / "s.yml"
+    spec.write_text(f"algos: [sac]\nenvs: [{AAA}]\nseeds: [0, 1]\nparams: {{train_freq: 8}}\nout: {tmp_path}\n")
+    assert [j["params"] for j in jobs(load_sweep(str(spec)))] == [{"train_freq": 8}] * 2
+    spec.write_text(f"algos: [sac]\nenvs: [{AAA}]\nseeds: [0]\nparams: [train_freq]\n")
+    with pytest.raises(ValueError, match="s.yml: params must be a mapping"):
+        load_sweep(str(spec))
+
+
 def test_a_linear_schedule_anneals_from_its_value_to_zero_over_the_run(tmp_path):
     hp = tmp_path / "hp.yml"
     hp.write_text("default: {policy: MlpPolicy, n_envs: 2, stagger: true, n_steps: 32, batch_size: 32, n_epochs: 1,\n"

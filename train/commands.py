@@ -10,11 +10,13 @@ from robustarms.extras import require
 
 def cmd_train(args) -> int:
     require("rl", "robustarms train")
-    from .train import train
+    from .train import parse_params, train
 
+    params = parse_params(args.params)
     run = train(args.algo, args.env, args.timesteps, args.seed, args.residual, args.scale, args.device, args.out,
                 args.resume, args.checkpoint_freq, args.hyperparams, progress=not args.quiet, eval_freq=args.eval_freq,
-                eval_episodes=args.eval_episodes, robust=args.robust, override=args.override)
+                eval_episodes=args.eval_episodes, robust=args.robust, override=args.override,
+                params=params)
     print(f"trained {args.algo}{' residual over ' + args.residual if args.residual else ''} on {args.env}: {run}")
     return 0
 
@@ -73,6 +75,9 @@ def add_commands(sub) -> None:
                    help="steps between learning-curve points (learning_curve.csv/.png in the run folder; 0: only the end)")
     p.add_argument("--eval-episodes", type=positive_int, default=3, help="fixed-seed episodes per learning-curve point")
     p.add_argument("--hyperparams", default=None, help="a YAML file instead of train/hyperparams/<algo>.yml")
+    p.add_argument("--params", "-params", nargs="+", default=None, metavar="KEY:VALUE",
+                   help="hyperparameters over the file's entry, each value read as YAML (rl-baselines3-zoo's "
+                        "-params): e.g. --params n_envs:8 train_freq:1 'policy_kwargs:{net_arch: [256, 256]}'")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_train)
 

@@ -21,6 +21,7 @@ A sweep file (YAML, read with ``yaml.safe_load``; ``examples/sweep.yml`` is one)
     robust: false                      # the robust kind (randomized plants and the adversary)
     timesteps: 20000                   # optional: else each hyperparameter file's n_timesteps
     hyperparams: null                  # optional: a YAML file instead of train/hyperparams/<algo>.yml
+    params: {}                         # optional: hyperparameters over the file's entry (train's --params)
     out: runs/sweep                    # run folders
     leaderboard: runs/sweep/leaderboard.csv
     eval: {episodes: 5, worst_case: true, robustness: true}   # keywords of robustarms.eval.evaluate; its seed
@@ -39,7 +40,8 @@ import yaml
 
 from robustarms.seeds import VALIDATION
 
-KEYS = {"algos", "envs", "seeds", "residual", "robust", "timesteps", "out", "leaderboard", "eval", "hyperparams", "refresh"}
+KEYS = {"algos", "envs", "seeds", "residual", "robust", "timesteps", "out", "leaderboard", "eval", "hyperparams",
+        "params", "refresh"}
 EVAL_KEYS = {"episodes": int, "seed": int, "worst_case": bool, "robustness": bool, "population": int,
              "iterations": int, "repetitions": int, "env_kwargs": dict}
 
@@ -120,6 +122,12 @@ def load_sweep(path: str) -> dict:
     for key in ("out", "leaderboard", "hyperparams"):
         if spec.get(key) is not None and not isinstance(spec[key], str):
             raise ValueError(f"{path}: {key} must be a path, found {spec[key]!r}")
+    from .train import check_params
+
+    try:
+        spec["params"] = check_params(spec.get("params"))
+    except ValueError as e:
+        raise ValueError(f"{path}: {e}") from None
     spec.setdefault("out", "runs/sweep")
     spec.setdefault("leaderboard", os.path.join(spec["out"], "leaderboard.csv"))
     spec["eval"] = {"seed": VALIDATION.start, **_check_eval(path, spec)}
@@ -133,7 +141,8 @@ def load_sweep(path: str) -> dict:
 def jobs(spec: dict) -> list[dict]:
     return [{"algo": a, "env_id": e, "seed": int(s), "residual": spec.get("residual"), "robust": bool(spec.get("robust")),
              "timesteps": spec.get("timesteps"),
-             "out": spec["out"], "hyperparams": spec.get("hyperparams"), "eval": dict(spec["eval"])}
+             "out": spec["out"], "hyperparams": spec.get("hyperparams"), "params": dict(spec.get("params") or {}),
+             "eval": dict(spec["eval"])}
             for a, e, s in itertools.product(spec["algos"], spec["envs"], spec["seeds"])]
 
 
@@ -163,7 +172,7 @@ def prepare(spec: dict, refresh: bool = False) -> list[dict]:
     todo, stale = jobs(spec), []
     for job in todo:
         planned = plan(job["algo"], job["env_id"], job["timesteps"], job["seed"], job["residual"],
-                       hyperparams=job["hyperparams"], robust=job["robust"])
+                       hyperparams=job["hyperparams"], robust=job["robust"], params=job.get("params"))
         run = run_folder(job["out"], job["algo"], job["env_id"], job["seed"], job["residual"], job["robust"])
         job["reuse"] = False
         if (run / "model.zip").exists():
@@ -196,7 +205,7 @@ def run_job(job: dict) -> dict:
     run = run_folder(job["out"], job["algo"], job["env_id"], job["seed"], job["residual"], job["robust"])
     if not job.get("reuse"):
         train(job["algo"], job["env_id"], job["timesteps"], job["seed"], job["residual"], out=job["out"],
-              hyperparams=job["hyperparams"], progress=False, robust=job["robust"])
+              hyperparams=job["hyperparams"], progress=False, robust=job["robust"], params=job.get("params"))
     row = evaluate(job["env_id"], str(run / "model.zip"), progress=False, **job["eval"])
     row["policy"] = f"{policy_name(job['algo'], job['residual'], job['robust'])}-seed{job['seed']}"
     row["reused"] = bool(job.get("reuse"))

@@ -75,6 +75,38 @@ def load_hyperparams(algo: str, env_id: str, path: str | os.PathLike | None = No
     return hp
 
 
+def parse_params(items: list[str] | None) -> dict:
+    """``--params`` items (rl-baselines3-zoo's ``-params``): ``key:value``, each value read as YAML, so
+    ``train_freq:1``, ``ent_coef:auto_0.01`` and ``policy_kwargs:{net_arch: [256, 256]}`` are what the file
+    would say. A malformed or repeated item is refused naming it."""
+    params = {}
+    for item in items or []:
+        key, sep, text = item.partition(":")
+        key = key.strip()
+        if not sep or not key or not text.strip():
+            raise ValueError(f"--params items are key:value (e.g. train_freq:1), found {item!r}")
+        if key in params:
+            raise ValueError(f"--params gives {key!r} twice ({item!r}); give each key once")
+        try:
+            params[key] = yaml.safe_load(text)
+        except yaml.YAMLError as e:
+            raise ValueError(f"--params {item!r}: the value is not valid YAML: {' '.join(str(e).split())}") from None
+    return params
+
+
+def check_params(params: dict | None) -> dict:
+    """Keys over the hyperparameter file's entry (``--params``; a sweep's ``params``): string keys, and not
+    ``residual`` (a residual run's own keys are given as plain keys here, they apply over it too)."""
+    if params is None:
+        return {}
+    if not isinstance(params, dict) or not all(isinstance(k, str) and k for k in params):
+        raise ValueError(f"params must be a mapping of hyperparameter names to values, found {params!r}")
+    if "residual" in params:
+        raise ValueError("params cannot hold 'residual' (the file's residual-run entry): give its keys as plain "
+                         "keys, they apply over the entry of whichever run this is")
+    return dict(params)
+
+
 def _typed(hp: dict, key: str, default, kind: str):
     """``hp[key]`` (popped) checked as ``kind`` (bool, positive int, number >= 0, mapping)."""
     v = hp.pop(key, default)
@@ -87,23 +119,33 @@ def _typed(hp: dict, key: str, default, kind: str):
     return v
 
 
+def _entry(algo: str, env_id: str, hyperparams: str | None, residual: str | None, params: dict | None) -> dict:
+    """The run's hyperparameters before they are split: the file's entry, its ``residual`` keys over it
+    for a residual run, and ``params`` over both."""
+    params = check_params(params)
+    hp = load_hyperparams(algo, env_id, hyperparams)
+    # keys under residual: replace the entry's own for residual runs (a residual's inputs can differ)
+    overrides = _typed(hp, "residual", None, "mapping") or {}
+    if residual:
+        hp.update(overrides)
+    hp.update(params)  # last: an A/B arm is the package entry with these keys changed, nothing else
+    return hp
+
+
 def plan(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, residual: str | None = None,
          scale: float | None = None, device: str = "auto", hyperparams: str | None = None,
-         stored: dict | None = None, robust: bool = False) -> RunConfig:
+         stored: dict | None = None, robust: bool = False, params: dict | None = None) -> RunConfig:
     """The whole configuration of a run (``config.yml``), resolved and checked before anything is built:
-    the hyperparameter file's entry split into the environment, action, input and reward choices and the
-    algorithm's own arguments. ``stored`` (a resumed run's config) gives the total when ``timesteps`` is None."""
+    the hyperparameter file's entry (``params`` over it) split into the environment, action, input and reward
+    choices and the algorithm's own arguments. ``stored`` (a resumed run's config) gives the total when
+    ``timesteps`` is None."""
     E.check_id(env_id)
     bases = policy_names(residual_base=True)
     if residual is not None and residual not in bases:
         raise ValueError(f"--residual must name a registered policy ({', '.join(bases)}), found {residual!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be an integer >= 0, found {seed!r}")
-    hp = load_hyperparams(algo, env_id, hyperparams)
-    # keys under residual: replace the entry's own for residual runs (a residual's inputs can differ)
-    overrides = _typed(hp, "residual", None, "mapping") or {}
-    if residual:
-        hp.update(overrides)
+    hp = _entry(algo, env_id, hyperparams, residual, params)
     n_timesteps = _typed(hp, "n_timesteps", 100000, "positive int")
     # a resumed run keeps its own total unless --timesteps extends it (not the hyperparameter file's)
     total = timesteps if timesteps is not None else stored["timesteps"] if stored else n_timesteps
@@ -401,7 +443,8 @@ class _Progress:
 def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, residual: str | None = None,
           scale: float | None = None, device: str = "auto", out: str = "runs", resume: bool = False,
           checkpoint_freq: int = 10000, hyperparams: str | None = None, progress: bool = True,
-          eval_freq: int = 50000, eval_episodes: int = 3, robust: bool = False, override: bool = False) -> Path:
+          eval_freq: int = 50000, eval_episodes: int = 3, robust: bool = False, override: bool = False,
+          params: dict | None = None) -> Path:
     """Train (or resume) one agent; returns its run folder. Every ``eval_freq`` steps (0: only at the
     end) the agent is scored on ``eval_episodes`` fixed seeds into the run's learning curve
     (:mod:`.curves`). Everything is checked before a run folder is made; Ctrl-C saves the model as it
@@ -410,7 +453,8 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     The run folder is locked while it trains (:func:`run_lock`): a second process training into it is
     refused. ``resume`` refuses a configuration that differs from the stored one (the total steps
     aside) unless ``override``, which applies the new values to the loaded model. A finished run
-    resumed with no new total is reported complete and left as it is."""
+    resumed with no new total is reported complete and left as it is. ``params`` are hyperparameters over
+    the file's entry (``--params``, :func:`parse_params`), resolved into ``config.yml`` like the file's."""
     for name, v, low in (("eval_freq", eval_freq, 0), ("eval_episodes", eval_episodes, 1),
                          ("checkpoint_freq", checkpoint_freq, 1)):
         if isinstance(v, bool) or not isinstance(v, int) or v < low:
@@ -418,7 +462,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     check_device(device)
     run = run_folder(out, algo, env_id, seed, residual, robust) if algo in ALGOS else None
     stored = _stored_config(run) if resume and run is not None else None
-    config = plan(algo, env_id, timesteps, seed, residual, scale, device, hyperparams, stored, robust)
+    config = plan(algo, env_id, timesteps, seed, residual, scale, device, hyperparams, stored, robust, params)
     with run_lock(run):
         changed = _check_unchanged(run, stored, config, override) if resume else []
         latest = _check_resumable(run, config.timesteps, resume, explicit=timesteps is not None)
