@@ -119,6 +119,9 @@ def ship(env_id: str, name: str, runs: list[str]) -> dict:
     record = {"env_id": env_id, "name": name, "seeds": [int(c["seed"]) for c in configs],
               "command": command.read_text(encoding="utf-8").strip() if command.is_file() else None,
               "train_wall_s": {str(c["seed"]): _wall(r) for r, c in zip(runs, configs, strict=True)},
+              # a seed resumed from a checkpoint that had no wall record: its wall counts from that step only
+              "train_wall_counts_from": {str(c["seed"]): _wall(r, "wall_counts_from")
+                                         for r, c in zip(runs, configs, strict=True) if _wall(r, "wall_counts_from")},
               "validation_rms_deg": {str(c["seed"]): v for c, v in zip(configs, val, strict=True)},
               "shipped_seed": int(configs[shipped]["seed"]),
               "shipped_because": "median validation RMS over the seeds (the last learning-curve point; validation seeds)",
@@ -130,9 +133,9 @@ def ship(env_id: str, name: str, runs: list[str]) -> dict:
     return record
 
 
-def _wall(run: Path) -> float | None:
+def _wall(run: Path, key: str = "wall_s") -> float | None:
     path = run / "train.json"
-    return json.loads(path.read_text(encoding="utf-8")).get("wall_s") if path.is_file() else None
+    return json.loads(path.read_text(encoding="utf-8")).get(key) if path.is_file() else None
 
 
 def read_recipe(env_id: str, name: str) -> dict:
@@ -209,9 +212,10 @@ def walls(env_ids: list[str]) -> list[dict]:
         for n in _names(e):
             folder = recipe_folder(e, n)
             if is_recipe(e, n):
-                w = read_recipe(e, n)["train_wall_s"]
+                recipe = read_recipe(e, n)
+                w = recipe["train_wall_s"]
                 rows.append({"env_id": e, "name": n, "seeds": len(w), "wall_s": sum(float(v) for v in w.values()),
-                             "measured": True})
+                             "measured": True, "partial": len(recipe.get("train_wall_counts_from") or {})})
             elif (folder / "model.zip").is_file():
                 one = _wall(folder)
                 rows.append({"env_id": e, "name": n, "seeds": 1, "measured": False,
@@ -225,6 +229,8 @@ def walls_markdown(rows: list[dict]) -> str:
     for r in rows:
         hours = "–" if r["wall_s"] is None else f"{r['wall_s'] / 3600:.2f}"
         what = f"{r['seeds']} seeds, measured" if r["measured"] else f"a preview: {RECIPE_SEEDS} × its one run (estimate)"
+        if r.get("partial"):
+            what += f" ({r['partial']} seed{'s' if r['partial'] > 1 else ''} counted from a resume on: an undercount)"
         lines.append(f"| {r['env_id'].split('/')[-1]} | {r['name']} | {what} | {hours} |")
     done = sum(r["wall_s"] for r in rows if r["measured"])
     left = sum(r["wall_s"] or 0.0 for r in rows if not r["measured"])

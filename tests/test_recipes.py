@@ -126,6 +126,16 @@ def test_recipe_walls_sum_a_recipe_s_seeds_and_estimate_a_preview_as_five_of_its
     text = recipes.walls_markdown(list(got.values()))
     assert f"Recipes trained: 1 of 2, {sum(walls) / 3600:.1f} h measured" in text
     assert f"the whole set ≈ {(sum(walls) + 5 * walls[0]) / 3600:.1f} h" in text
+    assert "undercount" not in text
+    # a seed resumed from a checkpoint with no wall record counts from there: the table says so
+    info = json.loads((runs[2] / "train.json").read_text())
+    (runs[2] / "train.json").write_text(json.dumps({**info, "wall_counts_from": 128}))
+    try:
+        assert recipes.ship(AAA, "ppo", [str(r) for r in runs])["train_wall_counts_from"] == {"2": 128}
+        assert "5 seeds, measured (1 seed counted from a resume on: an undercount)" in recipes.walls_markdown(
+            recipes.walls([AAA]))
+    finally:  # the runs are the module's
+        (runs[2] / "train.json").write_text(json.dumps(info))
 
 
 def test_docs_seeds_shows_the_current_recipe_walls():

@@ -378,12 +378,18 @@ def test_resume_reaches_the_runs_own_total_keeps_its_history_and_statistics(tmp_
     run = train("ppo", AAA, timesteps=300, **kw)
     assert sorted(p.name for p in (run / "checkpoints").glob("model_vecnormalize_*_steps.pkl")) == [
         "model_vecnormalize_100_steps.pkl", "model_vecnormalize_200_steps.pkl", "model_vecnormalize_300_steps.pkl"]
+    walls = json.loads((run / "checkpoints" / "wall.json").read_text())  # each checkpoint's training wall
+    assert list(walls) == ["100", "200", "300"] and 0 < walls["100"] < walls["200"] < walls["300"]
+    assert walls["300"] <= json.loads((run / "train.json").read_text())["wall_s"]
     # killed after the checkpoint at 200: no model, no train.json, no checkpoint at 300
     for p in (run / "model.zip", run / "train.json", run / "checkpoints" / "model_300_steps.zip"):
         p.unlink()
+    walls["200"] = 1e6  # a marker: the resumed run's wall must start from the checkpoint's record
+    (run / "checkpoints" / "wall.json").write_text(json.dumps(walls))
     run = train("ppo", AAA, resume=True, **kw)  # no --timesteps: the run's own 300, not the file's 100 000
     info = json.loads((run / "train.json").read_text())
     assert info["resumed_from"] == 200 and info["steps"] == 300
+    assert 1e6 < info["wall_s"] < 1e6 + 600 and "wall_counts_from" not in info  # the killed segment's wall kept
     assert yaml_load(run / "config.yml")["timesteps"] == 300
     assert len((run / "command.txt").read_text().splitlines()) == 2  # both commands, in order
     with pytest.raises(ValueError, match="--timesteps 250 is below the 300 steps"):
@@ -392,6 +398,12 @@ def test_resume_reaches_the_runs_own_total_keeps_its_history_and_statistics(tmp_
     run = train("ppo", AAA, timesteps=400, resume=True, **kw)
     info = json.loads((run / "train.json").read_text())
     assert info["steps"] == 400 and info["wall_s"] > wall  # the wall time of every segment, summed
+    # a checkpoint from before checkpoints recorded the wall: the wall counts from it, and says so
+    for p in (run / "model.zip", run / "train.json", run / "checkpoints" / "wall.json",
+              run / "checkpoints" / "model_400_steps.zip"):
+        p.unlink()
+    info = json.loads((train("ppo", AAA, resume=True, **kw) / "train.json").read_text())
+    assert info["wall_counts_from"] == info["resumed_from"] == 300 and info["wall_s"] < 600
 
 
 def test_a_run_shorter_than_the_checkpoint_frequency_resumes_from_its_model(tmp_path):

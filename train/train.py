@@ -385,9 +385,40 @@ def _resume_point(run: Path):
     return max(found, key=lambda f: f[0]) if found else None
 
 
-def _checkpoints(save_freq: int, folder: Path, buffers: bool, vecnormalize: bool = False):
+class _Wall:
+    """A run's training wall: this process's time since ``done`` steps, plus ``prior``, the wall that trained
+    the state it resumed from (None: not recorded, so the wall counts from ``done``)."""
+
+    def __init__(self, done: int, prior: float | None):
+        self.done, self.prior, self.start = done, prior, time.perf_counter()
+
+    def now(self) -> float:
+        return (self.prior or 0.0) + time.perf_counter() - self.start
+
+
+WALLS = "wall.json"  # in checkpoints/: {steps: the wall that trained that checkpoint}, so a resumed run's wall is whole
+
+
+def _prior_wall(run: Path, latest) -> float | None:
+    """The wall that trained ``latest`` (a :func:`_resume_point`): 0 for a new run; ``train.json``'s for the
+    finished run's last state (``model.zip``, or a checkpoint at its last step: that wall also counts the
+    run's finishing work); else the checkpoint's own record in ``checkpoints/wall.json`` (None if none)."""
+    if latest is None:
+        return 0.0
+    path = run / "train.json"
+    finished = json.loads(path.read_text()) if path.exists() else {}
+    if finished.get("steps") == latest[0]:
+        return float(finished.get("wall_s", 0.0))
+    path = run / "checkpoints" / WALLS
+    recorded = json.loads(path.read_text()) if path.exists() else {}
+    return recorded.get(str(latest[0]))
+
+
+def _checkpoints(save_freq: int, folder: Path, buffers: bool, vecnormalize: bool = False, wall: _Wall | None = None):
     """SB3's CheckpointCallback (with the VecNormalize statistics of each checkpoint when the run
-    normalises rewards), keeping only the newest replay buffer (each is tens of MB)."""
+    normalises rewards), keeping only the newest replay buffer (each is tens of MB), and each checkpoint's
+    training wall in ``wall.json`` (written after the model, so a checkpoint may lack it, never the reverse
+    with a wrong number)."""
     from stable_baselines3.common.callbacks import CheckpointCallback
 
     class Checkpoints(CheckpointCallback):
@@ -405,6 +436,11 @@ def _checkpoints(save_freq: int, folder: Path, buffers: bool, vecnormalize: bool
             if vecnormalize and self.model.get_vec_normalize_env() is not None:
                 _saved(Path(self._checkpoint_path("vecnormalize_", extension="pkl")), self.model.get_vec_normalize_env().save)
             _saved(Path(self._checkpoint_path(extension="zip")), self.model.save)
+            if wall is not None:
+                path = folder / WALLS
+                recorded = json.loads(path.read_text()) if path.exists() else {}
+                recorded[str(self.num_timesteps)] = wall.now()
+                _atomic(path, json.dumps(recorded))
             return True
 
     return Checkpoints(save_freq=save_freq, save_path=str(folder), name_prefix="model", save_replay_buffer=buffers,
@@ -500,20 +536,21 @@ def _train(run: Path, config: RunConfig, latest, override: list[str], resume: bo
             raise ValueError(f"--override: {algo} did not take {k}={v!r} (it kept {getattr(model, k)!r})")
     run.mkdir(parents=True, exist_ok=True)
     _write_config(run, config, resume)
-    done, start = int(model.num_timesteps), time.perf_counter()
+    wall = _Wall(int(model.num_timesteps), _prior_wall(run, latest))
+    done = wall.done
     inputs = None if config.plain_inputs else (lambda: agent_inputs(model.get_env(), env_id, config.env_kwargs,
                                                                     config.features, config.normalize_obs,
                                                                     config.progress_input, config.action_repeat))
     callbacks = _callbacks(config, run, checkpoint_freq, hasattr(model, "replay_buffer"), normalizing, progress,
-                           done, eval_freq, eval_episodes, inputs)
+                           wall, eval_freq, eval_episodes, inputs)
     try:
         if config.timesteps > done:
             model.learn(total_timesteps=config.timesteps - done, reset_num_timesteps=False, callback=callbacks,
                         tb_log_name="tb")
     except KeyboardInterrupt:  # keep what was learned: the saved state resumes from here
-        _finish(run, model, venv, config, normalizing, inputs, done, start, resume)
+        _finish(run, model, venv, config, normalizing, inputs, wall)
         raise
-    _finish(run, model, venv, config, normalizing, inputs, done, start, resume)
+    _finish(run, model, venv, config, normalizing, inputs, wall)
     return run
 
 
@@ -708,7 +745,7 @@ def _write_config(run: Path, config: RunConfig, resume: bool) -> None:
 
 
 def _callbacks(config: RunConfig, run: Path, checkpoint_freq: int, buffers: bool, normalizing: bool, progress: bool,
-               done: int, eval_freq: int, eval_episodes: int, inputs):
+               wall: _Wall, eval_freq: int, eval_episodes: int, inputs):
     from stable_baselines3.common.callbacks import CallbackList
 
     from .curves import learning_curve_callback
@@ -717,8 +754,8 @@ def _callbacks(config: RunConfig, run: Path, checkpoint_freq: int, buffers: bool
     curve = learning_curve_callback(config.env_id, config.env_kwargs, config.residual, config.scale,
                                     eval_freq if eval_freq > 0 else 2**62, eval_episodes, run,
                                     f"{name} on {config.env_id}, seed {config.seed}", inputs)
-    callbacks = [_checkpoints(max(1, checkpoint_freq // config.n_envs), run / "checkpoints", buffers, normalizing),
-                 _Progress(config.timesteps, done, progress), curve]
+    callbacks = [_checkpoints(max(1, checkpoint_freq // config.n_envs), run / "checkpoints", buffers, normalizing, wall),
+                 _Progress(config.timesteps, wall.done, progress), curve]
     rb = config.robust
     if rb is not None and rb["adversary_every"] > 0 and rb["adversary_fraction"] > 0:
         from .robust import adversary_callback
@@ -729,7 +766,7 @@ def _callbacks(config: RunConfig, run: Path, checkpoint_freq: int, buffers: bool
     return CallbackList(callbacks)
 
 
-def _finish(run: Path, model, venv, config: RunConfig, normalizing: bool, inputs, done: int, start: float, resume: bool) -> None:
+def _finish(run: Path, model, venv, config: RunConfig, normalizing: bool, inputs, wall: _Wall) -> None:
     """The run folder's end state: model, statistics, inputs, how to load it, and the wall time."""
     tmp = run / ".model.tmp.zip"
     model.save(tmp)
@@ -745,10 +782,11 @@ def _finish(run: Path, model, venv, config: RunConfig, normalizing: bool, inputs
         _atomic(run / name, text + "\n")
     if residual or scale != 1.0:
         _atomic(run / "residual.json", json.dumps({"base": residual, "scale": scale}) + "\n")
-    prev = json.loads((run / "train.json").read_text()) if resume and (run / "train.json").exists() else {}
-    wall = time.perf_counter() - start + float(prev.get("wall_s", 0.0))
-    _atomic(run / "train.json", json.dumps({"steps": int(model.num_timesteps), "wall_s": wall, "resumed_from": done,
-                                            "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}, indent=2))
+    record = {"steps": int(model.num_timesteps), "wall_s": wall.now(), "resumed_from": wall.done,
+              "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+    if wall.prior is None:  # resumed from a checkpoint written before checkpoints recorded the wall
+        record["wall_counts_from"] = wall.done
+    _atomic(run / "train.json", json.dumps(record, indent=2))
 
 
 def _atomic(path: Path, text: str) -> None:
