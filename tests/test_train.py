@@ -526,6 +526,7 @@ def test_params_over_the_file_plan_what_a_whole_copy_of_the_file_with_those_keys
     assert plan("sac", v1, params=params) != plan("sac", v1)
     assert parse_params(["policy_kwargs:{net_arch: [256, 256]}", "ent_coef:auto_0.01"]) == {
         "policy_kwargs": {"net_arch": [256, 256]}, "ent_coef": "auto_0.01"}
+    assert parse_params(["learning_rate:3e-4", "clip_range:lin_0.2"]) == {"learning_rate": 3e-4, "clip_range": "lin_0.2"}
     # over a residual run's own entry too
     hp = tmp_path / "hp.yml"
     hp.write_text("default: {policy: MlpPolicy, features: error, residual: {features: error_integral}}\n")

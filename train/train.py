@@ -91,6 +91,8 @@ def parse_params(items: list[str] | None) -> dict:
             params[key] = yaml.safe_load(text)
         except yaml.YAMLError as e:
             raise ValueError(f"--params {item!r}: the value is not valid YAML: {' '.join(str(e).split())}") from None
+        if isinstance(params[key], str) and re.fullmatch(r"[-+]?\d+(\.\d*)?[eE][-+]?\d+", params[key].strip()):
+            params[key] = float(params[key])  # PyYAML (YAML 1.1) reads 3e-4 as a string; typed here it means the number
     return params
 
 
