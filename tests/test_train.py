@@ -544,7 +544,7 @@ def test_params_over_the_file_plan_what_a_whole_copy_of_the_file_with_those_keys
     assert not (tmp_path / "out").exists()  # refused before any run folder
 
 
-def test_a_sweep_s_params_reach_every_job_s_plan_and_bad_ones_are_refused_naming_the_file(tmp_path):
+def test_a_sweep_s_params_reach_every_job_and_bad_ones_are_refused_naming_the_file(tmp_path):
     from robustarms.train.sweep import jobs, load_sweep
 
     spec = tmp_path / "s.yml"
