@@ -120,8 +120,8 @@ def ship(env_id: str, name: str, runs: list[str]) -> dict:
               "command": command.read_text(encoding="utf-8").strip() if command.is_file() else None,
               "train_wall_s": {str(c["seed"]): _wall(r) for r, c in zip(runs, configs, strict=True)},
               # a seed resumed from a checkpoint that had no wall record: its wall counts from that step only
-              "train_wall_counts_from": {str(c["seed"]): _wall(r, "wall_counts_from")
-                                         for r, c in zip(runs, configs, strict=True) if _wall(r, "wall_counts_from")},
+              "train_wall_counts_from": {str(c["seed"]): f for r, c in zip(runs, configs, strict=True)
+                                         if (f := _wall(r, "wall_counts_from"))},
               "validation_rms_deg": {str(c["seed"]): v for c, v in zip(configs, val, strict=True)},
               "shipped_seed": int(configs[shipped]["seed"]),
               "shipped_because": "median validation RMS over the seeds (the last learning-curve point; validation seeds)",
