@@ -154,7 +154,7 @@ SHIPPED_SEED0 = {
     ("SCARA-v1", "residual-ppo"): (8.49183, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.48817, 0.00684588),
     ("UArmII-AAP-v1", "residual-ppo"): (0.126676, 0.0960807), ("UArmII-PAA-v1", "residual-ppo"): (0.0643786, 0.0748503),
     ("UArmII-APP-v1", "residual-ppo"): (0.543024, 0.405941), ("UArmII-PPA-v1", "residual-ppo"): (0.628694, 0.490519),
-    ("UArmII-AAA-v1", "sac"): (1.09502, 0.737137), ("UArmII-AAP-v1", "ppo"): (0.137336, 0.04861),
+    ("UArmII-AAA-v1", "sac"): (1.09502, 0.737137), ("UArmII-AAP-v1", "ppo"): (0.385695, 0.108401),
     ("UArmII-AAP-v1", "sac"): (0.422552, 0.0684867),
     ("UArmII-PAA-v1", "ppo"): (0.180015, 0.0479598), ("UArmII-APP-v1", "ppo"): (0.222077, 0.377114),
     ("UArmII-PPA-v1", "ppo"): (0.0857949, 0.038723), ("UArmII-APA-v1", "sac"): (0.291174, 0.498419),

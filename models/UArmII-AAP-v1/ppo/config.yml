@@ -1,6 +1,6 @@
 algo: ppo
 env_id: robustarms/UArmII-AAP-v1
-seed: 1
+seed: 4
 timesteps: 2000000
 residual: null
 device: auto
