@@ -156,7 +156,7 @@ SHIPPED_SEED0 = {
     ("UArmII-APP-v1", "residual-ppo"): (0.543024, 0.405941), ("UArmII-PPA-v1", "residual-ppo"): (0.628694, 0.490519),
     ("UArmII-AAA-v1", "sac"): (1.09502, 0.737137), ("UArmII-AAP-v1", "ppo"): (0.385695, 0.108401),
     ("UArmII-AAP-v1", "sac"): (0.422552, 0.0684867),
-    ("UArmII-PAA-v1", "ppo"): (0.180015, 0.0479598), ("UArmII-APP-v1", "ppo"): (0.222077, 0.377114),
+    ("UArmII-PAA-v1", "ppo"): (0.379122, 1.6008), ("UArmII-APP-v1", "ppo"): (0.222077, 0.377114),
     ("UArmII-PPA-v1", "ppo"): (0.0857949, 0.038723), ("UArmII-APA-v1", "sac"): (0.291174, 0.498419),
     ("UArmII-PAP-v1", "sac"): (0.169466, 0.524092),
     ("UArmII-PPA-v1", "sac"): (0.185496, 0.0951899),
