@@ -42,17 +42,18 @@ def main(argv=None) -> int:
     check_runs(a.env_id, shipped + [Path(r) for r in a.runs])  # the recipe's configuration, seeds it has not
     settings = {"episodes": int(row["episodes"]), "seed": int(row["seed"]), "population": 8, "iterations": 3, "repetitions": 2}
     assert set(settings) == set(SETTINGS)
-    earlier = read_values(a.values) if a.values else {}
+    earlier = read_values(a.values, a.runs) if a.values else {}
     own = list(csv.DictReader(open(recipe_folder(a.env_id, a.name) / "seeds.csv")))
+    ranges = {m: (min(float(o[m]) for o in own), max(float(o[m]) for o in own)) for m in INTERVAL_METRICS}
     out = []
     for run in a.runs:
         if a.values:
-            r = earlier[run]
+            r = earlier[Path(run).name]
         else:
             r = evaluate(a.env_id, str(Path(run) / "model.zip"), progress=False, **settings)
         for m in INTERVAL_METRICS:
             lo, hi, v = float(row[f"{m}_lo"]), float(row[f"{m}_hi"]), float(r[m])
-            smin, smax = min(float(o[m]) for o in own), max(float(o[m]) for o in own)
+            smin, smax = ranges[m]
             out.append({"run": run, "metric": m, "value": v, "row": float(row[m]), "lo": lo, "hi": hi,
                         "inside": within(v, lo, hi), "seed_min": smin, "seed_max": smax,
                         "in_seed_range": within(v, smin, smax)})
@@ -76,11 +77,14 @@ def within(v: float, lo: float, hi: float) -> str:
     return str(lo - 1e-6 * abs(lo) <= v <= hi + 1e-6 * abs(hi))
 
 
-def read_values(path: str) -> dict:
-    """{run: {metric: value}} from an earlier output."""
+def read_values(path: str, runs: list) -> dict:
+    """{run folder's name: {metric: value}} from an earlier output (by name: the runs may have moved since)."""
     values: dict = {}
     for o in csv.DictReader(open(path)):
-        values.setdefault(o["run"], {})[o["metric"]] = float(o["value"])
+        values.setdefault(Path(o["run"]).name, {})[o["metric"]] = float(o["value"])
+    missing = [r for r in runs if Path(r).name not in values]
+    if missing:
+        raise SystemExit(f"--values {path} has no values for {missing}; it has {sorted(values)}")
     return values
 
 
