@@ -51,18 +51,20 @@ def test_the_summary_counts_what_the_table_says():
 
 
 def test_the_readme_headline_holds_on_the_committed_leaderboard():
-    """README's headline — on every UArm II id with a learned recipe a classical law's RMS interval is clear
-    of (below) the recipe's — checked against leaderboard.csv, so a new recipe that beats it fails here
-    until the sentence is rewritten."""
+    """README's headline — on every UArm II id with a learned recipe but PPA a classical law's RMS interval
+    is clear of (below) the recipe's, on PPA they overlap — checked against leaderboard.csv, so a new
+    recipe that moves a verdict fails here until the sentence is rewritten."""
     from pathlib import Path
 
     from robustarms.eval import results
 
     root = Path(__file__).resolve().parents[1]
-    assert "**Headline.** On every UArm II id with a learned recipe, a classical law" in (root / "README.md").read_text()
+    assert "**Headline.** On every UArm II id with a learned recipe but PPA, a classical law" in (root / "README.md").read_text()
     rows = results.read(str(root / "leaderboard.csv"))
     rms = [f for f in findings.findings(rows) if f["column"] == "rms_error_deg" and "UArmII" in f["env_id"]
            and f["learned"] is not None]
-    assert len(rms) >= 4 and all(f["verdict"] == "classical" for f in rms), [(f["env_id"], f["verdict"]) for f in rms]
+    verdicts = {f["env_id"]: f["verdict"] for f in rms}
+    assert len(rms) >= 4 and verdicts.pop("robustarms/UArmII-PPA-v1") == "overlap", verdicts
+    assert all(v == "classical" for v in verdicts.values()), verdicts
     won = [(f["env_id"], f["column"]) for f in findings.findings(rows) if f["verdict"] == "learned"]
     assert won == [("robustarms/UArmII-AAP-v1", "l2_gain_worst")], won  # "the one number a learned recipe wins"

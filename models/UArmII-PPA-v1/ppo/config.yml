@@ -1,6 +1,6 @@
 algo: ppo
 env_id: robustarms/UArmII-PPA-v1
-seed: 0
+seed: 1
 timesteps: 4000000
 residual: null
 device: auto
