@@ -202,11 +202,22 @@ def recipes(env_ids: list[str]) -> list[tuple[str, str]]:
     return [(e, n) for e in env_ids for n in _names(e) if is_recipe(e, n)]
 
 
+def _preview_wall(folder: Path) -> tuple[float | None, float]:
+    """A preview's one run's wall, scaled to its planned total (``config.yml``'s ``timesteps``) where it was
+    stopped before it (AAP and APP sac: 1M and 1.1M of 1.5M), since its recipe trains every seed to the end;
+    with the scale."""
+    one, steps = _wall(folder), _wall(folder, "steps")
+    planned = (_config(folder).get("timesteps") if one is not None else None)
+    scale = float(planned) / float(steps) if planned and steps and steps < planned else 1.0  # not a round-up
+    return (None if one is None else float(one) * scale), scale
+
+
 def walls(env_ids: list[str]) -> list[dict]:
     """What training every shipped learned agent of ``env_ids`` cost, in seconds of one process: a recipe's
-    seeds' summed ``train.json`` walls (``recipe.json``), and for a single-seed preview its one run's wall
-    times ``RECIPE_SEEDS``, an estimate of its recipe (``measured`` False). The walls were measured with
-    other runs sharing the two cores, so they overstate a run alone."""
+    seeds' summed ``train.json`` walls (``recipe.json``), and for a single-seed preview its one run's wall,
+    scaled to its planned steps (``_preview_wall``), times ``RECIPE_SEEDS``, an estimate of its recipe
+    (``measured`` False). The walls were measured with other runs sharing the two cores, so they overstate
+    a run alone."""
     rows = []
     for e in env_ids:
         for n in _names(e):
@@ -217,9 +228,9 @@ def walls(env_ids: list[str]) -> list[dict]:
                 rows.append({"env_id": e, "name": n, "seeds": len(w), "wall_s": sum(float(v) for v in w.values()),
                              "measured": True, "partial": len(recipe.get("train_wall_counts_from") or {})})
             elif (folder / "model.zip").is_file():
-                one = _wall(folder)
-                rows.append({"env_id": e, "name": n, "seeds": 1, "measured": False,
-                             "wall_s": None if one is None else RECIPE_SEEDS * float(one)})
+                one, scale = _preview_wall(folder)
+                rows.append({"env_id": e, "name": n, "seeds": 1, "measured": False, "scale": scale,
+                             "wall_s": None if one is None else RECIPE_SEEDS * one})
     return rows
 
 
@@ -229,6 +240,8 @@ def walls_markdown(rows: list[dict]) -> str:
     for r in rows:
         hours = "–" if r["wall_s"] is None else f"{r['wall_s'] / 3600:.2f}"
         what = f"{r['seeds']} seeds, measured" if r["measured"] else f"a preview: {RECIPE_SEEDS} × its one run (estimate)"
+        if r.get("scale", 1.0) != 1.0:
+            what = what[:-1] + f", × {r['scale']:.2f} for the steps it stopped short of its plan)"
         if r.get("partial"):
             what += f" ({r['partial']} seed{'s' if r['partial'] > 1 else ''} counted from a resume on: an undercount)"
         lines.append(f"| {r['env_id'].split('/')[-1]} | {r['name']} | {what} | {hours} |")

@@ -114,7 +114,7 @@ def test_every_shipped_recipe_is_whole_and_ships_its_median_validation_seed():
     assert found, "no recipe shipped"
 
 
-def test_recipe_walls_sum_a_recipe_s_seeds_and_estimate_a_preview_as_five_of_its_runs(runs, models):
+def test_recipe_walls_sum_a_recipe_s_seeds_and_estimate_a_preview_as_five_of_its_planned_runs(runs, models):
     import shutil
 
     recipes.ship(AAA, "ppo", [str(r) for r in runs])
@@ -126,7 +126,14 @@ def test_recipe_walls_sum_a_recipe_s_seeds_and_estimate_a_preview_as_five_of_its
     text = recipes.walls_markdown(list(got.values()))
     assert f"Recipes trained: 1 of 2, {sum(walls) / 3600:.1f} h measured" in text
     assert f"the whole set ≈ {(sum(walls) + 5 * walls[0]) / 3600:.1f} h" in text
-    assert "undercount" not in text
+    assert "undercount" not in text and "stopped short" not in text
+    # a preview stopped before its planned total is scaled to it: its recipe trains every seed to the end
+    sac = models / "UArmII-AAA-v1" / "sac" / "train.json"
+    planned = yaml.safe_load((runs[0] / "config.yml").read_text())["timesteps"]
+    sac.write_text(json.dumps({**json.loads(sac.read_text()), "steps": planned // 4}))
+    got = {r["name"]: r for r in recipes.walls([AAA])}
+    assert got["sac"]["wall_s"] == pytest.approx(5 * walls[0] * planned / (planned // 4))
+    assert "× 4.00 for the steps it stopped short of its plan" in recipes.walls_markdown(list(got.values()))
     # a seed resumed from a checkpoint with no wall record counts from there: the table says so
     info = json.loads((runs[2] / "train.json").read_text())
     (runs[2] / "train.json").write_text(json.dumps({**info, "wall_counts_from": 128}))
