@@ -202,22 +202,36 @@ def recipes(env_ids: list[str]) -> list[tuple[str, str]]:
     return [(e, n) for e in env_ids for n in _names(e) if is_recipe(e, n)]
 
 
-def _preview_wall(folder: Path) -> tuple[float | None, float]:
-    """A preview's one run's wall, scaled to its planned total (``config.yml``'s ``timesteps``) where it was
-    stopped before it (AAP and APP sac: 1M and 1.1M of 1.5M), since its recipe trains every seed to the end;
-    with the scale."""
+BUDGET: dict = {}  # "steps": the train layer's fn(config) -> the package command's total (the front door registers it)
+
+
+def add_budget(fn) -> None:
+    """Register ``fn(config) -> steps``: the total the package's command trains a run of ``config`` (a run's
+    ``config.yml``) for, which is what every seed of its recipe trains; eval/ may not import train/."""
+    BUDGET["steps"] = fn
+
+
+def _preview_wall(folder: Path, budget) -> dict:
+    """A preview's one run's wall scaled to its recipe's steps: the package command's (``budget``), else the
+    run's own plan (``config.yml``'s ``timesteps``). They differ where the run was stopped short (AAP and APP
+    sac: 1M and 1.1M of 1.5M) or the package budget was set since; a round-up to whole rollouts is no change."""
     one, steps = _wall(folder), _wall(folder, "steps")
-    planned = (_config(folder).get("timesteps") if one is not None else None)
-    scale = float(planned) / float(steps) if planned and steps and steps < planned else 1.0  # not a round-up
-    return (None if one is None else float(one) * scale), scale
+    if one is None:
+        return {"wall_s": None, "scale": 1.0}
+    config = _config(folder)
+    target = budget(config) if budget is not None else config.get("timesteps")
+    scale = float(target) / float(steps) if target and steps else 1.0
+    scale = 1.0 if abs(scale - 1.0) < 0.01 else scale
+    return {"wall_s": float(one) * scale, "scale": scale, "steps": steps, "target": target}
 
 
-def walls(env_ids: list[str]) -> list[dict]:
+def walls(env_ids: list[str], budget=None) -> list[dict]:
     """What training every shipped learned agent of ``env_ids`` cost, in seconds of one process: a recipe's
     seeds' summed ``train.json`` walls (``recipe.json``), and for a single-seed preview its one run's wall,
-    scaled to its planned steps (``_preview_wall``), times ``RECIPE_SEEDS``, an estimate of its recipe
-    (``measured`` False). The walls were measured with other runs sharing the two cores, so they overstate
-    a run alone."""
+    scaled to its recipe's steps (``_preview_wall``; ``budget`` or the registered one), times
+    ``RECIPE_SEEDS``, an estimate of its recipe (``measured`` False). The walls were measured with other runs
+    sharing the two cores, so they overstate a run alone."""
+    budget = budget if budget is not None else BUDGET.get("steps")
     rows = []
     for e in env_ids:
         for n in _names(e):
@@ -228,9 +242,9 @@ def walls(env_ids: list[str]) -> list[dict]:
                 rows.append({"env_id": e, "name": n, "seeds": len(w), "wall_s": sum(float(v) for v in w.values()),
                              "measured": True, "partial": len(recipe.get("train_wall_counts_from") or {})})
             elif (folder / "model.zip").is_file():
-                one, scale = _preview_wall(folder)
-                rows.append({"env_id": e, "name": n, "seeds": 1, "measured": False, "scale": scale,
-                             "wall_s": None if one is None else RECIPE_SEEDS * one})
+                one = _preview_wall(folder, budget)
+                rows.append({**one, "env_id": e, "name": n, "seeds": 1, "measured": False,
+                             "wall_s": None if one["wall_s"] is None else RECIPE_SEEDS * one["wall_s"]})
     return rows
 
 
@@ -241,7 +255,7 @@ def walls_markdown(rows: list[dict]) -> str:
         hours = "–" if r["wall_s"] is None else f"{r['wall_s'] / 3600:.2f}"
         what = f"{r['seeds']} seeds, measured" if r["measured"] else f"a preview: {RECIPE_SEEDS} × its one run (estimate)"
         if r.get("scale", 1.0) != 1.0:
-            what = what[:-1] + f", × {r['scale']:.2f} for the steps it stopped short of its plan)"
+            what = what[:-1] + f", × {r['scale']:.2f}: the recipe's {_steps(r['target'])} steps, the run's {_steps(r['steps'])})"
         if r.get("partial"):
             what += f" ({r['partial']} seed{'s' if r['partial'] > 1 else ''} counted from a resume on: an undercount)"
         lines.append(f"| {r['env_id'].split('/')[-1]} | {r['name']} | {what} | {hours} |")
@@ -252,6 +266,10 @@ def walls_markdown(rows: list[dict]) -> str:
                   f"previews' recipes ≈ {left / 3600:.1f} h more (estimated); the whole set ≈ {(done + left) / 3600:.1f} h "
                   f"of one process, ≈ {(done + left) / 7200:.1f} h with two runs side by side."]
     return "\n".join(lines) + "\n"
+
+
+def _steps(n) -> str:
+    return f"{n / 1e6:g}M" if n >= 100_000 else str(int(n))
 
 
 WALLS_BLOCK = ("<!-- recipe walls: generated by `robustarms recipe walls --update docs/seeds.md`; tests/test_recipes.py "

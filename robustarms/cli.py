@@ -18,7 +18,7 @@ import signal
 import sys
 
 from robustarms import __version__
-from robustarms.eval import bench
+from robustarms.eval import bench, recipes
 from robustarms.eval import commands as eval_commands
 from robustarms.train import commands as train_commands
 
@@ -31,6 +31,7 @@ def build_parser() -> argparse.ArgumentParser:
     eval_commands.add_commands(sub)
     train_commands.add_commands(sub)
     bench.add_section("train_steps_per_s", train_commands.train_speed)  # training's figures in bench.json
+    recipes.add_budget(train_commands.recipe_budget)  # recipe walls: a preview's recipe at the package's steps
     return parser
 
 

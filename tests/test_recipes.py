@@ -114,9 +114,11 @@ def test_every_shipped_recipe_is_whole_and_ships_its_median_validation_seed():
     assert found, "no recipe shipped"
 
 
-def test_recipe_walls_sum_a_recipe_s_seeds_and_estimate_a_preview_as_five_of_its_planned_runs(runs, models):
+def test_recipe_walls_sum_a_recipe_s_seeds_and_estimate_a_preview_as_five_runs_at_the_recipe_s_steps(
+        runs, models, monkeypatch):
     import shutil
 
+    monkeypatch.setattr(recipes, "BUDGET", {})  # no front door: a preview's recipe steps are its own plan
     recipes.ship(AAA, "ppo", [str(r) for r in runs])
     shutil.copytree(runs[0], models / "UArmII-AAA-v1" / "sac")  # a single-seed agent: a preview
     walls = [json.loads((r / "train.json").read_text())["wall_s"] for r in runs]
@@ -126,14 +128,19 @@ def test_recipe_walls_sum_a_recipe_s_seeds_and_estimate_a_preview_as_five_of_its
     text = recipes.walls_markdown(list(got.values()))
     assert f"Recipes trained: 1 of 2, {sum(walls) / 3600:.1f} h measured" in text
     assert f"the whole set ≈ {(sum(walls) + 5 * walls[0]) / 3600:.1f} h" in text
-    assert "undercount" not in text and "stopped short" not in text
+    assert "undercount" not in text and "the recipe's" not in text
     # a preview stopped before its planned total is scaled to it: its recipe trains every seed to the end
     sac = models / "UArmII-AAA-v1" / "sac" / "train.json"
     planned = yaml.safe_load((runs[0] / "config.yml").read_text())["timesteps"]
     sac.write_text(json.dumps({**json.loads(sac.read_text()), "steps": planned // 4}))
     got = {r["name"]: r for r in recipes.walls([AAA])}
     assert got["sac"]["wall_s"] == pytest.approx(5 * walls[0] * planned / (planned // 4))
-    assert "× 4.00 for the steps it stopped short of its plan" in recipes.walls_markdown(list(got.values()))
+    assert f"× 4.00: the recipe's {planned} steps, the run's {planned // 4})" in recipes.walls_markdown(
+        list(got.values()))
+    # the front door's budget, the package command's total, wins over the run's plan (a budget set since)
+    got = {r["name"]: r for r in recipes.walls([AAA], budget=lambda config: 2 * planned)}
+    assert got["sac"]["wall_s"] == pytest.approx(5 * walls[0] * 2 * planned / (planned // 4))
+    assert got["ppo"]["wall_s"] == pytest.approx(sum(walls))  # a recipe's walls are measured, never scaled
     # a seed resumed from a checkpoint with no wall record counts from there: the table says so
     info = json.loads((runs[2] / "train.json").read_text())
     (runs[2] / "train.json").write_text(json.dumps({**info, "wall_counts_from": 128}))
@@ -143,6 +150,17 @@ def test_recipe_walls_sum_a_recipe_s_seeds_and_estimate_a_preview_as_five_of_its
             recipes.walls([AAA]))
     finally:  # the runs are the module's
         (runs[2] / "train.json").write_text(json.dumps(info))
+
+
+def test_a_preview_s_recipe_steps_are_the_package_command_s():
+    """The budget the front door registers: train/hyperparams' total for a run's config, whatever file the run
+    itself was trained from (the AAP sac preview's A/B file planned 1.5M; the package entry says the same)."""
+    from robustarms.train.commands import recipe_budget
+    from robustarms.train.train import load_hyperparams
+
+    config = yaml.safe_load((recipes.recipe_folder("robustarms/UArmII-AAP-v1", "sac") / "config.yml").read_text())
+    assert recipe_budget(config) == load_hyperparams("sac", "robustarms/UArmII-AAP-v1")["n_timesteps"] == 1_500_000
+    assert recipe_budget({**config, "algo": "ppo"}) == load_hyperparams("ppo", "robustarms/UArmII-AAP-v1")["n_timesteps"]
 
 
 def test_docs_seeds_shows_the_current_recipe_walls():
@@ -155,7 +173,10 @@ def test_docs_seeds_shows_the_current_recipe_walls():
     doc = (Path(__file__).parents[1] / "docs" / "seeds.md").read_text(encoding="utf-8")
     start, end = doc.find(recipes.WALLS_BLOCK[0]), doc.find(recipes.WALLS_BLOCK[1])
     assert 0 <= start < end, "docs/seeds.md has no recipe walls block"
-    assert doc[start + len(recipes.WALLS_BLOCK[0]):end] == recipes.walls_markdown(recipes.walls(list(E.ENV_IDS)))
+    from robustarms.train.commands import recipe_budget  # what the command uses (the front door registers it)
+
+    table = recipes.walls_markdown(recipes.walls(list(E.ENV_IDS), budget=recipe_budget))
+    assert doc[start + len(recipes.WALLS_BLOCK[0]):end] == table
 
 
 def test_the_walls_block_is_replaced_in_place_and_a_file_without_it_refused(tmp_path):

@@ -187,19 +187,29 @@ def test_every_shipped_agent_folder_holds_its_run_record_and_learning_curve():
 
 def test_every_shipped_agent_s_configuration_is_what_the_package_hyperparameter_files_plan():
     """``robustarms train`` with the shipped files retrains each agent as it was configured (the residual
-    runs were given their --timesteps; their entries keep the networks they were trained with)."""
+    runs were given their --timesteps; their entries keep the networks they were trained with). A run
+    stopped short of its plan is what the package plans when its budget is now where the run stopped and no
+    schedule reads the total (APP sac: stopped at 1.1M of 1.5M, the recipe's budget since 2026-12-21)."""
+    import json
+
     import yaml
 
     from robustarms.eval.load_policy import models_folder
     from robustarms.train.sweep import _differences
-    from robustarms.train.train import plan
+    from robustarms.train.train import SCHEDULED, plan
 
     for env_id in E.ALL_IDS:
         for name in shipped_agents(env_id):
-            c = yaml.safe_load((Path(models_folder()) / env_id.split("/")[1] / name / "config.yml").read_text())
+            folder = Path(models_folder()) / env_id.split("/")[1] / name
+            c = yaml.safe_load((folder / "config.yml").read_text())
             planned = plan(c["algo"], env_id, timesteps=c["timesteps"] if c["residual"] else None, seed=c["seed"],
                            residual=c["residual"], robust=c["robust"] is not None)
-            assert _differences(c, planned.to_dict()) == [], (env_id, name)
+            differ = _differences(c, planned.to_dict())
+            steps = json.loads((folder / "train.json").read_text())["steps"]
+            if differ == ["timesteps"] and steps == planned.timesteps < c["timesteps"]:
+                assert not any(isinstance(c["hyperparameters"].get(k), str) for k in SCHEDULED), (env_id, name)
+                differ = []
+            assert differ == [], (env_id, name)
 
 
 @pytest.mark.parametrize("env_id", [e for e in E.ALL_IDS if shipped_agents(e)])

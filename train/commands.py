@@ -33,6 +33,15 @@ def cmd_sweep(args) -> int:
     return 0
 
 
+def recipe_budget(config: dict) -> int:
+    """``robustarms recipe walls``' recipe steps (the front door registers it): the total the package's
+    command (train/hyperparams) trains a run of ``config``, a run's config.yml, for."""
+    from .train import plan
+
+    return plan(config["algo"], config["env_id"], residual=config.get("residual"),
+                robust=config.get("robust") is not None).timesteps
+
+
 def train_speed(tiny: bool):
     """``robustarms bench``'s training section (the front door registers it): steps per second of training."""
     try:

@@ -58,7 +58,7 @@ robustarms/UArmII-APP-v1:
   <<: *sac_passive
   target_entropy: -3.0
   action_scale: 1.0
-  n_timesteps: 1500000
+  n_timesteps: 1100000   # the recipe's budget: flat (swinging) from ~600k, and never seen past 1.1M
   policy_kwargs: {net_arch: [256, 256]}
   reward: {abs_weight: 0.1, locked_weight: 0.1}
 # why: docs/hyperparameters.md (sac.yml, robustarms/UArmII-AAP-v1)
