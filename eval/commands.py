@@ -354,8 +354,9 @@ def _add_recipe(sub) -> None:
     q.set_defaults(func=cmd_recipe)
     q = actions.add_parser("walls", help="the training wall of every shipped learned agent's recipe (Markdown)",
                            formatter_class=HELP, description=(
-                               "Each recipe's summed training walls (recipe.json); a single-seed preview's run times\n"
-                               "5 as the estimate of its recipe; the totals. docs/seeds.md shows this table."))
+                               "Each recipe's summed training walls (recipe.json); a single-seed preview's run, scaled to\n"
+                               "the package command's steps where it ran others, times 5 as the estimate of its recipe;\n"
+                               "the totals. docs/seeds.md shows this table."))
     q.add_argument("--envs", default=None, help="comma-separated ids (default: all)")
     q.add_argument("--update", default=None, metavar="MD",
                    help="replace the table between the recipe-walls markers of this Markdown file (docs/seeds.md)")
