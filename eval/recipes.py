@@ -215,7 +215,9 @@ def _preview_wall(folder: Path, budget) -> dict:
     """A preview's one run's wall scaled to its recipe's steps: the package command's (``budget``), else the
     run's own plan (``config.yml``'s ``timesteps``). They differ where the run was stopped short (AAP and APP
     sac: 1M and 1.1M of 1.5M) or the package budget was set since; a round-up to whole rollouts is no change."""
-    one, steps = _wall(folder), _wall(folder, "steps")
+    path = folder / "train.json"
+    info = json.loads(path.read_text(encoding="utf-8")) if path.is_file() else {}
+    one, steps = info.get("wall_s"), info.get("steps")
     if one is None:
         return {"wall_s": None, "scale": 1.0}
     config = _config(folder)
@@ -253,9 +255,9 @@ def walls_markdown(rows: list[dict]) -> str:
     lines = ["| id | agent | recipe | training (h of one process) |", "|---|---|---|---|"]
     for r in rows:
         hours = "–" if r["wall_s"] is None else f"{r['wall_s'] / 3600:.2f}"
-        what = f"{r['seeds']} seeds, measured" if r["measured"] else f"a preview: {RECIPE_SEEDS} × its one run (estimate)"
-        if r.get("scale", 1.0) != 1.0:
-            what = what[:-1] + f", × {r['scale']:.2f}: the recipe's {_steps(r['target'])} steps, the run's {_steps(r['steps'])})"
+        scaled = (f", × {r['scale']:.2f}: the recipe's {_steps(r['target'])} steps, the run's {_steps(r['steps'])}"
+                  if r.get("scale", 1.0) != 1.0 else "")
+        what = f"{r['seeds']} seeds, measured" if r["measured"] else f"a preview: {RECIPE_SEEDS} × its one run (estimate{scaled})"
         if r.get("partial"):
             what += f" ({r['partial']} seed{'s' if r['partial'] > 1 else ''} counted from a resume on: an undercount)"
         lines.append(f"| {r['env_id'].split('/')[-1]} | {r['name']} | {what} | {hours} |")

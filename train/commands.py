@@ -35,11 +35,12 @@ def cmd_sweep(args) -> int:
 
 def recipe_budget(config: dict) -> int:
     """``robustarms recipe walls``' recipe steps (the front door registers it): the total the package's
-    command (train/hyperparams) trains a run of ``config``, a run's config.yml, for."""
+    command (train/hyperparams) trains a run of ``config``, a run's config.yml, for; a residual run's
+    command gives its --timesteps, so its own total (as the shipped-config test plans it)."""
     from .train import plan
 
-    return plan(config["algo"], config["env_id"], residual=config.get("residual"),
-                robust=config.get("robust") is not None).timesteps
+    return plan(config["algo"], config["env_id"], timesteps=config["timesteps"] if config.get("residual") else None,
+                residual=config.get("residual"), robust=config.get("robust") is not None).timesteps
 
 
 def train_speed(tiny: bool):

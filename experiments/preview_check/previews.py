@@ -76,12 +76,10 @@ def main() -> None:
         for m in NUMBERS:
             vals = sorted(float(s[m]) for s in seeds)
             p = float(previews[key][m])
-            row |= {f"{m}_preview": p, f"{m}_recipe": float(recipes[key][m]),
-                    f"{m}_lo": float(recipes[key][f"{m}_lo"] or "nan"), f"{m}_hi": float(recipes[key][f"{m}_hi"] or "nan"),
-                    f"{m}_seed_min": vals[0], f"{m}_seed_max": vals[-1],
-                    f"{m}_seeds_below_preview": sum(v < p for v in vals),
-                    f"{m}_preview_in_interval": int(float(recipes[key][f"{m}_lo"] or "nan") <= p
-                                                    <= float(recipes[key][f"{m}_hi"] or "nan"))}
+            lo, hi = (float(recipes[key][f"{m}_{end}"] or "nan") for end in ("lo", "hi"))
+            row |= {f"{m}_preview": p, f"{m}_recipe": float(recipes[key][m]), f"{m}_lo": lo, f"{m}_hi": hi,
+                    f"{m}_seed_min": vals[0], f"{m}_seed_max": vals[-1], f"{m}_seeds": len(vals),
+                    f"{m}_seeds_below_preview": sum(v < p for v in vals), f"{m}_preview_in_interval": int(lo <= p <= hi)}
         out.append(row)
     with open(args.out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(out[0]))
@@ -91,7 +89,7 @@ def main() -> None:
         print(f"{r['env_id'].split('/')[1]:14s} {r['policy']:20s} RMS preview {r['rms_error_deg_preview']:.3g} "
               f"recipe {r['rms_error_deg_recipe']:.3g} [{r['rms_error_deg_lo']:.3g}, {r['rms_error_deg_hi']:.3g}] "
               f"seeds {r['rms_error_deg_seed_min']:.3g}-{r['rms_error_deg_seed_max']:.3g} "
-              f"({r['rms_error_deg_seeds_below_preview']} of 5 below)")
+              f"({r['rms_error_deg_seeds_below_preview']} of {r['rms_error_deg_seeds']} below)")
     same = [r for r in out if r["same_config"]]
     print(_summary(out, "recipes with a preview"))
     print(_summary(same, "of them the same configuration"))
