@@ -73,9 +73,22 @@ def validation_rms(run: Path) -> float:
     return float(rows[-1]["rms_error_deg"])
 
 
+def _trained_to_its_budget(run: Path, config: dict) -> None:
+    """Refuse a run stopped short: Ctrl-C or SIGTERM (a ``timeout``, a machine taken back) saves the model
+    and a ``train.json`` at the steps reached, which looks finished, but a recipe trains every seed to the
+    end of its budget (no per-seed stopping). A PPO run ends on a whole rollout, so at or past it."""
+    path = run / "train.json"
+    if not path.is_file():
+        raise ValueError(f"{run}: no train.json, so not a finished run")
+    steps, budget = int(json.loads(path.read_text(encoding="utf-8"))["steps"]), config.get("timesteps")
+    if budget is not None and steps < int(budget):
+        raise ValueError(f"{run} stopped at {steps} of its {int(budget)} steps (train.json): a recipe trains every "
+                         f"seed to its budget; continue it with its command and --resume")
+
+
 def check_runs(env_id: str, runs: list[Path]) -> list[dict]:
-    """The runs' configurations, refused unless there are ≥ RECIPE_SEEDS finished runs of ``env_id`` that
-    differ in their seed alone (every other key of ``config.yml`` but the device equal)."""
+    """The runs' configurations, refused unless there are ≥ RECIPE_SEEDS runs of ``env_id``, each trained to
+    its budget, that differ in their seed alone (every other key of ``config.yml`` but the device equal)."""
     if len(runs) < RECIPE_SEEDS:
         raise ValueError(f"a recipe needs >= {RECIPE_SEEDS} runs (training seeds), found {len(runs)}")
     configs = [_config(r) for r in runs]
@@ -89,6 +102,8 @@ def check_runs(env_id: str, runs: list[Path]) -> list[dict]:
         if diff:
             raise ValueError(f"{run} differs from {runs[0]} in {', '.join(diff)}: a recipe is one configuration "
                              f"and budget, only the seed may differ")
+    for run, c in zip(runs, configs, strict=True):  # one configuration first: a budget that differs says so
+        _trained_to_its_budget(run, c)
     return configs
 
 

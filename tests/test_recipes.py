@@ -81,6 +81,13 @@ def test_a_recipe_is_five_runs_of_one_configuration(runs, models, tmp_path):
     (other / "config.yml").write_text(yaml.safe_dump(config))
     with pytest.raises(ValueError, match="differs from .* in timesteps: a recipe is one configuration"):
         recipes.ship(AAA, "ppo", [str(r) for r in runs[:4]] + [str(other)])
+    # a run stopped by a signal saves its model and a train.json at the steps it reached: not a seed
+    short = tmp_path / "short"
+    shutil.copytree(runs[4], short)
+    record = json.loads((short / "train.json").read_text())
+    (short / "train.json").write_text(json.dumps({**record, "steps": 32}))
+    with pytest.raises(ValueError, match="short stopped at 32 of its 64 steps .*trains every seed to its budget"):
+        recipes.ship(AAA, "ppo", [str(r) for r in runs[:4]] + [str(short)])
     assert not models.exists()  # nothing written
 
 

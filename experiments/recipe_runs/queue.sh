@@ -1,0 +1,27 @@
+#!/bin/bash
+# Train a recipe's remaining seeds in turn, each with its package command (docs/seeds.md):
+#   experiments/recipe_runs/queue.sh OUT LOG ALGO:ENV_ID:SEED ...
+# A run trained to its budget (OUT/ALGO/<env>_<seed>/) is skipped; a partial one resumes from its newest
+# checkpoint (`--resume`, its wall kept by checkpoints/wall.json), so a queue killed with its machine
+# picks up where it stopped. Two queues side by side fill this machine's two cores (one torch thread each).
+# Run it from a checkout that does not change while it trains (a clone of main at one commit).
+set -u
+[ $# -ge 3 ] || { echo "usage: $0 OUT LOG ALGO:ENV_ID:SEED ..." >&2; exit 2; }
+out=$1 log=$2; shift 2
+for item in "$@"; do   # every item checked before any training
+  IFS=: read -r algo env seed <<< "$item"
+  [[ -n "$algo" && -n "$env" && "$seed" =~ ^[0-9]+$ ]] || { echo "bad item '$item': want ALGO:ENV_ID:SEED" >&2; exit 2; }
+done
+for item in "$@"; do
+  IFS=: read -r algo env seed <<< "$item"
+  run=$out/$algo/${env#robustarms/}_$seed
+  # finished: trained to its budget (a run stopped by a signal also writes a train.json, at the steps it reached)
+  if python -c "import json, sys, yaml; r = sys.argv[1]; sys.exit(json.load(open(r + '/train.json'))['steps'] <
+      yaml.safe_load(open(r + '/config.yml'))['timesteps'])" "$run" 2>/dev/null; then
+    echo "$(date -u +%FT%TZ) $item finished already" >> "$log"; continue
+  fi
+  extra=(); [ -d "$run" ] && extra=(--resume)
+  echo "$(date -u +%FT%TZ) start $item ${extra[*]}" >> "$log"
+  robustarms train --algo "$algo" --env "$env" --seed "$seed" --out "$out" --eval-freq 100000 --quiet "${extra[@]}" >> "$log.out" 2>&1
+  echo "$(date -u +%FT%TZ) end $item rc=$?" >> "$log"
+done
