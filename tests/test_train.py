@@ -640,3 +640,39 @@ def test_multi_tensor_optimizer_updates_train_bitwise_as_the_per_parameter_ones(
     assert torch.equal(pa, pb)
     opt_fast, opt_plain = (m.policy.optimizer if algo == "ppo" else m.critic.optimizer for m in (fast, plain))
     assert opt_fast.param_groups[0]["foreach"] is True and opt_plain.param_groups[0]["foreach"] is not True
+
+
+@pytest.mark.parametrize("algo", ["sac", "td3", "ppo"])
+def test_mode_switches_only_when_the_mode_changes_and_train_bitwise_as_before(tmp_path, algo, monkeypatch):
+    """The speed-up (``set_training_mode`` walks the modules only on a change) changes no number: the same
+    run with it and without ends with bitwise equal networks; and the patched switch leaves every module
+    in the mode asked for, skipping the walk when nothing changes."""
+    import stable_baselines3 as sb3
+    import torch
+
+    import robustarms.train.train as T
+
+    extra = "n_steps: 64, n_epochs: 2" if algo == "ppo" else "learning_starts: 50"
+    hp = tmp_path / "hp.yml"
+    hp.write_text(f"default: {{policy: MlpPolicy, batch_size: 32, {extra}, policy_kwargs: {{net_arch: [16, 16]}}}}\n")
+    kw = dict(seed=0, hyperparams=str(hp), progress=False, eval_freq=0, eval_episodes=1)
+    cls = getattr(sb3, algo.upper())
+    fast = cls.load(train(algo, AAA, timesteps=256, out=str(tmp_path / "fast"), **kw) / "model.zip", device="cpu")
+    switch_when_changed = T.mode_switch_when_changed
+    monkeypatch.setattr(T, "mode_switch_when_changed", lambda policy: None)
+    plain = cls.load(train(algo, AAA, timesteps=256, out=str(tmp_path / "plain"), **kw) / "model.zip", device="cpu")
+    assert fast._n_updates == plain._n_updates > 0
+    pa, pb = (torch.cat([p.detach().flatten() for p in m.policy.parameters()]) for m in (fast, plain))
+    assert torch.equal(pa, pb)
+
+    policy = fast.policy
+    switch_when_changed(policy)
+    for mode in (False, False, True, True, False):
+        policy.set_training_mode(mode)
+        assert all(m.training is mode for name, m in policy.named_modules() if "target" not in name), mode
+    assert all(not m.training for name, m in policy.named_modules() if "target" in name)  # SAC's, TD3's targets
+    calls, original = [], type(policy).set_training_mode
+    monkeypatch.setattr(type(policy), "set_training_mode", lambda self, mode: calls.append(mode) or original(self, mode))
+    for mode in (False, False, False, True, True, False):
+        policy.set_training_mode(mode)
+    assert calls == [True, False]  # from eval mode: two changes walk, four asks that changed nothing do not

@@ -533,6 +533,7 @@ def _train(run: Path, config: RunConfig, latest, override: list[str], resume: bo
     model = (_load_model(algo, latest[1], venv, device, run, learning_starts, custom) if latest
              else _new_model(algo, config, venv, run))
     multi_tensor_updates(model)
+    mode_switch_when_changed(model.policy)
     for k, v in custom.items():  # config.yml records these: check that the model took them
         if isinstance(v, (int, float)) and getattr(model, k, v) != v:
             raise ValueError(f"--override: {algo} did not take {k}={v!r} (it kept {getattr(model, k)!r})")
@@ -736,6 +737,24 @@ def multi_tensor_updates(model) -> list:
                 g["foreach"] = True
             switched.append(opt)
     return switched
+
+
+def mode_switch_when_changed(policy) -> None:
+    """Make ``policy.set_training_mode`` walk the modules only when the mode changes. SB3's off-policy
+    agents ask for eval mode before every action (``predict``) and for training mode before every update,
+    and each asking walks every module (~0.14 ms for a SAC [64, 64] policy here, of ~1.9 ms an env step at
+    ``train_freq: 4``): three walks in five changed nothing. The mode only toggles dropout and batch norm,
+    which these MLPs lack, so no number changes (tests/test_train.py). Every switch in SB3 goes through this
+    method (the target networks stay in eval mode), so the root's flag is every module's. Bound with
+    ``MethodType``, so a deep copy of the policy binds its own copy; the policy is not pickled with the
+    model (SB3 saves its ``state_dict``)."""
+    import types
+
+    def set_training_mode(self, mode: bool) -> None:
+        if self.training != mode:
+            type(self).set_training_mode(self, mode)
+
+    policy.set_training_mode = types.MethodType(set_training_mode, policy)
 
 
 def _write_config(run: Path, config: RunConfig, resume: bool) -> None:
