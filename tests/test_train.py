@@ -617,11 +617,9 @@ def test_a_robust_sweep_plans_the_robust_kind_and_scores_on_validation_seeds(tmp
     assert run_folder(str(tmp_path / "runs"), "ppo", AAA, 0, "pd", True).parent.name == "robust-residual-ppo"
 
 
-@pytest.mark.parametrize("algo", ["sac", "ppo", "td3"])
-def test_multi_tensor_optimizer_updates_train_bitwise_as_the_per_parameter_ones(tmp_path, algo, monkeypatch):
-    """The speed-up (torch's ``foreach`` Adam) changes no number: the same run with it and without ends
-    with bitwise equal networks after the same gradient steps, and the saved optimizers say which update
-    each run used."""
+def _with_and_without(tmp_path, algo, monkeypatch, speed_up: str, off):
+    """The same tiny run (256 steps, seed 0) with ``train/train.py``'s ``speed_up`` and with it replaced by
+    ``off``: both models after asserting their networks bitwise equal after the same gradient steps."""
     import stable_baselines3 as sb3
     import torch
 
@@ -633,11 +631,20 @@ def test_multi_tensor_optimizer_updates_train_bitwise_as_the_per_parameter_ones(
     kw = dict(seed=0, hyperparams=str(hp), progress=False, eval_freq=0, eval_episodes=1)
     cls = getattr(sb3, algo.upper())
     fast = cls.load(train(algo, AAA, timesteps=256, out=str(tmp_path / "fast"), **kw) / "model.zip", device="cpu")
-    monkeypatch.setattr(T, "multi_tensor_updates", lambda model: [])
+    monkeypatch.setattr(T, speed_up, off)
     plain = cls.load(train(algo, AAA, timesteps=256, out=str(tmp_path / "plain"), **kw) / "model.zip", device="cpu")
     assert fast._n_updates == plain._n_updates > 0
     pa, pb = (torch.cat([p.detach().flatten() for p in m.policy.parameters()]) for m in (fast, plain))
     assert torch.equal(pa, pb)
+    return fast, plain
+
+
+@pytest.mark.parametrize("algo", ["sac", "ppo", "td3"])
+def test_multi_tensor_optimizer_updates_train_bitwise_as_the_per_parameter_ones(tmp_path, algo, monkeypatch):
+    """The speed-up (torch's ``foreach`` Adam) changes no number: the same run with it and without ends
+    with bitwise equal networks after the same gradient steps, and the saved optimizers say which update
+    each run used."""
+    fast, plain = _with_and_without(tmp_path, algo, monkeypatch, "multi_tensor_updates", lambda model: [])
     opt_fast, opt_plain = (m.policy.optimizer if algo == "ppo" else m.critic.optimizer for m in (fast, plain))
     assert opt_fast.param_groups[0]["foreach"] is True and opt_plain.param_groups[0]["foreach"] is not True
 
@@ -647,26 +654,11 @@ def test_mode_switches_only_when_the_mode_changes_and_train_bitwise_as_before(tm
     """The speed-up (``set_training_mode`` walks the modules only on a change) changes no number: the same
     run with it and without ends with bitwise equal networks; and the patched switch leaves every module
     in the mode asked for, skipping the walk when nothing changes."""
-    import stable_baselines3 as sb3
-    import torch
+    from robustarms.train.train import mode_switch_when_changed
 
-    import robustarms.train.train as T
-
-    extra = "n_steps: 64, n_epochs: 2" if algo == "ppo" else "learning_starts: 50"
-    hp = tmp_path / "hp.yml"
-    hp.write_text(f"default: {{policy: MlpPolicy, batch_size: 32, {extra}, policy_kwargs: {{net_arch: [16, 16]}}}}\n")
-    kw = dict(seed=0, hyperparams=str(hp), progress=False, eval_freq=0, eval_episodes=1)
-    cls = getattr(sb3, algo.upper())
-    fast = cls.load(train(algo, AAA, timesteps=256, out=str(tmp_path / "fast"), **kw) / "model.zip", device="cpu")
-    switch_when_changed = T.mode_switch_when_changed
-    monkeypatch.setattr(T, "mode_switch_when_changed", lambda policy: None)
-    plain = cls.load(train(algo, AAA, timesteps=256, out=str(tmp_path / "plain"), **kw) / "model.zip", device="cpu")
-    assert fast._n_updates == plain._n_updates > 0
-    pa, pb = (torch.cat([p.detach().flatten() for p in m.policy.parameters()]) for m in (fast, plain))
-    assert torch.equal(pa, pb)
-
+    fast, _ = _with_and_without(tmp_path, algo, monkeypatch, "mode_switch_when_changed", lambda policy: None)
     policy = fast.policy
-    switch_when_changed(policy)
+    mode_switch_when_changed(policy)
     for mode in (False, False, True, True, False):
         policy.set_training_mode(mode)
         assert all(m.training is mode for name, m in policy.named_modules() if "target" not in name), mode
