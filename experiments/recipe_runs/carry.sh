@@ -2,17 +2,18 @@
 # Keep an unfinished run across machines (this one is new each session, and a PPO run of 6M steps
 # outlasts a session): `save RUN` copies its run files and newest checkpoint (model, VecNormalize
 # statistics, wall.json; ~250 KB for PPO) into experiments/recipe_runs/partial/ALGO/; `restore OUT`
-# copies every saved one back under OUT, where `queue.sh` or `robustarms train ... --resume` continues it.
+# copies every saved one back under OUT, where `queue.sh` or `robustarms train ... --resume` continues it;
+# `keep RUN...` copies finished runs' files (no checkpoints, no TensorBoard logs) into ALGO/, toward a recipe.
 # SAC's replay buffer (tens of MB) is not kept: a resumed SAC run without it is another algorithm,
 # so SAC seeds are trained within one session.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
+finished() { python "$here/finished.py" "$1"; }  # trained to its budget
 case "${1:-}" in
   save)
     run=${2:?save RUN}; run=${run%/}; algo=$(basename "$(dirname "$run")"); name=$(basename "$run")
     [ "$algo" != sac ] || { echo "$run: a SAC run is not carried (its replay buffer stays behind)" >&2; exit 2; }
-    if python -c "import json, sys, yaml; r = sys.argv[1]; sys.exit(json.load(open(r + '/train.json'))['steps'] <
-        yaml.safe_load(open(r + '/config.yml'))['timesteps'])" "$run" 2>/dev/null; then
+    if finished "$run"; then
       echo "$run is trained to its budget: keep its run files instead (README.md)" >&2; exit 2
     fi
     newest=$(ls "$run/checkpoints" | sed -n 's/^model_\([0-9]*\)_steps\.zip$/\1/p' | sort -n | tail -1)
@@ -23,6 +24,17 @@ case "${1:-}" in
     cp "$run/checkpoints/model_${newest}_steps.zip" "$run/checkpoints/wall.json" "$dest/checkpoints/"
     cp "$run/checkpoints/model_vecnormalize_${newest}_steps.pkl" "$dest/checkpoints/" 2>/dev/null || true
     echo "saved $run at $newest steps to $dest" ;;
+  keep)
+    for run in "${@:2}"; do
+      run=${run%/}; algo=$(basename "$(dirname "$run")"); name=$(basename "$run")
+      finished "$run" || { echo "$run is not trained to its budget: save it instead" >&2; exit 2; }
+    done
+    for run in "${@:2}"; do
+      run=${run%/}; algo=$(basename "$(dirname "$run")"); name=$(basename "$run")
+      dest=$here/$algo/$name; rm -rf "$dest"; mkdir -p "$dest"
+      find "$run" -maxdepth 1 -type f -exec cp {} "$dest"/ \;   # the run files: no checkpoints/, no tb/
+      rm -rf "$here/partial/$algo/$name"; echo "kept $run in $dest"
+    done ;;
   restore)
     out=${2:?restore OUT}
     for dest in "$here"/partial/*/*/; do
@@ -31,5 +43,5 @@ case "${1:-}" in
       [ ! -e "$target" ] || { echo "$target exists: left as it is"; continue; }
       mkdir -p "$(dirname "$target")"; cp -r "$dest" "$target"; echo "restored $target"
     done ;;
-  *) echo "usage: $0 save RUN | restore OUT" >&2; exit 2 ;;
+  *) echo "usage: $0 save RUN | restore OUT | keep RUN..." >&2; exit 2 ;;
 esac

@@ -4,10 +4,13 @@
 # A run trained to its budget (OUT/ALGO/<env>_<seed>/) is skipped; a partial one resumes from its newest
 # checkpoint (`--resume`, its wall kept by checkpoints/wall.json), so a queue killed with its machine
 # picks up where it stopped. Two queues side by side fill this machine's two cores (one torch thread each).
-# Run it from a checkout that does not change while it trains (a clone of main at one commit).
+# Run it from a checkout that does not change while it trains (a clone of main at one commit): its own
+# code is put first on PYTHONPATH, so the installed `robustarms` command trains with that checkout.
 set -u
 [ $# -ge 3 ] || { echo "usage: $0 OUT LOG ALGO:ENV_ID:SEED ..." >&2; exit 2; }
 out=$1 log=$2; shift 2
+here=$(cd "$(dirname "$0")" && pwd)
+export PYTHONPATH=$(cd "$here/../.." && pwd)${PYTHONPATH:+:$PYTHONPATH}
 for item in "$@"; do   # every item checked before any training
   IFS=: read -r algo env seed <<< "$item"
   [[ -n "$algo" && -n "$env" && "$seed" =~ ^[0-9]+$ ]] || { echo "bad item '$item': want ALGO:ENV_ID:SEED" >&2; exit 2; }
@@ -15,9 +18,7 @@ done
 for item in "$@"; do
   IFS=: read -r algo env seed <<< "$item"
   run=$out/$algo/${env#robustarms/}_$seed
-  # finished: trained to its budget (a run stopped by a signal also writes a train.json, at the steps it reached)
-  if python -c "import json, sys, yaml; r = sys.argv[1]; sys.exit(json.load(open(r + '/train.json'))['steps'] <
-      yaml.safe_load(open(r + '/config.yml'))['timesteps'])" "$run" 2>/dev/null; then
+  if python "$here/finished.py" "$run"; then
     echo "$(date -u +%FT%TZ) $item finished already" >> "$log"; continue
   fi
   extra=(); [ -d "$run" ] && extra=(--resume)
