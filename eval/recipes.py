@@ -73,7 +73,7 @@ def validation_rms(run: Path) -> float:
     return float(rows[-1]["rms_error_deg"])
 
 
-def _trained_to_its_budget(run: Path, config: dict) -> None:
+def check_trained_to_budget(run: Path, config: dict) -> None:
     """Refuse a run stopped short: Ctrl-C or SIGTERM (a ``timeout``, a machine taken back) saves the model
     and a ``train.json`` at the steps reached, which looks finished, but a recipe trains every seed to the
     end of its budget (no per-seed stopping). A PPO run ends on a whole rollout, so at or past it."""
@@ -103,7 +103,7 @@ def check_runs(env_id: str, runs: list[Path]) -> list[dict]:
             raise ValueError(f"{run} differs from {runs[0]} in {', '.join(diff)}: a recipe is one configuration "
                              f"and budget, only the seed may differ")
     for run, c in zip(runs, configs, strict=True):  # one configuration first: a budget that differs says so
-        _trained_to_its_budget(run, c)
+        check_trained_to_budget(run, c)
     return configs
 
 

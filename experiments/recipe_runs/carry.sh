@@ -1,7 +1,7 @@
 #!/bin/bash
 # Keep an unfinished run across machines (this one is new each session, and a PPO run of 6M steps
 # outlasts a session): `save RUN` copies its run files and newest checkpoint (model, VecNormalize
-# statistics, wall.json; ~250 KB for PPO) into experiments/recipe_runs/partial/ALGO/; `restore OUT`
+# statistics, wall.json; ~0.5 MB for PPO) into experiments/recipe_runs/partial/ALGO/; `restore OUT`
 # copies every saved one back under OUT, where `queue.sh` or `robustarms train ... --resume` continues it;
 # `keep RUN...` copies finished runs' files (no checkpoints, no TensorBoard logs) into ALGO/, toward a recipe.
 # SAC's replay buffer (tens of MB) is not kept: a resumed SAC run without it is another algorithm,

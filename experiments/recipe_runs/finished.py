@@ -1,19 +1,20 @@
 """Exit 0 when every run folder named is trained to its budget (``train.json``'s steps at least
-``config.yml``'s timesteps), 1 otherwise. A run stopped by a signal also writes a ``train.json``, at
-the steps it reached; ``robustarms recipe ship`` refuses such a run (eval/recipes.py)."""
+``config.yml``'s timesteps), 1 otherwise: the check ``robustarms recipe ship`` makes (eval/recipes.py
+``check_trained_to_budget``). A run stopped by a signal also writes a ``train.json``, at the steps it reached."""
 
-import json
 import sys
 from pathlib import Path
 
 import yaml
 
+from robustarms.eval.recipes import check_trained_to_budget
+
 
 def finished(run: Path) -> bool:
     try:
-        steps = json.loads((run / "train.json").read_text(encoding="utf-8"))["steps"]
-        return steps >= yaml.safe_load((run / "config.yml").read_text(encoding="utf-8"))["timesteps"]
-    except (OSError, KeyError, TypeError, ValueError):
+        check_trained_to_budget(run, yaml.safe_load((run / "config.yml").read_text(encoding="utf-8")) or {})
+        return True
+    except (OSError, ValueError, KeyError):
         return False
 
 
