@@ -744,8 +744,9 @@ def mode_switch_when_changed(policy) -> None:
     agents ask for eval mode before every action (``predict``) and for training mode before every update,
     and each asking walks every module (0.21 ms for a SAC [64, 64] policy, measured beside two training runs;
     an env step at sac.yml's ``train_freq: 4`` is ~1.9 ms): three walks in five changed nothing. The mode
-    only toggles dropout and batch norm, which these MLPs lack, so no number changes (tests/test_train.py). Every switch in SB3 goes through this
-    method (the target networks stay in eval mode), so the root's flag is every module's. Bound with
+    only toggles dropout and batch norm, which these MLPs lack, so no number changes (tests/test_train.py).
+    Every switch in SB3 goes through this method (the target networks stay in eval mode), so the root's
+    flag is every module's. Bound with
     ``MethodType``, so a deep copy of the policy binds its own copy; the policy is not pickled with the
     model (SB3 saves its ``state_dict``)."""
     import types
