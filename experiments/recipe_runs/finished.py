@@ -6,8 +6,10 @@ import sys
 from pathlib import Path
 
 import yaml
+from checkout_cli import use_checkout
 
-from robustarms.eval.recipes import check_trained_to_budget
+use_checkout(Path(__file__).resolve().parents[2])   # this checkout's check, as queue.sh trains with its code
+from robustarms.eval.recipes import check_trained_to_budget  # noqa: E402
 
 
 def finished(run: Path) -> bool:

@@ -4,13 +4,13 @@
 # A run trained to its budget (OUT/ALGO/<env>_<seed>/) is skipped; a partial one resumes from its newest
 # checkpoint (`--resume`, its wall kept by checkpoints/wall.json), so a queue killed with its machine
 # picks up where it stopped. Two queues side by side fill this machine's two cores (one torch thread each).
-# Run it from a checkout that does not change while it trains (a clone of main at one commit): its own
-# code is put first on PYTHONPATH, so the installed `robustarms` command trains with that checkout.
+# Run it from a checkout that does not change while it trains (a clone of main at one commit): it trains with
+# that checkout's code (checkout_cli.py; PYTHONPATH does not do it, the subpackages live beside the package).
 set -u
 [ $# -ge 3 ] || { echo "usage: $0 OUT LOG ALGO:ENV_ID:SEED ..." >&2; exit 2; }
 out=$1 log=$2; shift 2
 here=$(cd "$(dirname "$0")" && pwd)
-export PYTHONPATH=$(cd "$here/../.." && pwd)${PYTHONPATH:+:$PYTHONPATH}
+root=$(cd "$here/../.." && pwd)
 for item in "$@"; do   # every item checked before any training
   IFS=: read -r algo env seed <<< "$item"
   [[ -n "$algo" && -n "$env" && "$seed" =~ ^[0-9]+$ ]] || { echo "bad item '$item': want ALGO:ENV_ID:SEED" >&2; exit 2; }
@@ -23,6 +23,6 @@ for item in "$@"; do
   fi
   extra=(); [ -d "$run" ] && extra=(--resume)
   echo "$(date -u +%FT%TZ) start $item ${extra[*]}" >> "$log"
-  robustarms train --algo "$algo" --env "$env" --seed "$seed" --out "$out" --eval-freq 100000 --quiet "${extra[@]}" >> "$log.out" 2>&1
+  python "$here/checkout_cli.py" "$root" train --algo "$algo" --env "$env" --seed "$seed" --out "$out" --eval-freq 100000 --quiet "${extra[@]}" >> "$log.out" 2>&1
   echo "$(date -u +%FT%TZ) end $item rc=$?" >> "$log"
 done
