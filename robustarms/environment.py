@@ -63,18 +63,31 @@ def settle_numba_cache(source_dir: str) -> None:
 def import_mujoco():
     """``import mujoco``, with rendering disabled for the import where MUJOCO_GL holds a value MuJoCo
     rejects (restored after it, so :func:`check_rendering` reports it where it matters)."""
-    if "mujoco" in sys.modules:
+    if "mujoco" in sys.modules and sys.modules["mujoco"] is not None:
         return sys.modules["mujoco"]
     value = os.environ.get("MUJOCO_GL")
     if value is None or value.lower().strip() in GL_BACKENDS + ("", "glx", "disable", "disabled", "off"):
-        import mujoco
-
-        return mujoco
+        return _mujoco_or_say_where()
     os.environ["MUJOCO_GL"] = "disable"
     try:
-        import mujoco
+        return _mujoco_or_say_where()
     finally:
         os.environ["MUJOCO_GL"] = value
+
+
+def _mujoco_or_say_where():
+    """A Python without MuJoCo is one the package was not installed into (it is a core dependency): seen as
+    a bare "No module named 'mujoco'" from ``robustarms compare --help`` run by another interpreter than
+    the virtual environment's. Say which Python it was and how to install into it."""
+    try:
+        import mujoco
+    except ModuleNotFoundError as e:
+        if e.name != "mujoco":
+            raise
+        raise ModuleNotFoundError(
+            f"robustarms needs MuJoCo (a core dependency, mujoco>=4.0,<5), and this Python ({sys.executable}) has none: "
+            f"robustarms was not installed into it. Activate the environment it was installed into, or install it here "
+            f"with `{sys.executable} -m pip install -e .` from the project folder", name="mujoco") from None
     return mujoco
 
 

@@ -300,6 +300,15 @@ def test_numba_caches_in_a_temp_folder_where_neither_of_its_own_can_be_written()
     assert numba_cache_dir(str(ROOT / "envs"), {}) is None
 
 
+def test_a_python_without_mujoco_is_told_it_is_not_the_one_robustarms_was_installed_into(monkeypatch):
+    from robustarms import environment
+
+    monkeypatch.setitem(sys.modules, "mujoco", None)   # import mujoco raises ModuleNotFoundError, name 'mujoco'
+    with pytest.raises(ModuleNotFoundError, match=r"robustarms needs MuJoCo \(a core dependency.*this Python \(") as e:
+        environment.import_mujoco()
+    assert e.value.name == "mujoco" and f"{sys.executable} -m pip install -e ." in str(e.value)
+
+
 def test_a_bad_mujoco_gl_breaks_only_rendering(tmp_path):
     env = {**os.environ, "MUJOCO_GL": "bogus"}
     out = subprocess.run([sys.executable, "-m", "robustarms.cli", "eval", "--env", A, "--policy", "pd", "--episodes", "1",

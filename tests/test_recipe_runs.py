@@ -1,0 +1,47 @@
+"""experiments/recipe_runs/checkout_cli.py: a queue trains with its own checkout's code, every subpackage included."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+HELPER = Path(__file__).parents[1] / "experiments" / "recipe_runs" / "checkout_cli.py"
+
+
+def _fake_checkout(root: Path, marker: str) -> Path:
+    """A checkout laid out as this project is: the package's subpackages beside it (pyproject package-dir)."""
+    (root / "pkgx").mkdir(parents=True)
+    (root / "sub").mkdir()
+    (root / "pyproject.toml").write_text('[tool.setuptools]\npackage-dir = {"pkgx" = "pkgx", "pkgx.sub" = "sub"}\n')
+    (root / "pkgx" / "__init__.py").write_text("")
+    (root / "sub" / "__init__.py").write_text(f"WHICH = {marker!r}\n")
+    return root
+
+
+def _which(tmp_path: Path, code: str, **env) -> str:
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path,
+                         env={"PATH": "/usr/bin:/bin", **env}, check=True)
+    return out.stdout.strip()
+
+
+def test_the_checkout_finder_maps_every_subpackage_onto_its_checkout_where_pythonpath_maps_only_the_top(tmp_path):
+    frozen = _fake_checkout(tmp_path / "frozen", "frozen")
+    working = _fake_checkout(tmp_path / "working", "working")
+    # the editable install's view: every name mapped onto the working checkout (as setuptools' finder does)
+    editable = ("import sys; sys.path.insert(0, %r); import checkout_cli; from pathlib import Path;"
+                "sys.meta_path.append(checkout_cli.CheckoutFinder(checkout_cli.package_folders(Path(%r))));"
+                % (str(HELPER.parent), str(working)))
+    # PYTHONPATH=frozen: pkgx is frozen's, yet pkgx.sub (not inside pkgx/) falls through to the editable one
+    assert _which(tmp_path, editable + "import pkgx.sub; print(pkgx.sub.WHICH)", PYTHONPATH=str(frozen)) == "working"
+    # the helper's finder, put first, gives frozen's subpackage
+    first = ("sys.meta_path.insert(0, checkout_cli.CheckoutFinder(checkout_cli.package_folders(Path(%r))));"
+             % str(frozen))
+    assert _which(tmp_path, editable + first + "import pkgx.sub; print(pkgx.sub.WHICH, pkgx.sub.__file__)") == \
+        f"frozen {frozen / 'sub' / '__init__.py'}"
+
+
+def test_checkout_cli_trains_with_the_named_checkout_and_refuses_a_folder_that_is_none(tmp_path):
+    root = Path(__file__).parents[1]
+    out = subprocess.run([sys.executable, str(HELPER), str(root), "train", "--help"], capture_output=True, text=True)
+    assert out.returncode == 0 and "--algo" in out.stdout
+    bad = subprocess.run([sys.executable, str(HELPER), str(tmp_path), "train", "--help"], capture_output=True, text=True)
+    assert bad.returncode != 0 and f"{tmp_path} has no pyproject.toml" in bad.stderr
