@@ -111,6 +111,27 @@ def test_an_off_policy_run_resumed_without_its_replay_buffer_refills_it_before_u
     assert resumed.num_timesteps == 170 and resumed._n_updates - updates == 20  # steps 151–170 only, one each
 
 
+def test_an_off_policy_resume_takes_the_checkpoint_with_its_replay_buffer_over_a_newer_model_without(tmp_path):
+    """A run stopped by a signal (or extended past its end) has a model.zip newer than its last checkpoint and no
+    buffer beside it; resuming there would start the buffer over. The checkpoint with its buffer is taken."""
+    import warnings
+
+    from robustarms.train.train import _resume_point
+
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, learning_starts: 50, batch_size: 32, policy_kwargs: {net_arch: [8]}}\n")
+    kw = dict(seed=0, out=str(tmp_path), checkpoint_freq=100, hyperparams=str(hp), progress=False, eval_freq=0)
+    run = train("sac", AAA, timesteps=250, **kw)   # checkpoints at 100 and 200 (the newest keeps its buffer), model at 250
+    assert (run / "checkpoints" / "model_replay_buffer_200_steps.pkl").exists()
+    assert _resume_point(run)[:2] == (200, run / "checkpoints" / "model_200_steps.zip")
+    with warnings.catch_warnings():
+        warnings.filterwarnings("error", message=".*no replay buffer beside")   # no refill from scratch
+        run = train("sac", AAA, timesteps=300, resume=True, **kw)
+    assert json.loads((run / "train.json").read_text())["resumed_from"] == 200
+    ppo = train("ppo", AAA, timesteps=96, **{**kw, "hyperparams": None, "checkpoint_freq": 64})  # no buffer: the newest
+    assert _resume_point(ppo)[0] == json.loads((ppo / "train.json").read_text())["steps"]
+
+
 def test_resume_continues_the_step_count_and_refuses_what_it_cannot_resume(tmp_path):
     hp = tmp_path / "hp.yml"
     hp.write_text("default: {policy: MlpPolicy, learning_starts: 50, batch_size: 32, policy_kwargs: {net_arch: [16]}}\n")

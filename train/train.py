@@ -373,13 +373,21 @@ def _stored_config(run: Path) -> dict | None:
 def _resume_point(run: Path):
     """``(steps, model path, VecNormalize statistics or None)`` of the newest saved state of a run: its
     newest checkpoint, or its finished ``model.zip`` when that has at least as many steps (a run shorter
-    than the checkpoint frequency has only that). None when there is neither."""
+    than the checkpoint frequency has only that). None when there is neither.
+
+    An off-policy checkpoint with its replay buffer beside it wins over a newer ``model.zip``, which never has
+    one: a run stopped by a signal writes ``model.zip`` at the steps it reached, and resuming from it would
+    refill the buffer from scratch (another algorithm from there on; measured 2026-12-21: an APA-v1 SAC run
+    stopped at 73 144 steps resumed from its model.zip and warned so, its 70 000-step checkpoint's buffer unused).
+    At most one checkpoint interval of steps is trained again."""
     found = []
     ckpt = latest_checkpoint(run / "checkpoints") if (run / "checkpoints").exists() else None
     if ckpt is not None:
         steps = int(re.match(r"model_(\d+)_steps", ckpt.stem).group(1))
         stats = ckpt.with_name(f"model_vecnormalize_{steps}_steps.pkl")
         found.append((steps, ckpt, stats if stats.exists() else None))
+        if ckpt.with_name(f"model_replay_buffer_{steps}_steps.pkl").exists():
+            return found[0]
     if (run / "model.zip").exists() and (run / "train.json").exists():
         steps = int(json.loads((run / "train.json").read_text())["steps"])
         stats = run / "vecnormalize.pkl"
