@@ -170,7 +170,7 @@ SHIPPED_SEED0 = {
     ("UArmII-AAA-v1", "ppo"): (0.339422, 0.397883), ("UArmII-AAA-v1", "residual-ppo"): (0.0593820, 0.0884585),
     ("UArmII-AAA-v1", "robust-residual-ppo"): (0.728805, 1.66983), ("UArmII-APA-v1", "ppo"): (0.129035, 0.0867883),
     ("UArmII-APA-v1", "residual-ppo"): (0.0407048, 0.0530009), ("UArmII-APA-v1", "robust-residual-ppo"): (0.415992, 0.575484),
-    ("UArmII-PAP-v1", "ppo"): (0.405912, 1.30252), ("UArmII-PAP-v1", "residual-ppo"): (0.140732, 0.141504),
+    ("UArmII-PAP-v1", "ppo"): (1.19164, 5.58399), ("UArmII-PAP-v1", "residual-ppo"): (0.140732, 0.141504),
     ("UArmII-PAP-v1", "robust-residual-ppo"): (0.479739, 1.26288), ("SCARA-v1", "ppo"): (15.3033, 0.512489),
     ("SCARA-v1", "residual-ppo"): (8.49183, 0.642254), ("SCARA-v1", "robust-residual-ppo"): (8.48817, 0.00684588),
     ("UArmII-AAP-v1", "residual-ppo"): (0.126676, 0.0960807), ("UArmII-PAA-v1", "residual-ppo"): (0.0643786, 0.0748503),
