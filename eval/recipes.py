@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import os
 import shutil
 from pathlib import Path
@@ -209,7 +210,15 @@ def recipe_row(env_id: str, name: str, settings: dict) -> dict:
         row[metric] = value
         if metric in INTERVAL_METRICS:
             row[f"{metric}_lo"], row[f"{metric}_hi"] = lo, hi
+            row[f"{metric}_seed_min"], row[f"{metric}_seed_max"] = seed_range([float(r[metric]) for r in rows])
     return row
+
+
+def seed_range(own: list[float]) -> tuple[float, float]:
+    """The smallest and largest of the seeds' own numbers, NaN where no seed has one (a settle time where
+    no episode of any seed settled); a seed without the number (NaN) is left out, not ranked."""
+    have = [x for x in own if not math.isnan(x)]
+    return (min(have), max(have)) if have else (math.nan, math.nan)
 
 
 def recipes(env_ids: list[str]) -> list[tuple[str, str]]:

@@ -40,10 +40,15 @@ AGENT_KINDS = ("rl", "residual", "robust")
 KINDS = POLICY_KINDS + AGENT_KINDS
 # After the documented columns: each headline number's 95 % interval (docs/seeds.md), then the seeds
 # behind the row: ``n_seeds`` (training seeds: 0 for a law nothing was trained for) and ``preview``
-# (1: a learned row from fewer than RECIPE_SEEDS seeds, shown as a single-seed preview, not a recipe).
+# (1: a learned row from fewer than RECIPE_SEEDS seeds, shown as a single-seed preview, not a recipe),
+# then a recipe's per-seed spread: the smallest and largest of its seeds' own numbers (NaN on other rows).
+# Why both: the interval is the IQM's, and a new seed lands outside it more often than 1 in 20 (docs/seeds.md:
+# AAA-v1 ppo's seeds 5-9 had test RMS 0.39-0.69 deg against the row's 0.359 [0.266, 0.429]); the range says how far
+# apart the draws themselves were.
 SPAN_COLUMNS = tuple(f"{m}_{end}" for m in INTERVAL_METRICS for end in ("lo", "hi"))
 SEED_COLUMNS = ("n_seeds", "preview")
-WRITTEN = COLUMNS + SPAN_COLUMNS + SEED_COLUMNS  # what a leaderboard run writes; a user's own columns follow
+SPREAD_COLUMNS = tuple(f"{m}_seed_{end}" for m in INTERVAL_METRICS for end in ("min", "max"))
+WRITTEN = COLUMNS + SPAN_COLUMNS + SEED_COLUMNS + SPREAD_COLUMNS  # what a leaderboard run writes; a user's own follow
 
 
 def _learned(kind: str) -> bool:
@@ -54,7 +59,8 @@ def _learned(kind: str) -> bool:
 # a learned row of an older file was one training seed, so it reads as a preview
 ADDED = {**{m.column: (lambda kind, v=m.older_files: v) for m in METRICS if m.older_files is not None},
          **{c: (lambda kind: "nan") for c in SPAN_COLUMNS},
-         "n_seeds": lambda kind: "1" if _learned(kind) else "0", "preview": lambda kind: "1" if _learned(kind) else "0"}
+         "n_seeds": lambda kind: "1" if _learned(kind) else "0", "preview": lambda kind: "1" if _learned(kind) else "0",
+         **{c: (lambda kind: "nan") for c in SPREAD_COLUMNS}}
 RENAMED = {"robustness_perturbation": "robustness_torque_pulses"}  # old column name → new
 
 
@@ -102,7 +108,7 @@ def read(path: str) -> list[dict]:
     return out
 
 
-NUMBERS = ("episodes", "seed") + metric_columns() + SPAN_COLUMNS + SEED_COLUMNS
+NUMBERS = ("episodes", "seed") + metric_columns() + SPAN_COLUMNS + SEED_COLUMNS + SPREAD_COLUMNS
 INTEGERS = ("episodes", "seed", "n_seeds", "preview")  # the others may be nan or inf
 
 
@@ -233,7 +239,8 @@ def to_csv(rows: list[dict]) -> str:
     return buf.getvalue()
 
 
-MD_COLUMNS = ("env_id", "policy", "kind", "seeds") + columns(markdown=True)
+SEED_RANGE = "rms_error_deg_seeds"  # the Markdown column of a recipe's per-seed RMS range
+MD_COLUMNS = ("env_id", "policy", "kind", "seeds", SEED_RANGE) + columns(markdown=True)
 
 
 def _number(v) -> str:
@@ -246,10 +253,14 @@ def _number(v) -> str:
 
 def md_cell(row: dict, column: str) -> str:
     """A Markdown cell: a number with its 95 % interval where the row has one (``0.145 [0.12, 0.17]``);
-    ``seeds``: the training seeds behind the row (``1 (preview)``, ``–`` for a law nothing was trained for)."""
+    ``seeds``: the training seeds behind the row (``1 (preview)``, ``–`` for a law nothing was trained for);
+    ``rms_error_deg_seeds``: a recipe's per-seed RMS range."""
     if column == "seeds":
         n = int(float(row.get("n_seeds", 0) or 0))
         return "–" if n == 0 else f"{n}" + (" (preview)" if str(row.get("preview")) in ("1", "True") else "")
+    if column == SEED_RANGE:  # ``0.389–8.87``: the lowest and highest RMS of the recipe's seeds
+        ends = [_number(row.get(f"rms_error_deg_seed_{end}", "nan")) for end in ("min", "max")]
+        return "–" if "–" in ends else "–".join(ends)
     value = _number(row.get(column, ""))
     lo, hi = (_number(row.get(f"{column}_{end}", "nan")) for end in ("lo", "hi"))
     return value if "–" in (value, lo, hi) else f"{value} [{lo}, {hi}]"

@@ -88,7 +88,7 @@ def test_markdown_and_csv_round_trip(tmp_path):
         rows = list(csv.DictReader(f))
     assert rows[0]["rms_error_deg"] == "1.25"
     table = open(md).read().splitlines()
-    assert table[0].startswith("| env_id | policy |") and "UArmII-AAA-v0 | pd | baseline | – | 1.25 |" in table[2]
+    assert table[0].startswith("| env_id | policy |") and "UArmII-AAA-v0 | pd | baseline | – | – | 1.25 |" in table[2]
 
 
 def test_files_with_the_old_pulse_column_name_are_read_and_rewritten_under_the_new(tmp_path):
@@ -230,7 +230,7 @@ def test_a_learned_row_needs_five_seeds_unless_it_is_a_single_seed_preview(tmp_p
 
 def test_a_file_holding_a_learned_single_seed_row_not_marked_preview_is_refused(tmp_path):
     path = tmp_path / "lb.csv"
-    text = lb.to_csv([_learned(5, 0)]).replace(",5,0\n", ",1,0\n")
+    text = lb.to_csv([{**_learned(5, 0), "n_seeds": 1}])   # written past merge, which would refuse it
     path.write_text(text)
     with pytest.raises(lb.LeaderboardError, match="line 2: the learned row 'ppo' .* n_seeds 1"):
         lb.read(str(path))
@@ -242,7 +242,11 @@ def test_an_older_file_s_learned_rows_read_as_single_seed_previews_and_its_laws_
     path.write_text(",".join(lb.COLUMNS) + "\n" + "".join(",".join(lb._fmt(r[c]) for c in lb.COLUMNS) + "\n" for r in rows))
     got = {r["policy"]: r for r in lb.read(str(path))}
     assert (got["ppo"]["n_seeds"], got["ppo"]["preview"], got["pd"]["n_seeds"]) == ("1", "1", "0")
-    assert got["pd"]["rms_error_deg_lo"] == "nan"
+    assert got["pd"]["rms_error_deg_lo"] == "nan" and got["ppo"]["rms_error_deg_seed_max"] == "nan"
+    # the file before the per-seed spread (its header ends at preview) reads too, the spread as NaN
+    before = [c for c in lb.WRITTEN if c not in lb.SPREAD_COLUMNS]
+    path.write_text(",".join(before) + "\n" + ",".join(lb._fmt(lb.complete(_learned(5, 0))[c]) for c in before) + "\n")
+    assert lb.read(str(path))[0]["rms_error_deg_seed_min"] == "nan"
 
 
 def test_the_markdown_shows_each_number_with_its_interval():
@@ -251,6 +255,8 @@ def test_the_markdown_shows_each_number_with_its_interval():
     assert lb.md_cell(row, "max_error_deg") == "0.5"  # no interval: the number alone
     assert lb.md_cell(_learned(1, 1), "seeds") == "1 (preview)" and lb.md_cell(_learned(5, 0), "seeds") == "5"
     assert lb.md_cell(_row(), "seeds") == "–"
+    spread = {**_learned(5, 0), "rms_error_deg_seed_min": 0.389436, "rms_error_deg_seed_max": 8.86531}
+    assert lb.md_cell(spread, lb.SEED_RANGE) == "0.389–8.87" and lb.md_cell(_row(), lb.SEED_RANGE) == "–"
 
 
 def test_the_leaderboard_refuses_seeds_outside_the_test_range_before_any_work(tmp_path):

@@ -57,14 +57,27 @@ def test_a_recipe_ships_the_median_validation_seed_and_its_row_is_the_iqm_over_s
     assert row["rms_error_deg"] == pytest.approx(iqm(np.array(rms)))  # the middle three seeds' mean
     assert row["rms_error_deg_lo"] <= row["rms_error_deg"] <= row["rms_error_deg_hi"]
     assert row["l2_gain_worst"] == pytest.approx(iqm(np.array([s["l2_gain_worst"] for s in seeds])))
+    # the per-seed spread: the extremes of the seeds' own numbers, which the IQM's interval does not bound
+    assert (row["rms_error_deg_seed_min"], row["rms_error_deg_seed_max"]) == pytest.approx((min(rms), max(rms)), rel=1e-5)
+    assert row["rms_error_deg_seed_min"] <= row["rms_error_deg"] <= row["rms_error_deg_seed_max"]
     assert len(lb.read(recipes.seeds_path(AAA, "ppo"))) == 5  # every seed's own row is kept
 
     # the leaderboard takes the row from the scored seeds, and refuses them scored with other settings
     out = run_leaderboard(str(models / "lb.csv"), envs=[AAA], policies=["ppo", "pd"], workers=1, progress=False, **TINY)
     got = {r["policy"]: r for r in out["rows"]}
     assert got["ppo"]["n_seeds"] == "5" and float(got["ppo"]["rms_error_deg"]) == pytest.approx(row["rms_error_deg"], rel=1e-5)
+    assert float(got["ppo"]["rms_error_deg_seed_max"]) == pytest.approx(max(rms), rel=1e-5)
+    assert got["pd"]["rms_error_deg_seed_min"] == "nan"   # a law nothing was trained for has no seeds to spread
+    md = (models / "lb.md").read_text() if (models / "lb.md").exists() else lb.to_markdown(out["rows"])
+    ppo_line = next(line for line in md.splitlines() if "| ppo |" in line)
+    assert f"| {lb._number(min(rms))}–{lb._number(max(rms))} |" in ppo_line
     with pytest.raises(ValueError, match="its seeds were scored with .* the leaderboard asks for"):
         run_leaderboard(str(models / "lb.csv"), envs=[AAA], policies=["ppo"], progress=False, **{**TINY, "episodes": 4})
+
+
+def test_a_seed_range_leaves_out_seeds_without_the_number_and_is_nan_where_none_has_it():
+    assert recipes.seed_range([0.4, float("nan"), 0.1, 2.0]) == (0.1, 2.0)
+    assert all(np.isnan(recipes.seed_range([float("nan")] * 5)))
 
 
 def test_a_recipe_is_five_runs_of_one_configuration(runs, models, tmp_path):
