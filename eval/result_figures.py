@@ -26,8 +26,18 @@ COLOURS = {"analytic": "#1f77b4", "baseline": "#2ca02c", "rl": "#d62728", "resid
 _f = results.as_float
 
 
+def forest_marks(row: dict, column: str) -> dict:
+    """What the forest draws for one row: its number, its 95 % interval (None without one) and, for a recipe,
+    its seeds' range (None otherwise) — drawn apart because the interval is the IQM's, not the draws'."""
+    lo, hi = _f(row.get(f"{column}_lo")), _f(row.get(f"{column}_hi"))
+    smin, smax = _f(row.get(f"{column}_seed_min")), _f(row.get(f"{column}_seed_max"))
+    return {"value": _f(row[column]), "interval": None if math.isnan(lo) else (lo, hi),
+            "seeds": None if math.isnan(smin) else (smin, smax)}
+
+
 def forest(rows: list[dict], path: str, column: str = "rms_error_deg") -> str:
-    """One panel per v1 id: every row's ``column`` with its interval, sorted, log scale; previews hollow."""
+    """One panel per v1 id: every row's ``column`` with its interval, sorted, log scale; previews hollow; a
+    recipe's seed range as a thin dotted line with end ticks behind its interval."""
     plt = pyplot()
     ids = [e for e in E.ENV_IDS if any(r["env_id"] == e for r in rows)]
     cols = 2 if len(ids) > 1 else 1
@@ -39,12 +49,14 @@ def forest(rows: list[dict], path: str, column: str = "rms_error_deg") -> str:
         here = sorted((r for r in rows if r["env_id"] == env_id and not math.isnan(_f(r[column]))),
                       key=lambda r: _f(r[column]))
         for y, r in enumerate(here):
-            v, lo, hi = _f(r[column]), _f(r.get(f"{column}_lo")), _f(r.get(f"{column}_hi"))
+            marks = forest_marks(r, column)
             preview = str(r.get("preview")) in ("1", "True")
             c = COLOURS.get(r["kind"], "k")
-            if not math.isnan(lo):
-                ax.plot([lo, hi], [y, y], color=c, lw=2, alpha=0.5 if preview else 1)
-            ax.plot([v], [y], "o", color=c, mfc="white" if preview else c)
+            if marks["seeds"] is not None:
+                ax.plot(marks["seeds"], [y, y], color=c, lw=0.8, ls=":", marker="|", ms=6)
+            if marks["interval"] is not None:
+                ax.plot(marks["interval"], [y, y], color=c, lw=2, alpha=0.5 if preview else 1)
+            ax.plot([marks["value"]], [y], "o", color=c, mfc="white" if preview else c)
         ax.set_yticks(range(len(here)))
         ax.set_yticklabels([f"{r['policy']}" + (" (1 seed)" if str(r.get("preview")) in ("1", "True") else
                                                  f" ({int(_f(r['n_seeds']))} seeds)" if r["kind"] in results.AGENT_KINDS else "")
@@ -52,7 +64,8 @@ def forest(rows: list[dict], path: str, column: str = "rms_error_deg") -> str:
         ax.set_xscale("log")
         ax.set_title(env_id.split("/")[-1], fontsize=9, loc="left")
         ax.grid(True, axis="x", which="both", alpha=0.3)
-        ax.set_xlabel(f"{column}, 95 % interval (hollow: a single-seed preview)", fontsize=7)
+        ax.set_xlabel(f"{column}: 95 % interval; dotted: a recipe's seeds, lowest to highest; hollow: a preview",
+                      fontsize=7)
     from matplotlib.lines import Line2D
 
     kinds = [k for k in COLOURS if any(r["kind"] == k for r in rows)]

@@ -3,7 +3,7 @@
 import pytest
 
 from robustarms.eval import results as lb
-from robustarms.eval.result_figures import figures, profile_runs
+from robustarms.eval.result_figures import figures, forest_marks, profile_runs
 
 AAA, PAP = "robustarms/UArmII-AAA-v1", "robustarms/UArmII-PAP-v1"
 
@@ -34,3 +34,11 @@ def test_figures_refuse_a_leaderboard_without_current_ids(tmp_path):
     lb.update(str(path), [_row("robustarms/UArmII-AAA-v0", "pd", "baseline", 1.0)])
     with pytest.raises(ValueError, match="no rows of the current ids"):
         figures(str(path), str(tmp_path / "figs"))
+
+
+def test_the_forest_draws_a_recipe_s_seed_range_apart_from_its_interval():
+    recipe = {**_row(AAA, "ppo", "rl", 0.359), "rms_error_deg_lo": 0.266, "rms_error_deg_hi": 0.429,
+              "rms_error_deg_seed_min": 0.233, "rms_error_deg_seed_max": 0.456, "n_seeds": 5, "preview": 0}
+    assert forest_marks(recipe, "rms_error_deg") == {"value": 0.359, "interval": (0.266, 0.429), "seeds": (0.233, 0.456)}
+    law = lb.complete(_row(AAA, "pd", "baseline", 2.0))   # the spread columns at their NaN default
+    assert forest_marks(law, "rms_error_deg")["seeds"] is None and forest_marks(law, "rms_error_deg")["interval"] == (1.8, 2.2)
