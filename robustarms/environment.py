@@ -76,9 +76,9 @@ def import_mujoco():
 
 
 def _mujoco_or_say_where():
-    """A Python without MuJoCo is one the package was not installed into (it is a core dependency): seen as
-    a bare "No module named 'mujoco'" from ``robustarms compare --help`` run by another interpreter than
-    the virtual environment's. Say which Python it was and how to install into it."""
+    """A Python without MuJoCo is one the package was not installed into (it is a core dependency): seen
+    (2026-12-21) as a bare "No module named 'mujoco'" where a helper ran under the system Python with the
+    checkout on its path instead of the virtual environment's. Say which Python it was and how to install."""
     try:
         import mujoco
     except ModuleNotFoundError as e:
