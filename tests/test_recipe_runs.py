@@ -11,7 +11,9 @@ def _fake_checkout(root: Path, marker: str) -> Path:
     """A checkout laid out as this project is: the package's subpackages beside it (pyproject package-dir)."""
     (root / "pkgx").mkdir(parents=True)
     (root / "sub").mkdir()
-    (root / "pyproject.toml").write_text('[tool.setuptools]\npackage-dir = {"pkgx" = "pkgx", "pkgx.sub" = "sub"}\n')
+    (root / "data").mkdir()   # no __init__.py: a namespace package, as models/ is
+    (root / "pyproject.toml").write_text('[tool.setuptools]\npackage-dir = {"pkgx" = "pkgx", "pkgx.sub" = "sub", '
+                                         '"pkgx.data" = "data"}\n')
     (root / "pkgx" / "__init__.py").write_text("")
     (root / "sub" / "__init__.py").write_text(f"WHICH = {marker!r}\n")
     return root
@@ -37,6 +39,8 @@ def test_the_checkout_finder_maps_every_subpackage_onto_its_checkout_where_pytho
              % str(frozen))
     assert _which(tmp_path, editable + first + "import pkgx.sub; print(pkgx.sub.WHICH, pkgx.sub.__file__)") == \
         f"frozen {frozen / 'sub' / '__init__.py'}"
+    namespace = _which(tmp_path, editable + first + "import pkgx.data; print(list(pkgx.data.__path__))")
+    assert namespace == f"[{str(frozen / 'data')!r}]"
 
 
 def test_checkout_cli_trains_with_the_named_checkout_and_refuses_a_folder_that_is_none(tmp_path):

@@ -10,6 +10,7 @@ checkout. This maps every name in ``package-dir`` onto CHECKOUT ahead of every o
 
 from __future__ import annotations
 
+import importlib.machinery
 import importlib.util
 import sys
 import tomllib
@@ -23,11 +24,15 @@ class CheckoutFinder:
         self.folders = folders
 
     def find_spec(self, fullname, path=None, target=None):
-        if fullname in self.folders:
-            folder = self.folders[fullname]
-            return importlib.util.spec_from_file_location(fullname, folder / "__init__.py",
-                                                          submodule_search_locations=[str(folder)])
-        return None
+        if fullname not in self.folders:
+            return None
+        folder = self.folders[fullname]
+        if not (folder / "__init__.py").is_file():   # robustarms.models: data only, a namespace package
+            spec = importlib.machinery.ModuleSpec(fullname, None, is_package=True)
+            spec.submodule_search_locations = [str(folder)]
+            return spec
+        return importlib.util.spec_from_file_location(fullname, folder / "__init__.py",
+                                                      submodule_search_locations=[str(folder)])
 
 
 def package_folders(checkout: Path) -> dict[str, Path]:
