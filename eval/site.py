@@ -28,7 +28,8 @@ from .robustness import CATEGORY_COLUMNS
 
 # every documented column of the CSV but its bookkeeping (version and created_at stay in the CSV), each number
 # shown with its 95 % interval where the row has one, and the training seeds behind the row
-HEADLINE = tuple(c for c in results.COLUMNS if c not in ("version", "created_at")) + ("seeds",)
+HEADLINE = tuple(c for c in results.COLUMNS if c not in ("version", "created_at")) + ("seeds", results.SEED_RANGE)
+SORT_BY = {"seeds": "n_seeds", results.SEED_RANGE: "rms_error_deg_seed_max"}  # a shown cell's sort value
 ASSETS = {"site.css": """
 body { font: 14px/1.45 system-ui, sans-serif; margin: 1.5em auto; max-width: 1500px; color: #222; }
 table { border-collapse: collapse; width: 100%; }
@@ -127,7 +128,7 @@ def _table(rows: list[dict], depth: int, agents: dict) -> str:
                 text = f"<a href='{up}ids/{short}.html'>{text}</a>"
             elif c == "policy" and name in agents.get(r["env_id"], ()):
                 text = f"<a href='{up}agents/{short}/{html.escape(name)}.html'>{text}</a>"
-            value = r.get("n_seeds" if c == "seeds" else c, "")
+            value = r.get(SORT_BY.get(c, c), "")
             cells.append(f"<td data-v='{html.escape(str(value))}'>{text}</td>")
         cls = "classical" if r["kind"] in ("analytic", "baseline") else "learned"
         lines.append(f"<tr class={cls} data-id='{short}' data-kind='{r['kind']}' "

@@ -145,3 +145,7 @@ def test_the_index_holds_every_row_of_the_full_leaderboard(tmp_path):
     rows = list(csv.DictReader(io.StringIO((ROOT / "leaderboard.csv").read_text())))
     assert index.count("<tr class=") == len(rows)
     assert os.path.getsize(tmp_path / "index.html") < 2_000_000
+    # a recipe's per-seed RMS range, shown and sorted by its highest seed
+    recipe = next(r for r in rows if r["n_seeds"] not in ("0", "1"))
+    low, high = float(recipe["rms_error_deg_seed_min"]), float(recipe["rms_error_deg_seed_max"])
+    assert f"<td data-v='{recipe['rms_error_deg_seed_max']}'>{low:.3g}–{high:.3g}</td>" in index
