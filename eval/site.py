@@ -27,7 +27,7 @@ from .load_policy import models_folder, shipped_agents
 from .robustness import CATEGORY_COLUMNS
 
 # every documented column of the CSV but its bookkeeping (version and created_at stay in the CSV), each number
-# shown with its 95 % interval where the row has one, and the training seeds behind the row
+# shown with its 95 % interval where the row has one, the training seeds behind the row and a recipe's RMS range
 HEADLINE = tuple(c for c in results.COLUMNS if c not in ("version", "created_at")) + ("seeds", results.SEED_RANGE)
 SORT_BY = {"seeds": "n_seeds", results.SEED_RANGE: "rms_error_deg_seed_max"}  # a shown cell's sort value
 ASSETS = {"site.css": """

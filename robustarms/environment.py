@@ -76,18 +76,22 @@ def import_mujoco():
 
 
 def _mujoco_or_say_where():
-    """A Python without MuJoCo is one the package was not installed into (it is a core dependency): seen
-    (2026-12-21) as a bare "No module named 'mujoco'" where a helper ran under the system Python with the
-    checkout on its path instead of the virtual environment's. Say which Python it was and how to install."""
+    """A Python without MuJoCo is one the package's dependencies were not installed into (mujoco is a core
+    dependency): seen (2026-12-21) as a bare "No module named 'mujoco'" where robustarms ran under a Python
+    other than the environment it was installed into, or from the source folder alone. Say which Python it
+    was and how to install robustarms into it with its dependencies."""
     try:
         import mujoco
     except ModuleNotFoundError as e:
         if e.name != "mujoco":
             raise
+        # not told apart by package metadata: a source folder's robustarms.egg-info reads as an install
         raise ModuleNotFoundError(
             f"robustarms needs MuJoCo (a core dependency, mujoco>=4.0,<5), and this Python ({sys.executable}) has none: "
-            f"robustarms was not installed into it. Activate the environment it was installed into, or install it here "
-            f"with `{sys.executable} -m pip install -e .` from the project folder", name="mujoco") from None
+            f"robustarms' dependencies were not installed into it (robustarms was installed into another environment, "
+            f"installed with --no-deps, or is imported from a source folder on the path). Activate the environment "
+            f"robustarms was installed into, or install it here with its dependencies: `{sys.executable} -m pip install "
+            f"-e .` from the project folder", name="mujoco") from None
     return mujoco
 
 
