@@ -1,8 +1,11 @@
-"""experiments/recipe_runs/checkout_cli.py: a queue trains with its own checkout's code, every subpackage included."""
+"""experiments/recipe_runs/: a queue trains with its own checkout's code, every subpackage included (checkout_cli.py),
+and pin.py rewrites one seed-0 pin of tests/test_train.py and nothing else."""
 
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 HELPER = Path(__file__).parents[1] / "experiments" / "recipe_runs" / "checkout_cli.py"
 
@@ -49,3 +52,19 @@ def test_checkout_cli_trains_with_the_named_checkout_and_refuses_a_folder_that_i
     assert out.returncode == 0 and "--algo" in out.stdout
     bad = subprocess.run([sys.executable, str(HELPER), str(tmp_path), "train", "--help"], capture_output=True, text=True)
     assert bad.returncode != 0 and f"{tmp_path} has no pyproject.toml" in bad.stderr
+
+
+def test_pin_update_rewrites_one_entry_adds_a_new_one_and_leaves_the_rest_of_the_file_as_it_was():
+    sys.path.insert(0, str(HELPER.parent))
+    import pin
+
+    text = (Path(__file__).parent / "test_train.py").read_text(encoding="utf-8")
+    # rewriting an entry with its own numbers gives the file back byte for byte
+    assert pin.replace_pin(text, "robustarms/UArmII-PAP-v1", "ppo", (1.19164, 5.58399)) == text
+    moved = pin.replace_pin(text, "robustarms/UArmII-APA-v1", "sac", (0.1234567, 2.0))
+    assert '("UArmII-APA-v1", "sac"): (0.123457, 2)' in moved and '("UArmII-APA-v1", "sac"): (0.291174' not in moved
+    assert len(moved.splitlines()) == len(text.splitlines())
+    added = pin.replace_pin("x = 1\nSHIPPED_SEED0 = {\n    (\"A\", \"b\"): (1, 2),\n}\n", "robustarms/C-v1", "sac", (3.0, 4.0))
+    assert added == 'x = 1\nSHIPPED_SEED0 = {\n    ("A", "b"): (1, 2),\n    ("C-v1", "sac"): (3, 4),\n}\n'
+    with pytest.raises(ValueError, match="SHIPPED_SEED0"):
+        pin.replace_pin("nothing here\n", "robustarms/C-v1", "sac", (3.0, 4.0))

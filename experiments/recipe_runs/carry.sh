@@ -5,7 +5,7 @@
 # copies every saved one back under OUT, where `queue.sh` or `robustarms train ... --resume` continues it;
 # `keep RUN...` copies finished runs' files (no checkpoints, no TensorBoard logs) into ALGO/, toward a recipe.
 # SAC's replay buffer (tens of MB) is not kept: a resumed SAC run without it is another algorithm,
-# so SAC seeds are trained within one session.
+# so a SAC seed finishes on the machine it started on (one kept for the next session, as on 2026-12-21, will do).
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 finished() { python "$here/finished.py" "$1"; }  # trained to its budget
