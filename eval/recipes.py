@@ -236,15 +236,20 @@ def add_budget(fn) -> None:
 
 
 def _preview_wall(folder: Path, budget) -> dict:
-    """A preview's one run's wall scaled to its recipe's steps: the package command's (``budget``), else the
-    run's own plan (``config.yml``'s ``timesteps``). They differ where the run was stopped short (AAP and APP
-    sac: 1M and 1.1M of 1.5M) or the package budget was set since; a round-up to whole rollouts is no change."""
+    """``scaled_wall`` of the preview run in ``folder`` (its ``train.json`` and ``config.yml``)."""
     path = folder / "train.json"
     info = json.loads(path.read_text(encoding="utf-8")) if path.is_file() else {}
-    one, steps = info.get("wall_s"), info.get("steps")
-    if one is None:
+    if info.get("wall_s") is None:
         return {"wall_s": None, "scale": 1.0}
-    config = _config(folder)
+    return scaled_wall(info, _config(folder), budget)
+
+
+def scaled_wall(info: dict, config: dict, budget) -> dict:
+    """A preview's one run's wall (``info``, its train.json) scaled to its recipe's steps: the package
+    command's (``budget(config)``), else the run's own plan (``config``'s ``timesteps``). They differ where the
+    run was stopped short (AAP and APP sac: 1M and 1.1M of 1.5M) or the package budget was set since; a
+    round-up to whole rollouts is no change."""
+    one, steps = info["wall_s"], info.get("steps")
     target = budget(config) if budget is not None else config.get("timesteps")
     scale = float(target) / float(steps) if target and steps else 1.0
     scale = 1.0 if abs(scale - 1.0) < 0.01 else scale
@@ -254,7 +259,7 @@ def _preview_wall(folder: Path, budget) -> dict:
 def walls(env_ids: list[str], budget=None) -> list[dict]:
     """What training every shipped learned agent of ``env_ids`` cost, in seconds of one process: a recipe's
     seeds' summed ``train.json`` walls (``recipe.json``), and for a single-seed preview its one run's wall,
-    scaled to its recipe's steps (``_preview_wall``; ``budget`` or the registered one), times
+    scaled to its recipe's steps (``scaled_wall``; ``budget`` or the registered one), times
     ``RECIPE_SEEDS``, an estimate of its recipe (``measured`` False). The walls were measured with other runs
     sharing the two cores, so they overstate a run alone."""
     budget = budget if budget is not None else BUDGET.get("steps")

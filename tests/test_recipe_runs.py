@@ -66,5 +66,9 @@ def test_pin_update_rewrites_one_entry_adds_a_new_one_and_leaves_the_rest_of_the
     assert len(moved.splitlines()) == len(text.splitlines())
     added = pin.replace_pin("x = 1\nSHIPPED_SEED0 = {\n    (\"A\", \"b\"): (1, 2),\n}\n", "robustarms/C-v1", "sac", (3.0, 4.0))
     assert added == 'x = 1\nSHIPPED_SEED0 = {\n    ("A", "b"): (1, 2),\n    ("C-v1", "sac"): (3, 4),\n}\n'
+    from test_train import SCARA_SHORT  # the kwargs the pins were measured with, read from the file as pin.py reads them
+    test_file = Path(__file__).parent / "test_train.py"
+    assert pin.test_kwargs("robustarms/SCARA-v1", test_file) == SCARA_SHORT != {}
+    assert pin.test_kwargs("robustarms/UArmII-AAA-v1", test_file) == {}
     with pytest.raises(ValueError, match="SHIPPED_SEED0"):
         pin.replace_pin("nothing here\n", "robustarms/C-v1", "sac", (3.0, 4.0))

@@ -1,22 +1,35 @@
 """A shipped agent's seed-0 pin, as tests/test_train.py's ``SHIPPED_SEED0`` holds it:
 ``python experiments/recipe_runs/pin.py ENV_ID NAME [--update tests/test_train.py]``.
 
-The pin is the agent's nominal episode from reset seed 0 on the batched env (SCARA-v1 at its 10 s duration, as
-the test runs it): RMS and final error in degrees to 6 significant figures. ``--update`` rewrites that agent's
-entry in place (or adds it before the dict's closing brace); the test then checks it on every run.
+The pin is the agent's nominal episode from reset seed 0 on the batched env (SCARA-v1 with the test's
+``SCARA_SHORT`` kwargs, read from the test file): RMS and final error in degrees to 6 significant figures.
+``--update`` rewrites that agent's entry in place (or adds it before the dict's closing brace); the test then
+checks it on every run.
 """
 
 from __future__ import annotations
 
 import argparse
+import ast
 import re
 import sys
 from pathlib import Path
 
 DICT = "SHIPPED_SEED0 = {"
+TEST_FILE = Path(__file__).resolve().parents[2] / "tests" / "test_train.py"
 
 
-def measure(env_id: str, name: str) -> tuple[float, float]:
+def test_kwargs(env_id: str, test_file: Path) -> dict:
+    """The env kwargs the test measures ``env_id`` with: its ``SCARA_SHORT`` for SCARA, none for a UArm id."""
+    if "SCARA" not in env_id:
+        return {}
+    found = re.search(r"^SCARA_SHORT = (\{.*\})$", test_file.read_text(encoding="utf-8"), re.MULTILINE)
+    if not found:
+        raise ValueError(f"{test_file}: no `SCARA_SHORT = {{...}}` line to take SCARA's env kwargs from")
+    return ast.literal_eval(found.group(1))
+
+
+def measure(env_id: str, name: str, kw: dict) -> tuple[float, float]:
     import gymnasium as gym
 
     import robustarms  # noqa: F401  (registers the ids)
@@ -25,7 +38,6 @@ def measure(env_id: str, name: str) -> tuple[float, float]:
     from robustarms.eval.metrics import episode_metrics
     from robustarms.eval.rollout import rollout_batched
 
-    kw = {"duration": 10.0} if "SCARA" in env_id else {}   # the test's SCARA duration
     policy = load_policy(name, gym.make(env_id, **kw))
     m = episode_metrics(rollout_batched(BatchedArmEnv(env_id, 1, **kw), policy, [0]))
     return float(m["rms_error_deg"][0]), float(m["final_error_deg"][0])
@@ -57,7 +69,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("name")
     p.add_argument("--update", type=Path, help="rewrite the entry in this file (tests/test_train.py)")
     a = p.parse_args(argv)
-    pin = measure(a.env_id, a.name)
+    pin = measure(a.env_id, a.name, test_kwargs(a.env_id, a.update or TEST_FILE))
     print(entry(a.env_id, a.name, pin))
     if a.update:
         a.update.write_text(replace_pin(a.update.read_text(encoding="utf-8"), a.env_id, a.name, pin), encoding="utf-8")
