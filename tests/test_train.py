@@ -1,5 +1,6 @@
 """Training: hyperparameter lookup, smoke runs of every algorithm and the residual, resume, shipped agents."""
 
+import copy
 import json
 from pathlib import Path
 
@@ -18,6 +19,7 @@ from robustarms.seeds import VALIDATION  # noqa: E402
 from robustarms.train.train import load_hyperparams, train  # noqa: E402
 
 AAA = "robustarms/UArmII-AAA-v0"
+SCARA = "robustarms/SCARA-v1"
 
 
 def test_hyperparameter_lookup_rules(tmp_path):
@@ -638,9 +640,10 @@ def test_a_robust_sweep_plans_the_robust_kind_and_scores_on_validation_seeds(tmp
     assert run_folder(str(tmp_path / "runs"), "ppo", AAA, 0, "pd", True).parent.name == "robust-residual-ppo"
 
 
-def _with_and_without(tmp_path, algo, monkeypatch, speed_up: str, off):
+def _with_and_without(tmp_path, algo, monkeypatch, speed_up: str, off, env: str = AAA, extra_hp: str = ""):
     """The same tiny run (256 steps, seed 0) with ``train/train.py``'s ``speed_up`` and with it replaced by
-    ``off``: both models after asserting their networks bitwise equal after the same gradient steps."""
+    ``off`` (``extra_hp``: more of the hyperparameter entry): both models after asserting their networks
+    bitwise equal after the same gradient steps."""
     import stable_baselines3 as sb3
     import torch
 
@@ -648,12 +651,12 @@ def _with_and_without(tmp_path, algo, monkeypatch, speed_up: str, off):
 
     extra = "n_steps: 64, n_epochs: 2" if algo == "ppo" else "learning_starts: 50"
     hp = tmp_path / "hp.yml"
-    hp.write_text(f"default: {{policy: MlpPolicy, batch_size: 32, {extra}, policy_kwargs: {{net_arch: [16, 16]}}}}\n")
+    hp.write_text(f"default: {{policy: MlpPolicy, batch_size: 32, {extra}, policy_kwargs: {{net_arch: [16, 16]}}{extra_hp}}}\n")
     kw = dict(seed=0, hyperparams=str(hp), progress=False, eval_freq=0, eval_episodes=1)
     cls = getattr(sb3, algo.upper())
-    fast = cls.load(train(algo, AAA, timesteps=256, out=str(tmp_path / "fast"), **kw) / "model.zip", device="cpu")
+    fast = cls.load(train(algo, env, timesteps=256, out=str(tmp_path / "fast"), **kw) / "model.zip", device="cpu")
     monkeypatch.setattr(T, speed_up, off)
-    plain = cls.load(train(algo, AAA, timesteps=256, out=str(tmp_path / "plain"), **kw) / "model.zip", device="cpu")
+    plain = cls.load(train(algo, env, timesteps=256, out=str(tmp_path / "plain"), **kw) / "model.zip", device="cpu")
     assert fast._n_updates == plain._n_updates > 0
     pa, pb = (torch.cat([p.detach().flatten() for p in m.policy.parameters()]) for m in (fast, plain))
     assert torch.equal(pa, pb)
@@ -672,20 +675,97 @@ def test_multi_tensor_optimizer_updates_train_bitwise_as_the_per_parameter_ones(
 
 @pytest.mark.parametrize("algo", ["sac", "td3", "ppo"])
 def test_mode_switches_only_when_the_mode_changes_and_train_bitwise_as_before(tmp_path, algo, monkeypatch):
-    """The speed-up (``set_training_mode`` walks the modules only on a change) changes no number: the same
-    run with it and without ends with bitwise equal networks; and the patched switch leaves every module
-    in the mode asked for, skipping the walk when nothing changes."""
+    """The speed-up (``set_training_mode`` acts only on a change, setting the flags SB3's walk would set)
+    changes no number: the same run with it and without ends with bitwise equal networks; and the patched
+    switch leaves every module in the mode asked for (the target networks in eval mode), without the walk."""
     from robustarms.train.train import mode_switch_when_changed
 
     fast, _ = _with_and_without(tmp_path, algo, monkeypatch, "mode_switch_when_changed", lambda policy: None)
     policy = fast.policy
     mode_switch_when_changed(policy)
-    for mode in (False, False, True, True, False):
-        policy.set_training_mode(mode)
-        assert all(m.training is mode for name, m in policy.named_modules() if "target" not in name), mode
-    assert all(not m.training for name, m in policy.named_modules() if "target" in name)  # SAC's, TD3's targets
     calls, original = [], type(policy).set_training_mode
     monkeypatch.setattr(type(policy), "set_training_mode", lambda self, mode: calls.append(mode) or original(self, mode))
-    for mode in (False, False, False, True, True, False):
+    for mode in (False, False, True, True, False, True):
         policy.set_training_mode(mode)
-    assert calls == [True, False]  # from eval mode: two changes walk, four asks that changed nothing do not
+        assert policy.training is mode
+        assert all(m.training is mode for name, m in policy.named_modules() if "target" not in name), mode
+        assert all(not m.training for name, m in policy.named_modules() if "target" in name)  # SAC's, TD3's targets
+    assert calls == []  # the flags were set directly
+    twin = copy.deepcopy(policy)  # a copy switches its own modules, not the original's
+    twin.set_training_mode(False)
+    assert not any(m.training for m in twin.modules()) and policy.training
+
+
+def test_mode_switch_keeps_the_walk_for_a_module_with_its_own_train():
+    """A module that overrides ``train`` (it may do more than set its flag) is switched by SB3's walk."""
+    import torch
+
+    from robustarms.train.train import mode_switch_when_changed
+
+    seen = []
+
+    class Special(torch.nn.Linear):
+        def train(self, mode=True):
+            seen.append(mode)
+            return super().train(mode)
+
+    class Policy(torch.nn.Module):
+        def __init__(self):
+            super().__init__()
+            self.net = Special(2, 2)
+
+        def set_training_mode(self, mode):
+            self.train(mode)
+
+    policy = Policy()
+    mode_switch_when_changed(policy)
+    seen.clear()
+    policy.set_training_mode(False)
+    policy.set_training_mode(False)
+    assert seen == [False] and not policy.net.training
+
+
+@pytest.mark.parametrize("algo", ["sac", "ppo"])
+def test_lean_vec_bookkeeping_trains_bitwise_as_sb3s_own_and_saves_sb3s_statistics(tmp_path, algo, monkeypatch):
+    """The VecEnv speed-ups (DummyVecEnv's copies, VecNormalize's one-row statistics) change no number: with
+    observations and rewards normalized and episodes of 0.5 s (so terminal observations pass through the
+    copies), the same run with them and without ends with bitwise equal networks and equal saved
+    statistics, saved as SB3's own ``RunningMeanStd`` (the file loads without robustarms' classes)."""
+    import pickle
+
+    from stable_baselines3.common.running_mean_std import RunningMeanStd
+
+    _with_and_without(tmp_path, algo, monkeypatch, "lean_bookkeeping", lambda venv: None, env=SCARA,
+                      extra_hp=", normalize_obs: true, normalize_reward: true, env_kwargs: {duration: 0.5}")
+    fast, plain = (pickle.loads(next((tmp_path / arm).rglob("vecnormalize.pkl")).read_bytes()) for arm in ("fast", "plain"))
+    for a, b in ((fast.obs_rms, plain.obs_rms), (fast.ret_rms, plain.ret_rms)):
+        assert type(a) is RunningMeanStd and a.count == b.count > 256
+        assert np.array_equal(a.mean, b.mean) and np.array_equal(a.var, b.var)
+
+
+def test_one_row_statistics_equal_sb3s_bitwise_and_the_copies_are_independent():
+    """The one-row update gives SB3's numbers bitwise (float32 and float64 rows, non-finite entries, more
+    rows through SB3's own update) and copies as SB3's class; the buffers' copies are new dicts and arrays."""
+    from stable_baselines3.common.running_mean_std import RunningMeanStd
+
+    from robustarms.train.speedups import _InfosCopiedByDict, _ObsCopiedByArray, _one_row_statistics
+
+    rng = np.random.default_rng(0)
+    rows = [rng.normal(size=(1, 5)).astype(np.float32) * 10.0 ** k for k in range(-3, 4)]
+    rows += [rng.normal(size=(1, 5)), rng.normal(size=(3, 5)), np.array([[1.0, np.inf, 2.0, np.nan, 0.0]])]
+    fast, plain = RunningMeanStd(shape=(5,)), RunningMeanStd(shape=(5,))
+    fast.__class__ = _one_row_statistics()
+    for row in rows:
+        with np.errstate(invalid="ignore"):  # inf - inf, as numpy's own variance computes it
+            fast.update(row)
+            plain.update(row)
+        assert np.array_equal(fast.mean, plain.mean, equal_nan=True) and fast.count == plain.count
+        assert np.array_equal(fast.var, plain.var, equal_nan=True) and fast.var.dtype == plain.var.dtype
+    assert type(copy.deepcopy(fast)) is RunningMeanStd
+    infos = _InfosCopiedByDict([{"a": 1.0}, {"b": np.zeros(2)}])
+    copied = copy.deepcopy(infos)
+    copied[0]["terminal_observation"] = 1
+    assert infos[0] == {"a": 1.0} and type(copied) is list and copied[1] is not infos[1]
+    obs = _ObsCopiedByArray({None: np.zeros((1, 2))})
+    copy.deepcopy(obs)[None][0, 0] = 5.0
+    assert obs[None][0, 0] == 0.0

@@ -44,6 +44,7 @@ from .shaping import (
     check_nominal_fraction,
     check_reward,
 )
+from .speedups import lean_bookkeeping, mode_switch_when_changed, multi_tensor_updates
 
 SB3_LEARNING_STARTS = 100  # SB3's default for SAC and TD3
 HYPERPARAMS = Path(__file__).with_name("hyperparams")
@@ -542,6 +543,7 @@ def _train(run: Path, config: RunConfig, latest, override: list[str], resume: bo
              else _new_model(algo, config, venv, run))
     multi_tensor_updates(model)
     mode_switch_when_changed(model.policy)
+    lean_bookkeeping(venv)
     for k, v in custom.items():  # config.yml records these: check that the model took them
         if isinstance(v, (int, float)) and getattr(model, k, v) != v:
             raise ValueError(f"--override: {algo} did not take {k}={v!r} (it kept {getattr(model, k)!r})")
@@ -726,44 +728,6 @@ def _new_model(algo: str, config: RunConfig, venv, run: Path):
         given = ", ".join(f"{k}={v!r}" for k, v in hp.items())
         raise ValueError(f"{algo} cannot be built with these hyperparameters ({given}, device={config.device!r}): "
                          f"{type(e).__name__}: {e}") from None
-
-
-def multi_tensor_updates(model) -> list:
-    """Switch the model's Adam optimizers to torch's multi-tensor (``foreach``) update: the same arithmetic
-    on every parameter, bitwise (tests/test_train.py), in a few calls rather than one per parameter tensor.
-    Why: on these small MLPs an update is call overhead, not arithmetic; a SAC gradient step here took
-    4.0 ms against 4.6-5.2 ms (batch 256, [64, 64], one thread). Set after a checkpoint is loaded too: the
-    saved optimizer state carries the flag it was saved with. Returns the optimizers switched."""
-    import torch
-
-    holders = [model, model.policy] + [getattr(model.policy, k) for k in ("actor", "critic") if hasattr(model.policy, k)]
-    optimizers = {id(v): v for h in holders for v in vars(h).values() if isinstance(v, torch.optim.Optimizer)}
-    switched = []
-    for opt in optimizers.values():
-        if all("foreach" in g for g in opt.param_groups):
-            for g in opt.param_groups:
-                g["foreach"] = True
-            switched.append(opt)
-    return switched
-
-
-def mode_switch_when_changed(policy) -> None:
-    """Make ``policy.set_training_mode`` walk the modules only when the mode changes. SB3's off-policy
-    agents ask for eval mode before every action (``predict``) and for training mode before every update,
-    and each asking walks every module (0.21 ms for a SAC [64, 64] policy, measured beside two training runs;
-    an env step at sac.yml's ``train_freq: 4`` is ~1.9 ms): three walks in five changed nothing. The mode
-    only toggles dropout and batch norm, which these MLPs lack, so no number changes (tests/test_train.py).
-    Every switch in SB3 goes through this method (the target networks stay in eval mode), so the root's
-    flag is every module's. Bound with
-    ``MethodType``, so a deep copy of the policy binds its own copy; the policy is not pickled with the
-    model (SB3 saves its ``state_dict``)."""
-    import types
-
-    def set_training_mode(self, mode: bool) -> None:
-        if self.training != mode:
-            type(self).set_training_mode(self, mode)
-
-    policy.set_training_mode = types.MethodType(set_training_mode, policy)
 
 
 def _write_config(run: Path, config: RunConfig, resume: bool) -> None:

@@ -4,7 +4,7 @@
 
 A SAC of sac.yml's default shape (batch 256, [64, 64], one thread) on a stand-in env of the observation
 size, its buffer filled, then the best of 3 × 300 gradient steps per variant, alternating. Measured here:
-4.0 ms with the multi-tensor update against 4.6–5.2 ms without (train/train.py's multi_tensor_updates).
+4.0 ms with the multi-tensor update against 4.6–5.2 ms without (train/speedups.py's multi_tensor_updates).
 """
 
 import sys
