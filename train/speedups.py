@@ -45,10 +45,10 @@ def mode_switch_when_changed(policy) -> None:
     is ~1.9 ms): three walks in five changed nothing, and the two that change a mode still cost a
     recursive walk each. The modules a switch sets are found once, by switching both ways with SB3's own
     method (so SAC's and TD3's target networks, which SB3 keeps in eval mode, are left out); a module
-    with its own ``train`` keeps the walk. The mode only toggles dropout and batch norm, which these MLPs
-    lack, so no number changes (tests/test_train.py). The list is kept on the policy and the function bound
-    with ``MethodType``, so a deep copy of the policy switches its own modules; the policy is not pickled
-    with the model (SB3 saves its ``state_dict``)."""
+    with its own ``train`` (or a switch that leaves the policy's own flag) keeps the walk. The mode only
+    toggles dropout and batch norm, which these MLPs lack, so no number changes (tests/test_train.py). The
+    list is kept on the policy and the function bound with ``MethodType``, so a deep copy of the policy
+    switches its own modules; the policy is not pickled with the model (SB3 saves its ``state_dict``)."""
     import torch
 
     walk = type(policy).set_training_mode
@@ -60,7 +60,8 @@ def mode_switch_when_changed(policy) -> None:
     walk(policy, start)
     # a plain list attribute, not a ModuleList: the state dict and module tree stay as SB3 built them
     object.__setattr__(policy, "_mode_followers", followers)
-    plain = all(type(m).train is torch.nn.Module.train for m in followers)
+    # the walk stays where a module has its own train() or the switch does not set the policy's own flag
+    plain = any(m is policy for m in followers) and all(type(m).train is torch.nn.Module.train for m in followers)
 
     def set_training_mode(self, mode: bool) -> None:
         if self.training == mode:
