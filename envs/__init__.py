@@ -8,15 +8,20 @@ registers its own.
 
 from __future__ import annotations
 
-from . import scara, uarm2
-from .arm_env import LATEST, VERSIONS, ArmEnv, ObsLayout
-from .disturbances import Disturbance, PaperDisturbance, RandomDisturbance, make_disturbance
-from .nominal import NominalModel
-from .params import SCARA, UARM2, ArmParams, Robot
-from .plans import Phase, quintic, quintic_profile, validate_plan
-from .scara import EPISODE_SECONDS, SCARAEnv
-from .task import PlanTable, Task, joint_vector, load_range
-from .uarm2 import CONFIGS, UArmIIEnv, paper_plan
+import robustarms.environment as _environment
+
+_environment.require_core()  # a Python without them: the message naming it, not a bare "No module named"
+_environment.import_mujoco()  # a MUJOCO_GL it accepts, before the domains import MuJoCo
+
+from . import scara, uarm2  # noqa: E402
+from .arm_env import LATEST, VERSIONS, ArmEnv, ObsLayout  # noqa: E402
+from .disturbances import Disturbance, PaperDisturbance, RandomDisturbance, make_disturbance  # noqa: E402
+from .nominal import NominalModel  # noqa: E402
+from .params import SCARA, UARM2, ArmParams, Robot  # noqa: E402
+from .plans import Phase, quintic, quintic_profile, validate_plan  # noqa: E402
+from .scara import EPISODE_SECONDS, SCARAEnv  # noqa: E402
+from .task import PlanTable, Task, joint_vector, load_range  # noqa: E402
+from .uarm2 import CONFIGS, UArmIIEnv, paper_plan  # noqa: E402
 
 UARM_IDS = uarm2.LATEST_IDS
 SCARA_ID = scara.ID

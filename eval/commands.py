@@ -24,11 +24,11 @@ from robustarms.arguments import (
     positive_int,
     seed,
 )
-from robustarms.baselines import policy_names
-from robustarms.envs.task_spec import TaskSpec
 from robustarms.seeds import TEST, VALIDATION
 
-from . import results
+# The environment `compare` runs when none is named (here, not in compare.py: building the parser imports only
+# the standard library, so that --help works in a Python without the core dependencies)
+DEFAULT_ENV = "robustarms/UArmII-APA-v1"
 
 
 def jsonable(v):
@@ -52,6 +52,8 @@ def command_line() -> str:
 
 
 def cmd_compare(args) -> int:
+    from robustarms.baselines import policy_names
+
     from .compare import compare, format_table
 
     check_writable(args.out, "--out", folder=True)
@@ -86,7 +88,9 @@ def cmd_eval(args) -> int:
         if k != "robustness_detail":
             print(f"{k:<{width}}  {v:.6g}" if isinstance(v, float) else f"{k:<{width}}  {v}")
     if args.json:
-        results.atomic_write(args.json, json.dumps(jsonable(row), indent=2) + "\n")
+        from .results import atomic_write
+
+        atomic_write(args.json, json.dumps(jsonable(row), indent=2) + "\n")
         print(f"wrote {args.json}")
     if args.video is not None:
         _eval_video(args)
@@ -180,6 +184,7 @@ def cmd_figures(args) -> int:
 
 
 def cmd_tune(args) -> int:
+    from robustarms.envs.task_spec import TaskSpec
 
     from .tune import SEARCH, store, tune
 
@@ -225,12 +230,13 @@ def cmd_site(args) -> int:
 
 def cmd_bench(args) -> int:
     from .bench import bench
+    from .results import atomic_write
 
     check_writable(args.out, "--out")
     check_distinct({"--out": args.out}, {"--leaderboard-meta": args.leaderboard_meta})
     out = bench(tiny=args.tiny, leaderboard_meta=args.leaderboard_meta, run_leaderboard=args.run_leaderboard,
                 progress=not args.quiet)
-    results.atomic_write(args.out, json.dumps(jsonable(out), indent=2) + "\n")
+    atomic_write(args.out, json.dumps(jsonable(out), indent=2) + "\n")
     print(f"{'environment':<28}{'steps/s':>12}")
     for k, v in out["env_steps_per_s"].items():
         print(f"{k:<28}{v:>12.0f}")
@@ -265,15 +271,13 @@ def kwarg_option(p) -> None:
                    help="environment keyword argument, repeatable (e.g. load=0.0, disturbance=paper)")
 
 
-def _add_compare(sub, names: str) -> None:
-    from .compare import DEFAULT_ENV
-
+def _add_compare(sub, names: str, policy_list) -> None:
     p = sub.add_parser("compare", help="several policies on one environment: table, compare.csv, figures",
                        formatter_class=HELP)
     p.add_argument("--env", default=DEFAULT_ENV, help="environment id")
     p.add_argument("--policies", default=None,
                    help=f"comma-separated names ({names}, a shipped agent's) or model paths (default: the registry's "
-                        f"defaults defined on --env: {','.join(policy_names(default=True, env_id=DEFAULT_ENV))} "
+                        f"defaults defined on --env: {policy_list(',', default=True, env_id=DEFAULT_ENV)} "
                         f"on {DEFAULT_ENV})")
     p.add_argument("--out", default="compare",
                    help="output folder; the results go into a subfolder named after the environment")
@@ -411,10 +415,11 @@ def _add_bench(sub) -> None:
     p.set_defaults(func=cmd_bench)
 
 
-def add_commands(sub) -> None:
-    """Add compare, eval, leaderboard, recipe, figures, tune, site and bench to the subparsers ``sub``."""
-    names = ", ".join(policy_names())
-    _add_compare(sub, names)
+def add_commands(sub, policy_list) -> None:
+    """Add compare, eval, leaderboard, recipe, figures, tune, site and bench to the subparsers ``sub``;
+    ``policy_list(sep=", ", **filters)`` gives the registered policies' names for the help texts."""
+    names = policy_list()
+    _add_compare(sub, names, policy_list)
     _add_eval(sub, names)
     _add_leaderboard(sub, names)
     _add_recipe(sub)

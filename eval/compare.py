@@ -11,6 +11,7 @@ from robustarms.baselines import policy_names
 from robustarms.envs.task_spec import TaskSpec
 
 from . import results
+from .commands import DEFAULT_ENV
 from .evaluate import check_episodes, tracking_and_l2
 from .load_policy import load_policy
 from .metrics import aggregate, columns, episode_metrics
@@ -19,7 +20,6 @@ from .provenance import utc_now, version
 from .robustness import CATEGORY_COLUMNS, robustness_suite
 from .worst_case import worst_case_gain
 
-DEFAULT_ENV = "robustarms/UArmII-APA-v1"
 TABLE = columns()  # every metric of the table
 
 

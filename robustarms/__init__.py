@@ -1,6 +1,9 @@
 """robustarms: Gymnasium environments of underactuated robot arms, their robust controllers, RL
 agents and an evaluation harness. Importing it registers the environment ids.
 
+In a Python that lacks a core dependency (see :mod:`robustarms.environment`) it registers nothing, so that
+``robustarms --help`` still works there; importing a subpackage then says what is missing and where.
+
 The subpackages live in the repository's top-level folders: ``robustarms.envs`` (envs/),
 ``robustarms.baselines`` (baselines/), ``robustarms.eval`` (eval/), ``robustarms.train`` (train/).
 """
@@ -15,10 +18,10 @@ from importlib import metadata as _metadata  # noqa: E402
 
 from robustarms import environment as _environment  # noqa: E402
 
-# before any subpackage imports MuJoCo: a MUJOCO_GL it accepts (numba's cache is settled by each kernel module)
-_environment.import_mujoco()
-
-import robustarms.envs  # noqa: E402,F401  (registers the ids)
+if not _environment.missing_core():
+    # before any subpackage imports MuJoCo: a MUJOCO_GL it accepts (numba's cache is settled by each kernel module)
+    _environment.import_mujoco()
+    import robustarms.envs  # noqa: F401  (registers the ids)
 
 try:
     __version__ = _metadata.version("robustarms")

@@ -9,14 +9,22 @@
 - **MUJOCO_GL.** MuJoCo reads it when it is imported and raises on a value it does not know, so a typo
   broke every command, even where nothing renders. :func:`import_mujoco` imports it with rendering
   disabled in that case; the value is checked where something renders (:func:`check_rendering`).
+- **A Python without the core dependencies** (robustarms run from its source folder, or under a Python other
+  than the one it was installed into). :func:`missing_core` finds which are absent without importing any;
+  ``import robustarms`` then registers nothing, so that the front door's ``--help`` still works (it needs only
+  the standard library), and :func:`require_core` refuses everything else with a message naming the Python.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import sys
 import tempfile
 import warnings
+
+# The modules of pyproject.toml's core dependencies (tests/test_reliability.py keeps the two lists equal)
+CORE_MODULES = ("gymnasium", "mujoco", "numpy", "scipy", "matplotlib", "tqdm", "yaml", "imageio", "numba")
 
 # MUJOCO_GL values Gymnasium's MuJoCo renderer accepts (it reads the variable at render time)
 GL_BACKENDS = ("egl", "osmesa", "glfw")
@@ -75,6 +83,31 @@ def import_mujoco():
         os.environ["MUJOCO_GL"] = value
 
 
+def missing_core() -> list[str]:
+    """The core dependencies' modules this Python cannot import (found, not imported: nothing heavy loads)."""
+    return [m for m in CORE_MODULES if importlib.util.find_spec(m) is None]
+
+
+def not_installed(what: str, name: str | None = None) -> ModuleNotFoundError:
+    """The error for a Python that lacks ``what`` (core dependencies of robustarms), naming that Python and
+    the install line for it."""
+    # not told apart by package metadata: a source folder's robustarms.egg-info reads as an install
+    return ModuleNotFoundError(
+        f"robustarms needs {what}, which this Python ({sys.executable}) lacks: robustarms' dependencies were "
+        f"not installed into it (robustarms was installed into another environment, installed with --no-deps, or "
+        f"is imported from a source folder on the path). Activate the environment robustarms was installed into, "
+        f"or install it here with its dependencies: `{sys.executable} -m pip install -e .` from the project folder",
+        name=name)
+
+
+def require_core() -> None:
+    """Refuse, with :func:`not_installed`'s message, a Python that lacks a core dependency."""
+    missing = missing_core()
+    if missing:
+        which = f"the core dependenc{'y' if len(missing) == 1 else 'ies'} {', '.join(missing)}"
+        raise not_installed(which, missing[0])
+
+
 def _mujoco_or_say_where():
     """A Python without MuJoCo is one the package's dependencies were not installed into (mujoco is a core
     dependency): seen (2026-12-21) as a bare "No module named 'mujoco'" where robustarms ran under a Python
@@ -85,13 +118,7 @@ def _mujoco_or_say_where():
     except ModuleNotFoundError as e:
         if e.name != "mujoco":
             raise
-        # not told apart by package metadata: a source folder's robustarms.egg-info reads as an install
-        raise ModuleNotFoundError(
-            f"robustarms needs MuJoCo (a core dependency, mujoco>=4.0,<5), and this Python ({sys.executable}) has none: "
-            f"robustarms' dependencies were not installed into it (robustarms was installed into another environment, "
-            f"installed with --no-deps, or is imported from a source folder on the path). Activate the environment "
-            f"robustarms was installed into, or install it here with its dependencies: `{sys.executable} -m pip install "
-            f"-e .` from the project folder", name="mujoco") from None
+        raise not_installed("MuJoCo (a core dependency, mujoco>=4.0,<5)", "mujoco") from None
     return mujoco
 
 

@@ -27,17 +27,22 @@ ROOT = Path(__file__).resolve().parents[1]
 A = "robustarms/UArmII-AAA-v1"
 TINY_HP = "default: {policy: MlpPolicy, n_steps: 64, batch_size: 64, n_epochs: 1, policy_kwargs: {net_arch: [8]}}\n"
 
+def _blocking(modules: tuple[str, ...]) -> str:
+    """Code that makes ``modules`` (and their submodules) unimportable and unfound in the child Python."""
+    return ("import sys, importlib.abc\n"
+            f"BLOCKED = {modules!r}\n"
+            "class Block(importlib.abc.MetaPathFinder):\n"
+            "    def find_spec(self, name, path=None, target=None):\n"
+            "        if name.split('.')[0] in BLOCKED:\n"
+            "            raise ModuleNotFoundError(f'No module named {name!r}')\n"
+            "sys.meta_path.insert(0, Block())\n"
+            "import importlib.util\n"
+            "_find = importlib.util.find_spec\n"
+            "importlib.util.find_spec = lambda n, *a: None if n.split('.')[0] in BLOCKED else _find(n, *a)\n")
+
+
 # A child Python in which stable_baselines3, torch and ray cannot be imported: the core install.
-NO_EXTRAS = ("import sys, importlib.abc\n"
-             "class Block(importlib.abc.MetaPathFinder):\n"
-             "    def find_spec(self, name, path=None, target=None):\n"
-             "        if name.split('.')[0] in ('stable_baselines3', 'torch', 'ray'):\n"
-             "            raise ModuleNotFoundError(f'No module named {name!r}')\n"
-             "sys.meta_path.insert(0, Block())\n"
-             "import importlib.util\n"
-             "_find = importlib.util.find_spec\n"
-             "importlib.util.find_spec = lambda n, *a: None if n.split('.')[0] in ('stable_baselines3', 'torch', 'ray') "
-             "else _find(n, *a)\n")
+NO_EXTRAS = _blocking(("stable_baselines3", "torch", "ray"))
 
 
 def _core_cli(argv: list[str], cwd) -> subprocess.CompletedProcess:
@@ -53,6 +58,57 @@ def test_building_the_cli_imports_no_extra():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=ROOT)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "[]"
+
+
+def test_the_core_modules_are_pyprojects_dependencies():
+    import tomllib
+
+    from robustarms.environment import CORE_MODULES
+
+    deps = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]["dependencies"]
+    names = [d.split(">")[0].split("<")[0].split("=")[0].split("[")[0].strip() for d in deps]
+    assert sorted({"pyyaml": "yaml"}.get(n, n) for n in names) == sorted(CORE_MODULES)
+
+
+def test_help_needs_only_the_standard_library_and_commands_say_where_to_install(tmp_path):
+    """In a Python without the core dependencies (robustarms run under another Python than the one it was
+    installed into): every --help works, and running anything says which Python lacks what, in one line."""
+    from robustarms.environment import CORE_MODULES
+
+    code = _blocking(CORE_MODULES + ("stable_baselines3", "torch", "ray")) + (
+        "import argparse, contextlib, io, json\n"
+        "from robustarms.cli import build_parser, main\n"
+        "sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))\n"
+        "helps = {}\n"
+        "for name in [None, *sub.choices]:\n"
+        "    out = io.StringIO()\n"
+        "    with contextlib.redirect_stdout(out), contextlib.suppress(SystemExit):\n"
+        "        main(['--help'] if name is None else [name, '--help'])\n"
+        "    helps[str(name)] = out.getvalue()\n"
+        "errors = {}\n"
+        "for stmt in ('import robustarms.envs', 'from robustarms.eval import load_policy'):\n"
+        "    try:\n"
+        "        exec(stmt)\n"
+        "    except ModuleNotFoundError as e:\n"
+        "        errors[stmt] = str(e)\n"
+        "loaded = sorted(m for m in sys.modules if m.split('.')[0] in BLOCKED)\n"
+        "print(json.dumps({'helps': helps, 'errors': errors, 'loaded': loaded, 'exe': sys.executable}))\n"
+        "sys.exit(main(sys.argv[1:]))\n")
+    done = subprocess.run([sys.executable, "-c", code, "compare", "--episodes", "1", "--out", str(tmp_path / "c")],
+                          capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    report = __import__("json").loads(done.stdout.splitlines()[-1])
+    assert report["loaded"] == []
+    assert len(report["helps"]) == 11
+    for name, text in report["helps"].items():
+        assert text.startswith("usage: robustarms") and "--help" in text, name
+    assert "this Python lacks gymnasium mujoco numpy" in report["helps"]["compare"]
+    assert set(report["errors"]) == {"import robustarms.envs", "from robustarms.eval import load_policy"}
+    for message in (*report["errors"].values(), done.stderr):
+        assert "robustarms needs the core dependencies gymnasium, mujoco, numpy" in message
+        assert f"{report['exe']} -m pip install -e ." in message
+    assert done.returncode == 2 and done.stderr.startswith("robustarms compare: error: ")
+    assert "Traceback" not in done.stderr and len(done.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "c").exists()
 
 
 def test_without_the_rl_extra_compare_runs_and_train_names_the_extra(tmp_path):

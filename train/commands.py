@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 from robustarms.arguments import HELP, check_address, positive_int, seed
-from robustarms.baselines import policy_names
 from robustarms.extras import require
 
 
@@ -54,8 +53,9 @@ def train_speed(tiny: bool):
     return train_steps_per_s(tiny)
 
 
-def add_commands(sub) -> None:
-    """Add train and sweep to the subparsers ``sub``."""
+def add_commands(sub, policy_list) -> None:
+    """Add train and sweep to the subparsers ``sub``; ``policy_list(sep=", ", **filters)`` gives the registered
+    policies' names for the help texts."""
     from . import ALGOS
 
     p = sub.add_parser("train", help="train a stable-baselines3 agent (PPO, SAC, TD3; residual over an analytic law)",
@@ -67,7 +67,7 @@ def add_commands(sub) -> None:
                         "file's n_timesteps")
     p.add_argument("--seed", type=seed, default=0, help="seed of the agent and of the training episodes")
     p.add_argument("--residual", default=None,
-                   help=f"learn a bounded residual over this registered policy ({', '.join(policy_names(residual_base=True))})")
+                   help=f"learn a bounded residual over this registered policy ({policy_list(residual_base=True)})")
     p.add_argument("--scale", type=float, default=None,
                    help="bound of the learned action, a fraction of the torque limits (default: the hyperparameter "
                         "file's residual_scale, else 0.2, with --residual; its action_scale, else 1, without)")

@@ -36,8 +36,6 @@ import itertools
 import os
 import shutil
 
-import yaml
-
 from robustarms.seeds import VALIDATION
 
 KEYS = {"algos", "envs", "seeds", "residual", "robust", "timesteps", "out", "leaderboard", "eval", "hyperparams",
@@ -47,6 +45,8 @@ EVAL_KEYS = {"episodes": int, "seed": int, "worst_case": bool, "robustness": boo
 
 
 def _read_yaml(path: str):
+    import yaml  # here, not above: the front door's parser reads this module's docstring with the standard library alone
+
     if not os.path.isfile(path):
         raise ValueError(f"sweep file {path!r} does not exist")
     try:
@@ -167,6 +167,8 @@ def prepare(spec: dict, refresh: bool = False) -> list[dict]:
     """The jobs, each planned (hyperparameters resolved and checked) and marked ``reuse`` when its run
     folder holds a finished model of the same configuration. A finished run of another configuration
     is refused unless ``refresh`` (then its folder is removed, only after every job has been checked)."""
+    import yaml
+
     from .train import plan, run_folder
 
     todo, stale = jobs(spec), []
