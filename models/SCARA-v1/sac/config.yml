@@ -1,6 +1,6 @@
 algo: sac
 env_id: robustarms/SCARA-v1
-seed: 0
+seed: 4
 timesteps: 1000000
 residual: null
 device: auto
@@ -12,6 +12,7 @@ normalize_obs: true
 features: error_fine
 progress_input: false
 action_repeat: 10
+nominal_fraction: 0.0
 reward:
   abs_weight: 0.01
   bonus_weight: 0.0
