@@ -8,7 +8,11 @@
 # so a SAC seed finishes on the machine it started on (one kept for the next session, as on 2026-12-21, will do).
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
-finished() { python "$here/finished.py" "$1"; }  # trained to its budget
+finished() {  # trained to its budget (finished.py: 0 yes, 1 no, anything else: it could not tell)
+  local rc=0; python "$here/finished.py" "$1" || rc=$?
+  [ "$rc" -le 1 ] || { echo "$0: $here/finished.py failed (exit $rc)" >&2; exit 2; }
+  return "$rc"
+}
 case "${1:-}" in
   save)
     run=${2:?save RUN}; run=${run%/}; algo=$(basename "$(dirname "$run")"); name=$(basename "$run")
