@@ -1,6 +1,7 @@
 """Exit 0 when every run folder named is trained to its budget (``train.json``'s steps at least
 ``config.yml``'s timesteps), 1 otherwise, 2 in a Python without robustarms' dependencies: the check
-``robustarms recipe ship`` makes (eval/recipes.py ``check_trained_to_budget``). A run stopped by a signal also writes a ``train.json``, at the steps it reached."""
+``robustarms recipe ship`` makes (eval/recipes.py ``check_trained_to_budget``). A run stopped by a signal
+also writes a ``train.json``, at the steps it reached."""
 
 import sys
 from pathlib import Path
