@@ -8,11 +8,17 @@ The subpackages live in the repository's top-level folders: ``robustarms.envs`` 
 ``robustarms.baselines`` (baselines/), ``robustarms.eval`` (eval/), ``robustarms.train`` (train/).
 """
 
+import os as _os
 from pkgutil import extend_path
 
 # Run from a source checkout with a non-editable install, this folder shadows the installed package:
 # find the subpackages wherever else a `robustarms` folder is on the path.
 __path__ = extend_path(__path__, __name__)
+# Run from a source checkout with nothing installed (only its folder on the path), the subpackages are the
+# checkout's top-level folders (pyproject's package-dir): looked for there last, after any installed copy.
+_root = _os.path.dirname(_os.path.dirname(_os.path.abspath(__file__)))
+if _os.path.isfile(_os.path.join(_root, "pyproject.toml")) and _os.path.isfile(_os.path.join(_root, "envs", "__init__.py")):
+    __path__.append(_root)
 
 from importlib import metadata as _metadata  # noqa: E402
 

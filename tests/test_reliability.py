@@ -70,12 +70,19 @@ def test_the_core_modules_are_pyprojects_dependencies():
     assert sorted({"pyyaml": "yaml"}.get(n, n) for n in names) == sorted(CORE_MODULES)
 
 
-def test_help_needs_only_the_standard_library_and_commands_say_where_to_install(tmp_path):
+@pytest.mark.parametrize("how", ["installed", "source folder"])
+def test_help_needs_only_the_standard_library_and_commands_say_where_to_install(tmp_path, how):
     """In a Python without the core dependencies (robustarms run under another Python than the one it was
-    installed into): every --help works, and running anything says which Python lacks what, in one line."""
+    installed into, or from its source folder alone: no site-packages, the checkout first on the path, so the
+    subpackages are its top-level folders): every --help works, and running anything says which Python lacks
+    what, in one line."""
     from robustarms.environment import CORE_MODULES
 
-    code = _blocking(CORE_MODULES + ("stable_baselines3", "torch", "ray")) + (
+    if how == "installed":
+        flags, start = [], _blocking(CORE_MODULES + ("stable_baselines3", "torch", "ray"))
+    else:  # -S: no site module, so neither the dependencies nor the editable install's finder
+        flags, start = ["-S"], f"import sys\nsys.path.insert(0, {str(ROOT)!r})\nBLOCKED = {CORE_MODULES!r}\n"
+    code = start + (
         "import argparse, contextlib, io, json\n"
         "from robustarms.cli import build_parser, main\n"
         "sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))\n"
@@ -94,7 +101,7 @@ def test_help_needs_only_the_standard_library_and_commands_say_where_to_install(
         "loaded = sorted(m for m in sys.modules if m.split('.')[0] in BLOCKED)\n"
         "print(json.dumps({'helps': helps, 'errors': errors, 'loaded': loaded, 'exe': sys.executable}))\n"
         "sys.exit(main(sys.argv[1:]))\n")
-    done = subprocess.run([sys.executable, "-c", code, "compare", "--episodes", "1", "--out", str(tmp_path / "c")],
+    done = subprocess.run([sys.executable, *flags, "-c", code, "compare", "--episodes", "1", "--out", str(tmp_path / "c")],
                           capture_output=True, text=True, cwd=tmp_path, timeout=300)
     report = __import__("json").loads(done.stdout.splitlines()[-1])
     assert report["loaded"] == []
