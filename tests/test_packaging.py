@@ -5,6 +5,7 @@ import os
 import subprocess
 import sys
 import sysconfig
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -18,7 +19,8 @@ def installed(tmp_path_factory):
     import setuptools
 
     # this environment's setuptools when it meets pyproject's build requirement (faster, offline), else pip's own
-    isolation = [] if int(setuptools.__version__.split(".")[0]) >= 68 else ["--use-pep517"]
+    (need,) = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["build-system"]["requires"]
+    isolation = [] if int(setuptools.__version__.split(".")[0]) >= int(need.split(">=")[1]) else ["--use-pep517"]
     build = subprocess.run([sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "-q", "-w", str(tmp / "dist"),
                             *(isolation or ["--no-build-isolation"])], capture_output=True, text=True)
     assert build.returncode == 0, build.stderr
