@@ -3,7 +3,8 @@
 #   experiments/recipe_runs/queue.sh OUT LOG ALGO:ENV_ID:SEED ...
 # A run trained to its budget (OUT/ALGO/<env>_<seed>/) is skipped; a partial one resumes from its newest
 # checkpoint (`--resume`, its wall kept by checkpoints/wall.json), so a queue killed with its machine
-# picks up where it stopped. Two queues side by side fill this machine's two cores (one torch thread each).
+# picks up where it stopped. Two queues side by side fill this machine's two cores (one torch thread each); a third
+# slows all three (README.md: 40.5k decisions/min in all against 59.8k for two).
 # Run it from a checkout that does not change while it trains (a clone of main at one commit): it trains with
 # that checkout's code (checkout_cli.py; PYTHONPATH does not do it, the subpackages live beside the package).
 set -u
