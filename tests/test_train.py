@@ -113,6 +113,29 @@ def test_an_off_policy_run_resumed_without_its_replay_buffer_refills_it_before_u
     assert resumed.num_timesteps == 170 and resumed._n_updates - updates == 20  # steps 151–170 only, one each
 
 
+def test_torch_threads_are_set_for_the_run_and_recorded_in_train_json_not_in_config(tmp_path):
+    """--torch-threads is where a run computes, not what it learns: train.json records it, config.yml does not
+    (so a resume at another count is not a changed recipe); a count below 1 is refused before any folder is made."""
+    import torch
+
+    before = torch.get_num_threads()
+    hp = tmp_path / "hp.yml"
+    hp.write_text("default: {policy: MlpPolicy, learning_starts: 50, batch_size: 32, policy_kwargs: {net_arch: [8]}}\n")
+    kw = dict(seed=0, out=str(tmp_path / "runs"), hyperparams=str(hp), progress=False, eval_freq=0, checkpoint_freq=100)
+    try:
+        with pytest.raises(ValueError, match="torch_threads must be an integer >= 1, found 0"):
+            train("sac", AAA, timesteps=100, torch_threads=0, **kw)
+        assert not (tmp_path / "runs").exists()
+        run = train("sac", AAA, timesteps=100, torch_threads=2, **kw)
+        assert torch.get_num_threads() == 2
+        assert json.loads((run / "train.json").read_text())["torch_threads"] == 2
+        assert "thread" not in (run / "config.yml").read_text()
+        run = train("sac", AAA, timesteps=150, resume=True, torch_threads=1, **kw)   # no --override needed
+        assert json.loads((run / "train.json").read_text())["torch_threads"] == 1 and torch.get_num_threads() == 1
+    finally:
+        torch.set_num_threads(before)
+
+
 def test_an_off_policy_resume_takes_the_checkpoint_with_its_replay_buffer_over_a_newer_model_without(tmp_path):
     """A run stopped by a signal (or extended past its end) has a model.zip newer than its last checkpoint and no
     buffer beside it; resuming there would start the buffer over. The checkpoint with its buffer is taken."""

@@ -15,7 +15,7 @@ def cmd_train(args) -> int:
     run = train(args.algo, args.env, args.timesteps, args.seed, args.residual, args.scale, args.device, args.out,
                 args.resume, args.checkpoint_freq, args.hyperparams, progress=not args.quiet, eval_freq=args.eval_freq,
                 eval_episodes=args.eval_episodes, robust=args.robust, override=args.override,
-                params=params)
+                params=params, torch_threads=args.torch_threads)
     print(f"trained {args.algo}{' residual over ' + args.residual if args.residual else ''} on {args.env}: {run}")
     return 0
 
@@ -88,6 +88,9 @@ def add_commands(sub, policy_list) -> None:
     p.add_argument("--params", "-params", nargs="+", default=None, metavar="KEY:VALUE",
                    help="hyperparameters over the file's entry, each value read as YAML (rl-baselines3-zoo's "
                         "-params): e.g. --params n_envs:8 train_freq:1 'policy_kwargs:{net_arch: [256, 256]}'")
+    p.add_argument("--torch-threads", type=positive_int, default=1,
+                   help="torch threads of this run (recorded in train.json; 1 suits the small MLPs and runs side by "
+                        "side; a lone run of 256x256 networks gains from 2)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_train)
 

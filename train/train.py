@@ -491,7 +491,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
           scale: float | None = None, device: str = "auto", out: str = "runs", resume: bool = False,
           checkpoint_freq: int = 10000, hyperparams: str | None = None, progress: bool = True,
           eval_freq: int = 50000, eval_episodes: int = 3, robust: bool = False, override: bool = False,
-          params: dict | None = None) -> Path:
+          params: dict | None = None, torch_threads: int = 1) -> Path:
     """Train (or resume) one agent; returns its run folder. Every ``eval_freq`` steps (0: only at the
     end) the agent is scored on ``eval_episodes`` fixed seeds into the run's learning curve
     (:mod:`.curves`). Everything is checked before a run folder is made; Ctrl-C saves the model as it
@@ -501,9 +501,11 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
     refused. ``resume`` refuses a configuration that differs from the stored one (the total steps
     aside) unless ``override``, which applies the new values to the loaded model. A finished run
     resumed with no new total is reported complete and left as it is. ``params`` are hyperparameters over
-    the file's entry (``--params``, :func:`parse_params`), resolved into ``config.yml`` like the file's."""
+    the file's entry (``--params``, :func:`parse_params`), resolved into ``config.yml`` like the file's.
+    ``torch_threads`` is where the run computes, not what it learns (only the order of float sums changes), so it
+    is recorded in ``train.json`` (the finishing process's), not in ``config.yml``."""
     for name, v, low in (("eval_freq", eval_freq, 0), ("eval_episodes", eval_episodes, 1),
-                         ("checkpoint_freq", checkpoint_freq, 1)):
+                         ("checkpoint_freq", checkpoint_freq, 1), ("torch_threads", torch_threads, 1)):
         if isinstance(v, bool) or not isinstance(v, int) or v < low:
             raise ValueError(f"{name} must be an integer >= {low}, found {v!r}")
     check_device(device)
@@ -519,11 +521,11 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
             return run
         _say_rounding(config)
         return _train(run, config, latest, changed if override else [], resume, checkpoint_freq, progress,
-                      eval_freq, eval_episodes)
+                      eval_freq, eval_episodes, torch_threads)
 
 
 def _train(run: Path, config: RunConfig, latest, override: list[str], resume: bool, checkpoint_freq: int,
-           progress: bool, eval_freq: int, eval_episodes: int) -> Path:
+           progress: bool, eval_freq: int, eval_episodes: int, torch_threads: int = 1) -> Path:
     algo, env_id, device = config.algo, config.env_id, config.device
     learning_starts = int(config.hyperparameters.get("learning_starts", SB3_LEARNING_STARTS))  # off-policy runs only
     if algo in ("sac", "td3") and config.timesteps <= learning_starts:
@@ -531,7 +533,9 @@ def _train(run: Path, config: RunConfig, latest, override: list[str], resume: bo
                       f"{learning_starts}; the run will make no gradient step", stacklevel=2)
     import torch
 
-    torch.set_num_threads(1)  # small MLPs: one thread is fastest, and parallel runs do not oversubscribe
+    # 1 by default: small MLPs gain nothing from more, and side-by-side runs do not oversubscribe; AAP-v1's 256x256
+    # SAC alone measured 10.2k decisions/min at 1 thread, 15.1k at 2 (docs/training.md)
+    torch.set_num_threads(torch_threads)
     venv = make_train_env(config)
     normalizing = config.normalizing
     if latest is not None and normalizing and latest[2] is not None:  # the statistics saved with that state
@@ -561,9 +565,9 @@ def _train(run: Path, config: RunConfig, latest, override: list[str], resume: bo
             model.learn(total_timesteps=config.timesteps - done, reset_num_timesteps=False, callback=callbacks,
                         tb_log_name="tb")
     except KeyboardInterrupt:  # keep what was learned: the saved state resumes from here
-        _finish(run, model, venv, config, normalizing, inputs, wall)
+        _finish(run, model, venv, config, normalizing, inputs, wall, torch_threads)
         raise
-    _finish(run, model, venv, config, normalizing, inputs, wall)
+    _finish(run, model, venv, config, normalizing, inputs, wall, torch_threads)
     return run
 
 
@@ -760,7 +764,8 @@ def _callbacks(config: RunConfig, run: Path, checkpoint_freq: int, buffers: bool
     return CallbackList(callbacks)
 
 
-def _finish(run: Path, model, venv, config: RunConfig, normalizing: bool, inputs, wall: _Wall) -> None:
+def _finish(run: Path, model, venv, config: RunConfig, normalizing: bool, inputs, wall: _Wall,
+            torch_threads: int = 1) -> None:
     """The run folder's end state: model, statistics, inputs, how to load it, and the wall time."""
     tmp = run / ".model.tmp.zip"
     model.save(tmp)
@@ -777,7 +782,7 @@ def _finish(run: Path, model, venv, config: RunConfig, normalizing: bool, inputs
     if residual or scale != 1.0:
         _atomic(run / "residual.json", json.dumps({"base": residual, "scale": scale}) + "\n")
     record = {"steps": int(model.num_timesteps), "wall_s": wall.now(), "resumed_from": wall.done,
-              "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+              "finished_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "torch_threads": torch_threads}
     if wall.prior is None:  # resumed from a checkpoint written before checkpoints recorded the wall
         record["wall_counts_from"] = wall.done
     _atomic(run / "train.json", json.dumps(record, indent=2))
