@@ -315,6 +315,7 @@ CLI = [  # argv (exit code 2, the message on stderr)
     (["train", "--algo", "ppo", "--env", A, "--eval-freq", "-1"], r"eval_freq must be an integer >= 0, found -1"),
     (["train", "--algo", "ppo", "--env", A, "--checkpoint-freq", "0"], r"argument --checkpoint-freq: expected an integer >= 1"),
     (["train", "--algo", "ppo", "--env", A, "--eval-episodes", "0"], r"argument --eval-episodes: expected an integer >= 1"),
+    (["train", "--algo", "ppo", "--env", A, "--torch-threads", "0"], r"argument --torch-threads: expected an integer >= 1"),
     (["sweep", "/nonexistent.yml"], r"sweep file '/nonexistent.yml' does not exist"),
     (["sweep", "examples/sweep.yml", "--backend", "spark"], r"unknown backend 'spark'; valid: local, ray"),
     (["sweep", "examples/sweep.yml", "--workers", "0"], r"argument --workers: expected an integer >= 1, found '0'"),
