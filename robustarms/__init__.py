@@ -1,8 +1,9 @@
 """robustarms: Gymnasium environments of underactuated robot arms, their robust controllers, RL
 agents and an evaluation harness. Importing it registers the environment ids.
 
-In a Python that lacks a core dependency (see :mod:`robustarms.environment`) it registers nothing, so that
-``robustarms --help`` still works there; importing a subpackage then says what is missing and where.
+In a Python that lacks a core dependency (see :mod:`robustarms.environment`) it registers no environment, so that
+``robustarms --help`` still works there; importing a subpackage, or ``gym.make`` of an id, then says what is
+missing and where.
 
 The subpackages live in the repository's top-level folders: ``robustarms.envs`` (envs/),
 ``robustarms.baselines`` (baselines/), ``robustarms.eval`` (eval/), ``robustarms.train`` (train/).
@@ -28,6 +29,8 @@ if not _environment.missing_core():
     # before any subpackage imports MuJoCo: a MUJOCO_GL it accepts (numba's cache is settled by each kernel module)
     _environment.import_mujoco()
     import robustarms.envs  # noqa: F401  (registers the ids)
+else:
+    _environment.register_refusals()  # gym.make then says what is missing (where Gymnasium itself imports)
 
 try:
     __version__ = _metadata.version("robustarms")

@@ -11,8 +11,9 @@
   disabled in that case; the value is checked where something renders (:func:`check_rendering`).
 - **A Python without the core dependencies** (robustarms run from its source folder, or under a Python other
   than the one it was installed into). :func:`missing_core` finds which are absent without importing any;
-  ``import robustarms`` then registers nothing, so that the front door's ``--help`` still works (it needs only
-  the standard library), and :func:`require_core` refuses everything else with a message naming the Python.
+  ``import robustarms`` then registers no environment, so that the front door's ``--help`` still works (it needs
+  only the standard library), and :func:`require_core` refuses everything else with a message naming the Python
+  (``gym.make`` of an id too, where Gymnasium itself imports: :func:`register_refusals`).
 """
 
 from __future__ import annotations
@@ -25,6 +26,12 @@ import warnings
 
 # The modules of pyproject.toml's core dependencies (tests/test_reliability.py keeps the two lists equal)
 CORE_MODULES = ("gymnasium", "mujoco", "numpy", "scipy", "matplotlib", "tqdm", "yaml", "imageio", "numba")
+
+# The ids envs/uarm2.py and envs/scara.py register (tests/test_reliability.py keeps the lists equal), named with the
+# standard library only: a Python with Gymnasium but without another core dependency registers them as refusals
+# (:func:`register_refusals`), so gym.make says what is missing, not Gymnasium's "Namespace robustarms not found".
+ENV_IDS = tuple(f"robustarms/UArmII-{c}-v{v}" for v in (0, 1) for c in ("AAA", "AAP", "APA", "PAA", "APP", "PAP", "PPA")
+                ) + ("robustarms/SCARA-v0", "robustarms/SCARA-v1")
 
 # MUJOCO_GL values Gymnasium's MuJoCo renderer accepts (it reads the variable at render time)
 GL_BACKENDS = ("egl", "osmesa", "glfw")
@@ -106,6 +113,25 @@ def require_core() -> None:
     if missing:
         which = f"the core dependenc{'y' if len(missing) == 1 else 'ies'} {', '.join(missing)}"
         raise not_installed(which, missing[0])
+
+
+def register_refusals() -> None:
+    """In a Python that lacks a core dependency but imports Gymnasium: register every id with an entry point that
+    refuses with :func:`require_core`'s message (where Gymnasium itself cannot be imported, nothing is registered)."""
+    try:
+        from gymnasium.envs.registration import register, registry
+    except ImportError:  # gymnasium is absent, or one of its own dependencies (numpy) is
+        return
+    for env_id in ENV_IDS:
+        if env_id not in registry:
+            register(id=env_id, entry_point="robustarms.environment:refuse_make")
+
+
+def refuse_make(**kwargs):
+    """The entry point of :func:`register_refusals`' ids: says which core dependency this Python lacks."""
+    require_core()
+    raise RuntimeError("robustarms registered its ids as refusals when a core dependency was missing; it is "
+                       "importable now: start a new Python")  # only if one was installed into this running Python
 
 
 def _mujoco_or_say_where():

@@ -70,6 +70,27 @@ def test_the_core_modules_are_pyprojects_dependencies():
     assert sorted({"pyyaml": "yaml"}.get(n, n) for n in names) == sorted(CORE_MODULES)
 
 
+def test_the_ids_named_for_a_python_without_the_core_are_the_ids_registered():
+    from robustarms.environment import ENV_IDS
+
+    assert sorted(ENV_IDS) == sorted(k for k in gym.registry if k.startswith("robustarms/"))
+
+
+def test_gym_make_in_a_python_with_gymnasium_but_without_mujoco_says_what_is_missing():
+    """Seen before the fix: `import robustarms` registered nothing there, so gym.make raised Gymnasium's
+    "Namespace robustarms not found", which points at a typo, not at the missing dependency."""
+    code = _blocking(("mujoco",)) + (
+        "import gymnasium as gym, robustarms\n"
+        "try:\n"
+        "    gym.make('robustarms/UArmII-PAP-v1', disturbance=False)\n"
+        "except ModuleNotFoundError as e:\n"
+        "    print('REFUSED', e)\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("REFUSED robustarms needs the core dependency mujoco, which this Python (")
+    assert "-m pip install -e ." in done.stdout
+
+
 @pytest.mark.parametrize("how", ["installed", "source folder"])
 def test_help_needs_only_the_standard_library_and_commands_say_where_to_install(tmp_path, how):
     """In a Python without the core dependencies (robustarms run under another Python than the one it was
