@@ -525,7 +525,7 @@ def train(algo: str, env_id: str, timesteps: int | None = None, seed: int = 0, r
 
 
 def _train(run: Path, config: RunConfig, latest, override: list[str], resume: bool, checkpoint_freq: int,
-           progress: bool, eval_freq: int, eval_episodes: int, torch_threads: int = 1) -> Path:
+           progress: bool, eval_freq: int, eval_episodes: int, torch_threads: int) -> Path:
     algo, env_id, device = config.algo, config.env_id, config.device
     learning_starts = int(config.hyperparameters.get("learning_starts", SB3_LEARNING_STARTS))  # off-policy runs only
     if algo in ("sac", "td3") and config.timesteps <= learning_starts:
@@ -765,7 +765,7 @@ def _callbacks(config: RunConfig, run: Path, checkpoint_freq: int, buffers: bool
 
 
 def _finish(run: Path, model, venv, config: RunConfig, normalizing: bool, inputs, wall: _Wall,
-            torch_threads: int = 1) -> None:
+            torch_threads: int) -> None:
     """The run folder's end state: model, statistics, inputs, how to load it, and the wall time."""
     tmp = run / ".model.tmp.zip"
     model.save(tmp)
