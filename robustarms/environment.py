@@ -27,10 +27,11 @@ import warnings
 # The modules of pyproject.toml's core dependencies (tests/test_reliability.py keeps the two lists equal)
 CORE_MODULES = ("gymnasium", "mujoco", "numpy", "scipy", "matplotlib", "tqdm", "yaml", "imageio", "numba")
 
-# The ids envs/uarm2.py and envs/scara.py register (tests/test_reliability.py keeps the lists equal), named with the
-# standard library only: a Python with Gymnasium but without another core dependency registers them as refusals
-# (:func:`register_refusals`), so gym.make says what is missing, not Gymnasium's "Namespace robustarms not found".
-ENV_IDS = tuple(f"robustarms/UArmII-{c}-v{v}" for v in (0, 1) for c in ("AAA", "AAP", "APA", "PAA", "APP", "PAP", "PPA")
+# Every id envs/uarm2.py and envs/scara.py register, all versions (``robustarms.envs.ALL_IDS``; not ``envs.ENV_IDS``,
+# the newest only; tests/test_reliability.py keeps them equal), named with the standard library only: a Python with
+# Gymnasium but without another core dependency registers them as refusals (:func:`register_refusals`), so gym.make
+# says what is missing, not Gymnasium's "Namespace robustarms not found".
+REGISTERED_IDS = tuple(f"robustarms/UArmII-{c}-v{v}" for v in (0, 1) for c in ("AAA", "AAP", "APA", "PAA", "APP", "PAP", "PPA")
                 ) + ("robustarms/SCARA-v0", "robustarms/SCARA-v1")
 
 # MUJOCO_GL values Gymnasium's MuJoCo renderer accepts (it reads the variable at render time)
@@ -122,7 +123,7 @@ def register_refusals() -> None:
         from gymnasium.envs.registration import register, registry
     except ImportError:  # gymnasium is absent, or one of its own dependencies (numpy) is
         return
-    for env_id in ENV_IDS:
+    for env_id in REGISTERED_IDS:
         if env_id not in registry:
             register(id=env_id, entry_point="robustarms.environment:refuse_make")
 

@@ -71,9 +71,10 @@ def test_the_core_modules_are_pyprojects_dependencies():
 
 
 def test_the_ids_named_for_a_python_without_the_core_are_the_ids_registered():
-    from robustarms.environment import ENV_IDS
+    import robustarms.envs as E
+    from robustarms.environment import REGISTERED_IDS
 
-    assert sorted(ENV_IDS) == sorted(k for k in gym.registry if k.startswith("robustarms/"))
+    assert sorted(REGISTERED_IDS) == sorted(E.ALL_IDS) == sorted(k for k in gym.registry if k.startswith("robustarms/"))
 
 
 def test_gym_make_in_a_python_with_gymnasium_but_without_mujoco_says_what_is_missing():
