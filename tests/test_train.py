@@ -664,13 +664,13 @@ def test_a_robust_sweep_plans_the_robust_kind_and_scores_on_validation_seeds(tmp
 
 
 def _with_and_without(tmp_path, algo, monkeypatch, speed_up: str, off, env: str = AAA, extra_hp: str = ""):
-    """The same tiny run (256 steps, seed 0) with ``train/train.py``'s ``speed_up`` and with it replaced by
+    """The same tiny run (256 steps, seed 0) with ``train/speedups.py``'s ``speed_up`` and with it replaced by
     ``off`` (``extra_hp``: more of the hyperparameter entry): both models after asserting their networks
     bitwise equal after the same gradient steps."""
     import stable_baselines3 as sb3
     import torch
 
-    import robustarms.train.train as T
+    import robustarms.train.speedups as S
 
     extra = "n_steps: 64, n_epochs: 2" if algo == "ppo" else "learning_starts: 50"
     hp = tmp_path / "hp.yml"
@@ -678,7 +678,7 @@ def _with_and_without(tmp_path, algo, monkeypatch, speed_up: str, off, env: str 
     kw = dict(seed=0, hyperparams=str(hp), progress=False, eval_freq=0, eval_episodes=1)
     cls = getattr(sb3, algo.upper())
     fast = cls.load(train(algo, env, timesteps=256, out=str(tmp_path / "fast"), **kw) / "model.zip", device="cpu")
-    monkeypatch.setattr(T, speed_up, off)
+    monkeypatch.setattr(S, speed_up, off)  # apply_all, which train calls, looks it up there
     plain = cls.load(train(algo, env, timesteps=256, out=str(tmp_path / "plain"), **kw) / "model.zip", device="cpu")
     assert fast._n_updates == plain._n_updates > 0
     pa, pb = (torch.cat([p.detach().flatten() for p in m.policy.parameters()]) for m in (fast, plain))
@@ -701,7 +701,7 @@ def test_mode_switches_only_when_the_mode_changes_and_train_bitwise_as_before(tm
     """The speed-up (``set_training_mode`` acts only on a change, setting the flags SB3's walk would set)
     changes no number: the same run with it and without ends with bitwise equal networks; and the patched
     switch leaves every module in the mode asked for (the target networks in eval mode), without the walk."""
-    from robustarms.train.train import mode_switch_when_changed
+    from robustarms.train.speedups import mode_switch_when_changed
 
     fast, _ = _with_and_without(tmp_path, algo, monkeypatch, "mode_switch_when_changed", lambda policy: None)
     policy = fast.policy
@@ -723,7 +723,7 @@ def test_mode_switch_keeps_the_walk_for_a_module_with_its_own_train():
     """A module that overrides ``train`` (it may do more than set its flag) is switched by SB3's walk."""
     import torch
 
-    from robustarms.train.train import mode_switch_when_changed
+    from robustarms.train.speedups import mode_switch_when_changed
 
     seen = []
 
@@ -792,3 +792,15 @@ def test_one_row_statistics_equal_sb3s_bitwise_and_the_copies_are_independent():
     obs = _ObsCopiedByArray({None: np.zeros((1, 2))})
     copy.deepcopy(obs)[None][0, 0] = 5.0
     assert obs[None][0, 0] == 0.0
+
+
+def test_the_training_bench_times_the_speed_ups_that_train_applies(monkeypatch):
+    """``train_steps_per_s`` (train/bench.py) measures what ``robustarms train`` runs: its models get
+    train/speedups.py's ``apply_all`` (before 2026-12-24 they did not, so the bench timed SB3's plain path)."""
+    import robustarms.train.bench as B
+    import robustarms.train.speedups as S
+
+    seen, original = [], S.apply_all
+    monkeypatch.setattr(S, "apply_all", lambda model, venv: seen.append(model) or original(model, venv))
+    assert B.train_rate("sac", "dummy", 32) > 0
+    assert len(seen) == 1 and seen[0].critic.optimizer.param_groups[0]["foreach"] is True

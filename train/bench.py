@@ -3,7 +3,8 @@
 Registered as the ``train_steps_per_s`` section of ``robustarms bench`` (``bench.json``): for each
 algorithm, the shipped hyperparameters with the same samples per update, laid out as few envs ×
 many steps on ``DummyVecEnv`` and many envs × few steps on the batched env (PPO 4 × 1024 against
-64 × 64; SAC and TD3 1 env against 8), one torch thread, measured in one run.
+64 × 64; SAC and TD3 1 env against 8), one torch thread, with train/speedups.py's speed-ups applied as
+``robustarms train`` applies them, measured in one run.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ def train_rate(algo: str, kind: str, steps: int) -> float:
     import stable_baselines3 as sb3
     import torch
 
+    from .speedups import apply_all
     from .train import make_train_env, plan
 
     torch.set_num_threads(1)
@@ -34,6 +36,7 @@ def train_rate(algo: str, kind: str, steps: int) -> float:
         hp["learning_starts"] = min(hp["learning_starts"], 200)
     venv = make_train_env(config, n_envs, vec_env="batched" if kind == "batched" else "dummy")
     model = getattr(sb3, algo.upper())(env=venv, seed=0, device="cpu", verbose=0, **hp)
+    apply_all(model, venv)
     warm = n_envs * hp.get("n_steps", 1) if algo == "ppo" else 400
     model.learn(warm)
     start = time.perf_counter()

@@ -135,3 +135,11 @@ def lean_bookkeeping(venv) -> None:
         if not isinstance(v, VecEnvWrapper):
             return
         v = v.venv
+
+
+def apply_all(model, venv) -> None:
+    """Every speed-up here, on a model and its training VecEnv chain: what ``train`` runs, new or resumed, and what
+    ``train_steps_per_s`` (train/bench.py) measures, so the bench times the code that trains."""
+    multi_tensor_updates(model)
+    mode_switch_when_changed(model.policy)
+    lean_bookkeeping(venv)

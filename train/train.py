@@ -44,7 +44,7 @@ from .shaping import (
     check_nominal_fraction,
     check_reward,
 )
-from .speedups import lean_bookkeeping, mode_switch_when_changed, multi_tensor_updates
+from .speedups import apply_all as apply_speedups
 
 SB3_LEARNING_STARTS = 100  # SB3's default for SAC and TD3
 HYPERPARAMS = Path(__file__).with_name("hyperparams")
@@ -545,9 +545,7 @@ def _train(run: Path, config: RunConfig, latest, override: list[str], resume: bo
     custom = _overrides(config, override)
     model = (_load_model(algo, latest[1], venv, device, run, learning_starts, custom) if latest
              else _new_model(algo, config, venv, run))
-    multi_tensor_updates(model)
-    mode_switch_when_changed(model.policy)
-    lean_bookkeeping(venv)
+    apply_speedups(model, venv)
     for k, v in custom.items():  # config.yml records these: check that the model took them
         if isinstance(v, (int, float)) and getattr(model, k, v) != v:
             raise ValueError(f"--override: {algo} did not take {k}={v!r} (it kept {getattr(model, k)!r})")
