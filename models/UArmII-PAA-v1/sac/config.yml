@@ -1,6 +1,6 @@
 algo: sac
 env_id: robustarms/UArmII-PAA-v1
-seed: 0
+seed: 3
 timesteps: 2000000
 residual: null
 device: auto
@@ -10,6 +10,9 @@ action_noise_std: null
 normalize_reward: true
 normalize_obs: true
 features: error_fine
+progress_input: true
+action_repeat: 1
+nominal_fraction: 0.0
 reward:
   abs_weight: 0.01
   bonus_weight: 0.0
