@@ -29,9 +29,11 @@ def rate(algo: str, kind: str, fast: bool) -> float:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--repeats", type=int, default=5, help="measurements of each arm (>= 1; the medians are over them)")
     p.add_argument("--out", default=None)
     a = p.parse_args(argv)
+    if a.repeats < 1:
+        p.error(f"--repeats must be >= 1, found {a.repeats}")
     runs = {arm: {algo: {kind: [] for kind in B.LAYOUTS[algo]} for algo in B.LAYOUTS} for arm in ("plain", "fast")}
     for i in range(a.repeats):  # interleaved per measurement, the order flipped each repeat: drift hits both arms
         for algo in B.LAYOUTS:
