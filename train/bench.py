@@ -44,11 +44,16 @@ def train_rate(algo: str, kind: str, steps: int) -> float:
     return (model.num_timesteps - warm) / (time.perf_counter() - start)
 
 
+def bench_steps(algo: str, tiny: bool = False) -> int:
+    """The env steps ``train_steps_per_s`` times for ``algo`` (``tiny``: the smoke size)."""
+    return (256 if algo == "ppo" else 64) if tiny else (3 * 4096 if algo == "ppo" else 2000)
+
+
 def train_steps_per_s(tiny: bool = False) -> dict:
     """``{algo: {"dummy": steps/s, "batched": steps/s, "speed_up": batched/dummy}}``."""
     out = {}
     for algo in LAYOUTS:
-        steps = (256 if algo == "ppo" else 64) if tiny else (3 * 4096 if algo == "ppo" else 2000)
+        steps = bench_steps(algo, tiny)
         d, b = train_rate(algo, "dummy", steps), train_rate(algo, "batched", steps)
         out[algo] = {"dummy": d, "batched": b, "speed_up": b / d}
     return out

@@ -22,7 +22,7 @@ def rate(algo: str, kind: str, fast: bool) -> float:
     if not fast:
         S.apply_all = lambda model, venv: None
     try:
-        return B.train_rate(algo, kind, 3 * 4096 if algo == "ppo" else 2000)  # train_steps_per_s's sizes
+        return B.train_rate(algo, kind, B.bench_steps(algo))
     finally:
         S.apply_all = original
 
