@@ -60,6 +60,34 @@ def _summary(out: list[dict], label: str) -> str:
             f"recipe seeds below the preview 0..5: {[below.count(k) for k in range(6)]}")
 
 
+def groups(rows: list[dict]) -> dict[str, list[dict]]:
+    """The previews with their recipe's configuration, split as docs/seeds.md's table splits them."""
+    same = [r for r in rows if int(r["same_config"])]
+    return {"plain ppo / sac": [r for r in same if r["policy"] in ("ppo", "sac")],
+            "residual": [r for r in same if r["policy"] not in ("ppo", "sac")]}
+
+
+def flattered(rows: list[dict]) -> tuple[int, float]:
+    """How many previews had a lower test RMS than four or five of their recipe's five seeds, and the binomial
+    tail of that many or more were each preview one more draw (probability 2/6 per preview)."""
+    from scipy.stats import binom
+
+    k = sum(int(r["rms_error_deg_seeds_below_preview"]) <= 1 for r in rows)
+    return k, float(binom.sf(k - 1, len(rows), 1 / 3))
+
+
+def markdown_rows(rows: list[dict]) -> list[str]:
+    """docs/seeds.md's table rows: per group the previews per bin of recipe seeds below them, and how many
+    previews' RMS lies inside the recipe's interval."""
+    lines = []
+    for label, group in groups(rows).items():
+        below = [int(r["rms_error_deg_seeds_below_preview"]) for r in group]
+        inside = sum(int(r["rms_error_deg_preview_in_interval"]) for r in group)
+        lines.append(f"| {label} ({len(group)}) | " + " | ".join(str(below.count(k)) for k in range(6))
+                     + f" | {inside} of {len(group)} |")
+    return lines
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default=str(ROOT / "experiments" / "preview_check" / "previews.csv"))
@@ -95,6 +123,10 @@ def main() -> None:
     print(_summary(same, "of them the same configuration"))
     print(_summary([r for r in same if r["policy"] in ("ppo", "sac")], "  plain ppo/sac"))
     print(_summary([r for r in same if r["policy"] not in ("ppo", "sac")], "  residual"))
+    print("docs/seeds.md's table rows:", *markdown_rows(out), sep="\n")
+    for label, group in groups(out).items():
+        k, tail = flattered(group)
+        print(f"{label}: lower than four or five recipe seeds in {k} of {len(group)}, binomial tail {tail:.3g}")
     print(f"wrote {args.out} ({len(out)} recipes with a preview at the recipe's settings)")
 
 
