@@ -5,6 +5,7 @@ After a recipe ships: `python experiments/preview_check/previews.py` (it prints 
 edit docs/seeds.md's table and sentences and the README preamble to match."""
 
 import csv
+import functools
 import importlib.util
 import json
 import re
@@ -17,6 +18,7 @@ CSV = ROOT / "experiments" / "preview_check" / "previews.csv"
 WORDS = "zero one two three four five six seven eight nine ten eleven twelve thirteen fourteen fifteen sixteen".split()
 
 
+@functools.cache
 def _previews():
     spec = importlib.util.spec_from_file_location("previews", ROOT / "experiments" / "preview_check" / "previews.py")
     module = importlib.util.module_from_spec(spec)
@@ -66,8 +68,9 @@ def test_docs_seeds_md_keeps_the_counts_of_previews_csv():
 
 
 def test_the_readme_preamble_keeps_the_plain_previews_count():
-    plain = _previews().groups(_rows())["plain ppo / sac"]
-    k, _ = _previews().flattered(plain)
+    previews = _previews()
+    plain = previews.groups(_rows())["plain ppo / sac"]
+    k, _ = previews.flattered(plain)
     said = re.search(r"of the (\w+) plain PPO/SAC previews since replaced by their recipes, (\w+) had a lower test RMS "
                      r"than four or five", _flat(ROOT / "README.md"))
     assert said and said.groups() == (WORDS[len(plain)], WORDS[k])

@@ -118,11 +118,10 @@ def main() -> None:
               f"recipe {r['rms_error_deg_recipe']:.3g} [{r['rms_error_deg_lo']:.3g}, {r['rms_error_deg_hi']:.3g}] "
               f"seeds {r['rms_error_deg_seed_min']:.3g}-{r['rms_error_deg_seed_max']:.3g} "
               f"({r['rms_error_deg_seeds_below_preview']} of {r['rms_error_deg_seeds']} below)")
-    same = [r for r in out if r["same_config"]]
     print(_summary(out, "recipes with a preview"))
-    print(_summary(same, "of them the same configuration"))
-    print(_summary([r for r in same if r["policy"] in ("ppo", "sac")], "  plain ppo/sac"))
-    print(_summary([r for r in same if r["policy"] not in ("ppo", "sac")], "  residual"))
+    print(_summary([r for r in out if r["same_config"]], "of them the same configuration"))
+    for label, group in groups(out).items():
+        print(_summary(group, f"  {label}"))
     print("docs/seeds.md's table rows:", *markdown_rows(out), sep="\n")
     for label, group in groups(out).items():
         k, tail = flattered(group)
