@@ -74,6 +74,11 @@ def findings(rows: list[dict]) -> list[dict]:
     return out
 
 
+def _count(n: int, noun: str) -> str:
+    """``1 recipe``, ``2 recipes``: the summary counts one of a kind once the others are shipped."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
 def summary(rows: list[dict], found: list[dict] | None = None) -> str:
     """The findings in a few sentences, counted from the rows (so that no number in the prose goes stale);
     ``found``: :func:`findings` of ``rows`` where the caller has it."""
@@ -87,8 +92,8 @@ def summary(rows: list[dict], found: list[dict] | None = None) -> str:
     by = {what: Counter(f["verdict"] for f in ranked if f["number"] == what) for _, what, _ in NUMBERS}
     per = "; ".join(f"{what}: {c['classical']} classical, {c['learned']} learned, {c['overlap']} overlap"
                     for what, c in by.items())
-    return (f"The v1 rows: {len(v1)}, of which {len(learned)} learned ({len(recipes)} recipes of >= 5 training seeds, "
-            f"{len(learned) - len(recipes)} single-seed previews). Ids with a learned recipe: "
+    return (f"The v1 rows: {len(v1)}, of which {len(learned)} learned ({_count(len(recipes), 'recipe')} of >= 5 training seeds, "
+            f"{_count(len(learned) - len(recipes), 'single-seed preview')}). Ids with a learned recipe: "
             f"{', '.join(with_recipe) or 'none yet'}. Of their {len(ranked)} (id, number) comparisons the best classical "
             f"row is better with the intervals apart in {count['classical']}, the best learned recipe in "
             f"{count['learned']}, and the intervals overlap in {count['overlap']} ({per}).\n")

@@ -293,9 +293,11 @@ def walls_markdown(rows: list[dict]) -> str:
     done = sum(r["wall_s"] for r in rows if r["measured"])
     left = sum(r["wall_s"] or 0.0 for r in rows if not r["measured"])
     n_done = sum(r["measured"] for r in rows)
-    lines += ["", f"Recipes trained: {n_done} of {len(rows)}, {done / 3600:.1f} h measured; the {len(rows) - n_done} "
-                  f"previews' recipes ≈ {left / 3600:.1f} h more (estimated); the whole set ≈ {(done + left) / 3600:.1f} h "
-                  f"of one process, ≈ {(done + left) / 7200:.1f} h with two runs side by side."]
+    n_left = len(rows) - n_done
+    rest = ("" if n_left == 0 else f"the {n_left} " + ("preview's recipe" if n_left == 1 else "previews' recipes")
+            + f" ≈ {left / 3600:.1f} h more (estimated); ")
+    lines += ["", f"Recipes trained: {n_done} of {len(rows)}, {done / 3600:.1f} h measured; {rest}the whole set ≈ "
+                  f"{(done + left) / 3600:.1f} h of one process, ≈ {(done + left) / 7200:.1f} h with two runs side by side."]
     return "\n".join(lines) + "\n"
 
 

@@ -42,7 +42,7 @@ def test_the_summary_counts_what_the_table_says():
     rows = [_row("pid", "baseline", 0.02, 0.018, 0.022), _row("ppo", "rl", 0.001, 0.0009, 0.0011, 1, 1),
             _row("sac", "rl", 0.5, 0.4, 0.6, 5)]
     text = findings.summary(rows)
-    assert "The v1 rows: 3, of which 2 learned (1 recipes of >= 5 training seeds, 1 single-seed previews)" in text
+    assert "The v1 rows: 3, of which 2 learned (1 recipe of >= 5 training seeds, 1 single-seed preview)" in text
     assert "Ids with a learned recipe: UArmII-AAA-v1." in text
     # only RMS has numbers in these rows: the other four numbers have no row on either side
     assert "Of their 1 (id, number) comparisons the best classical row is better with the intervals apart in 1" in text

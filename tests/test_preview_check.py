@@ -71,8 +71,8 @@ def test_the_readme_preamble_keeps_the_plain_previews_count():
     previews = _previews()
     plain = previews.groups(_rows())["plain ppo / sac"]
     k, _ = previews.flattered(plain)
-    said = re.search(r"of the (\w+) plain PPO/SAC previews since replaced by their recipes, (\w+) had a lower test RMS "
-                     r"than four or five", _flat(ROOT / "README.md"))
+    said = re.search(r"of the (\w+) plain PPO/SAC previews since replaced by recipes of their configuration, (\w+) had "
+                     r"a lower test RMS than four or five", _flat(ROOT / "README.md"))
     assert said and said.groups() == (WORDS[len(plain)], WORDS[k])
 
 

@@ -148,7 +148,10 @@ def test_recipe_walls_sum_a_recipe_s_seeds_and_estimate_a_preview_as_five_runs_a
     text = recipes.walls_markdown(list(got.values()))
     assert f"Recipes trained: 1 of 2, {sum(walls) / 3600:.1f} h measured" in text
     assert f"the whole set ≈ {(sum(walls) + 5 * walls[0]) / 3600:.1f} h" in text
+    assert f"the 1 preview's recipe ≈ {5 * walls[0] / 3600:.1f} h more (estimated)" in text
     assert "undercount" not in text and "the recipe's" not in text
+    done = recipes.walls_markdown([got["ppo"]])  # every recipe trained: no estimate left to state
+    assert "Recipes trained: 1 of 1" in done and "estimated" not in done
     # a preview stopped before its planned total is scaled to it: its recipe trains every seed to the end
     sac = models / "UArmII-AAA-v1" / "sac" / "train.json"
     planned = yaml.safe_load((runs[0] / "config.yml").read_text())["timesteps"]

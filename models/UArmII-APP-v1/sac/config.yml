@@ -1,7 +1,7 @@
 algo: sac
 env_id: robustarms/UArmII-APP-v1
-seed: 0
-timesteps: 1500000
+seed: 2
+timesteps: 1100000
 residual: null
 device: auto
 n_envs: 1
