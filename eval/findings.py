@@ -75,7 +75,8 @@ def findings(rows: list[dict]) -> list[dict]:
 
 
 def _count(n: int, noun: str) -> str:
-    """``1 recipe``, ``2 recipes``: the summary counts one of a kind once the others are shipped."""
+    """``1 recipe``, ``2 recipes``: a count with its noun in the number it takes (one preview is left once the
+    rest are recipes)."""
     return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
