@@ -101,14 +101,18 @@ def summary(rows: list[dict], found: list[dict] | None = None) -> str:
 
 
 def to_markdown(rows: list[dict]) -> str:
+    """The summary and the table; the preview column only while some id has a single-seed preview (once every
+    learned row is a recipe it would be a column of dashes)."""
     found = findings(rows)
-    lines = [summary(rows, found), "| id | number | best classical row | best learned recipe | better (95 % intervals "
-             "apart) | best single-seed preview (not ranked) |", "|---|---|---|---|---|---|"]
+    previews = any(f["preview"] for f in found)
+    head = ["id", "number", "best classical row", "best learned recipe", "better (95 % intervals apart)"]
+    head += ["best single-seed preview (not ranked)"] if previews else []
+    lines = [summary(rows, found), "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for f in found:
-        c = _cell(f["classical"], f["column"]) if f["classical"] else "–"
-        l_ = _cell(f["learned"], f["column"]) if f["learned"] else "–"
-        p = _cell(f["preview"], f["column"]) if f["preview"] else "–"
-        lines.append(f"| {f['env_id'].split('/')[-1]} | {f['number']} | {c} | {l_} | {f['verdict']} | {p} |")
+        cells = [f["env_id"].split("/")[-1], f["number"], _cell(f["classical"], f["column"]) if f["classical"] else "–",
+                 _cell(f["learned"], f["column"]) if f["learned"] else "–", f["verdict"]]
+        cells += [_cell(f["preview"], f["column"]) if f["preview"] else "–"] if previews else []
+        lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 

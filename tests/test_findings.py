@@ -30,6 +30,13 @@ def test_the_best_of_each_side_is_compared_and_a_preview_is_never_ranked():
     table = findings.to_markdown(rows)
     assert ("| UArmII-AAA-v1 | RMS error (°) | `pid`: 0.02 [0.018, 0.022] | `sac`, 5 seeds: 0.5 [0.4, 0.6] | classical "
             "| `ppo`, 1 seed: 0.001 [0.0009, 0.0011] |") in table
+    # without a preview the table has no preview column: it would be dashes on every line
+    lines = findings.to_markdown([rows[1], rows[3]]).splitlines()
+    header = next(i for i, line in enumerate(lines) if line.startswith("| id |"))
+    assert lines[header] == ("| id | number | best classical row | best learned recipe | better (95 % intervals apart) |")
+    assert lines[header + 1] == "|---|---|---|---|---|"
+    assert ("| UArmII-AAA-v1 | RMS error (°) | `pid`: 0.02 [0.018, 0.022] | `sac`, 5 seeds: 0.5 [0.4, 0.6] | classical |"
+            in lines)
 
 
 def test_a_number_without_an_interval_counts_as_its_point():
