@@ -52,7 +52,7 @@ def verdict(classical: dict, learned: dict, column: str, larger: bool) -> str:
 def _cell(row: dict, column: str) -> str:
     v, lo, hi = span(row, column)
     n = int(_f(row, "n_seeds")) if not math.isnan(_f(row, "n_seeds")) else 1
-    seeds = (f", {n} seed{'s' if n != 1 else ''}") if row["kind"] in AGENT_KINDS else ""
+    seeds = f", {_count(n, 'seed')}" if row["kind"] in AGENT_KINDS else ""
     interval = "" if lo == hi == v else f" [{lo:.3g}, {hi:.3g}]"
     return f"`{row['policy']}`{seeds}: {v:.3g}{interval}"
 
@@ -109,9 +109,8 @@ def to_markdown(rows: list[dict]) -> str:
     head += ["best single-seed preview (not ranked)"] if previews else []
     lines = [summary(rows, found), "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for f in found:
-        cells = [f["env_id"].split("/")[-1], f["number"], _cell(f["classical"], f["column"]) if f["classical"] else "–",
-                 _cell(f["learned"], f["column"]) if f["learned"] else "–", f["verdict"]]
-        cells += [_cell(f["preview"], f["column"]) if f["preview"] else "–"] if previews else []
+        side = [_cell(f[k], f["column"]) if f[k] else "–" for k in ("classical", "learned", "preview")]
+        cells = [f["env_id"].split("/")[-1], f["number"], side[0], side[1], f["verdict"]] + (side[2:] if previews else [])
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
