@@ -2,7 +2,8 @@
 and the README keep by hand about it (how often a single-seed preview flattered its recipe) are its counts.
 
 After a recipe ships: `python experiments/preview_check/previews.py` (it prints the table rows and counts), then
-edit docs/seeds.md's table and sentences and the README preamble to match."""
+edit docs/seeds.md's table and sentences and the README preamble to match; docs/training.md and the README's
+sentence above the findings table say which agents are still previews."""
 
 import csv
 import functools
@@ -82,3 +83,24 @@ def test_docs_seeds_md_keeps_the_measured_wall_of_the_recipes_that_replaced_a_pr
         encoding="utf-8"))["train_wall_s"].values()) for r in rows) / 3600
     said = re.search(r"over the (\d+) recipes that replaced a preview, .*?; ([\d.]+) h measured against", doc)
     assert said and int(said[1]) == len(rows) and float(said[2]) == pytest.approx(hours, abs=0.05)
+
+
+def _still_previews() -> tuple[int, list[str]]:
+    """How many learned agents are shipped, and which of them are still single-seed previews ('AAP-v1 sac')."""
+    shipped = sorted(p.parent for p in (ROOT / "models").glob("*/*/train.json"))
+    return len(shipped), [f"{p.parent.name.removeprefix('UArmII-')} {p.name}" for p in shipped
+                          if not (p / "recipe.json").is_file()]
+
+
+def test_the_hand_kept_lines_about_the_remaining_previews_name_the_shipped_ones():
+    # these lines are prose, so a ship leaves them stale unless they are edited: after the last preview is
+    # replaced, docs/training.md says all are, and the README stops pointing at a preview column it no longer has
+    n, left = _still_previews()
+    training, readme = _flat(ROOT / "docs" / "training.md"), _flat(ROOT / "README.md")
+    if left:
+        assert f"{n - len(left)} of the {n} are replaced, {', '.join(left)} " in training
+        assert "the last shows the best single-seed preview for reference" in readme
+    else:
+        assert f"all {n} are replaced" in training
+        assert "best single-seed preview (not ranked)" not in readme
+        assert "the last shows the best single-seed preview" not in readme
