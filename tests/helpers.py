@@ -70,13 +70,7 @@ def rollout(envs: Sequence[gym.Env], policy, seeds: Sequence[int], options: Sequ
         still = []
         for a, i in zip(actions, running, strict=True):
             obs[i], _, terminated, truncated, info = envs[i].step(a)
-            u = units[i]
-            q_ref, qd_ref, _ = u.reference()
-            rec["q"][i, k], rec["qd"][i, k] = u.physics.q, u.physics.qd
-            rec["q_ref"][i, k], rec["qd_ref"][i, k] = q_ref, qd_ref
-            rec["torque"][i, k], rec["disturbance"][i, k] = info["torque"], info["disturbance"]
-            rec["time"][i, k], rec["phase"][i, k], rec["controlled"][i, k] = info["time"], info["phase"], info["controlled"]
-            rec["valid"][i, k] = True
+            _record(rec, i, k, units[i], info)
             steps[i] = k + 1
             if terminated or truncated:
                 diverged[i] = bool(info["diverged"])
@@ -88,6 +82,16 @@ def rollout(envs: Sequence[gym.Env], policy, seeds: Sequence[int], options: Sequ
     rec.update(diverged=diverged, steps=steps, final_targets=final_targets, active=np.asarray(units[0].active), dt=dt,
                load=loads)
     return rec
+
+
+def _record(rec: dict, i: int, k: int, unit, info: dict) -> None:
+    """Episode i's state after step k: the plant's, its reference's, and what ``step`` reported."""
+    q_ref, qd_ref, _ = unit.reference()
+    rec["q"][i, k], rec["qd"][i, k] = unit.physics.q, unit.physics.qd
+    rec["q_ref"][i, k], rec["qd_ref"][i, k] = q_ref, qd_ref
+    rec["torque"][i, k], rec["disturbance"][i, k] = info["torque"], info["disturbance"]
+    rec["time"][i, k], rec["phase"][i, k], rec["controlled"][i, k] = info["time"], info["phase"], info["controlled"]
+    rec["valid"][i, k] = True
 
 
 def _episode_limit(env: gym.Env) -> int:
