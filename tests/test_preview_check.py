@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+from robustarms.eval.recipes import RECIPE
+
 ROOT = Path(__file__).parents[1]
 CSV = ROOT / "experiments" / "preview_check" / "previews.csv"
 WORDS = "zero one two three four five six seven eight nine ten eleven twelve thirteen fourteen fifteen sixteen".split()
@@ -79,7 +81,7 @@ def test_the_readme_preamble_keeps_the_plain_previews_count():
 
 def test_docs_seeds_md_keeps_the_measured_wall_of_the_recipes_that_replaced_a_preview():
     rows, doc = _rows(), _flat(ROOT / "docs" / "seeds.md")
-    hours = sum(sum(json.loads((ROOT / "models" / r["env_id"].split("/")[1] / r["policy"] / "recipe.json").read_text(
+    hours = sum(sum(json.loads((ROOT / "models" / r["env_id"].split("/")[1] / r["policy"] / RECIPE).read_text(
         encoding="utf-8"))["train_wall_s"].values()) for r in rows) / 3600
     said = re.search(r"over the (\d+) recipes that replaced a preview, .*?; ([\d.]+) h measured against", doc)
     assert said and int(said[1]) == len(rows) and float(said[2]) == pytest.approx(hours, abs=0.05)
@@ -89,7 +91,7 @@ def _still_previews() -> tuple[int, list[str]]:
     """How many learned agents are shipped, and which of them are still single-seed previews ('AAP-v1 sac')."""
     shipped = sorted(p.parent for p in (ROOT / "models").glob("*/*/train.json"))
     return len(shipped), [f"{p.parent.name.removeprefix('UArmII-')} {p.name}" for p in shipped
-                          if not (p / "recipe.json").is_file()]
+                          if not (p / RECIPE).is_file()]
 
 
 def test_the_hand_kept_lines_about_the_remaining_previews_name_the_shipped_ones():
