@@ -93,8 +93,10 @@ def summary(rows: list[dict], found: list[dict] | None = None) -> str:
     by = {what: Counter(f["verdict"] for f in ranked if f["number"] == what) for _, what, _ in NUMBERS}
     per = "; ".join(f"{what}: {c['classical']} classical, {c['learned']} learned, {c['overlap']} overlap"
                     for what, c in by.items())
-    return (f"The v1 rows: {len(v1)}, of which {len(learned)} learned ({_count(len(recipes), 'recipe')} of >= 5 training seeds, "
-            f"{_count(len(learned) - len(recipes), 'single-seed preview')}). Ids with a learned recipe: "
+    previews = len(learned) - len(recipes)  # none once every shipped agent is a recipe: then no "0 previews" clause
+    kinds = (f"{_count(len(recipes), 'recipe')} of >= 5 training seeds, {_count(previews, 'single-seed preview')}"
+             if previews else "every one a recipe of >= 5 training seeds")
+    return (f"The v1 rows: {len(v1)}, of which {len(learned)} learned ({kinds}). Ids with a learned recipe: "
             f"{', '.join(with_recipe) or 'none yet'}. Of their {len(ranked)} (id, number) comparisons the best classical "
             f"row is better with the intervals apart in {count['classical']}, the best learned recipe in "
             f"{count['learned']}, and the intervals overlap in {count['overlap']} ({per}).\n")

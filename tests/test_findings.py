@@ -55,6 +55,8 @@ def test_the_summary_counts_what_the_table_says():
     assert "Of their 1 (id, number) comparisons the best classical row is better with the intervals apart in 1" in text
     assert "RMS error (°): 1 classical, 0 learned, 0 overlap" in text
     assert findings.to_markdown(rows).startswith(text)
+    no_preview = findings.summary([r for r in rows if r["policy"] != "ppo"])
+    assert "The v1 rows: 2, of which 1 learned (every one a recipe of >= 5 training seeds)." in no_preview
 
 
 def test_the_readme_headline_holds_on_the_committed_leaderboard():

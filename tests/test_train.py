@@ -201,7 +201,7 @@ SHIPPED_SEED0 = {
     ("UArmII-AAP-v1", "residual-ppo"): (0.126676, 0.0960807), ("UArmII-PAA-v1", "residual-ppo"): (0.0643786, 0.0748503),
     ("UArmII-APP-v1", "residual-ppo"): (0.543024, 0.405941), ("UArmII-PPA-v1", "residual-ppo"): (0.628694, 0.490519),
     ("UArmII-AAA-v1", "sac"): (1.09502, 0.737137), ("UArmII-AAP-v1", "ppo"): (0.385695, 0.108401),
-    ("UArmII-AAP-v1", "sac"): (0.422552, 0.0684867),
+    ("UArmII-AAP-v1", "sac"): (0.133859, 0.121883),
     ("UArmII-PAA-v1", "ppo"): (0.379122, 1.6008), ("UArmII-APP-v1", "ppo"): (0.222077, 0.377114),
     ("UArmII-PPA-v1", "ppo"): (0.135812, 0.0972027), ("UArmII-APA-v1", "sac"): (0.196431, 0.220898),
     ("UArmII-PAP-v1", "sac"): (0.523629, 0.234558),
