@@ -255,6 +255,9 @@ def test_the_markdown_shows_each_number_with_its_interval():
     assert lb.md_cell(row, "max_error_deg") == "0.5"  # no interval: the number alone
     assert lb.md_cell(_learned(1, 1), "seeds") == "1 (preview)" and lb.md_cell(_learned(5, 0), "seeds") == "5"
     assert lb.md_cell(_row(), "seeds") == "–"
+    # a seed or an episode count is an integer in full (the test range starts at 2000000, which .3g shows as 2e+06)
+    assert lb.md_cell({**row, "seed": "2000000", "episodes": 30.0}, "seed") == "2000000"
+    assert lb.md_cell({**row, "episodes": 30.0}, "episodes") == "30" and lb.md_cell({"seed": ""}, "seed") == "–"
     spread = {**_learned(5, 0), "rms_error_deg_seed_min": 0.389436, "rms_error_deg_seed_max": 8.86531}
     assert lb.md_cell(spread, lb.SEED_RANGE) == "0.389–8.87" and lb.md_cell(_row(), lb.SEED_RANGE) == "–"
 
