@@ -258,7 +258,7 @@ def md_cell(row: dict, column: str) -> str:
     if column == "seeds":
         n = int(float(row.get("n_seeds", 0) or 0))
         return "–" if n == 0 else f"{n}" + (" (preview)" if str(row.get("preview")) in ("1", "True") else "")
-    if column in ("episodes", "seed"):  # integers in full: the test range's first seed is 2000000, not "2e+06"
+    if column in INTEGERS:  # in full: the test range's first seed is 2000000, not "2e+06"
         x = as_float(row.get(column))
         return "–" if math.isnan(x) else str(int(x))
     if column == SEED_RANGE:  # ``0.389–8.87``: the lowest and highest RMS of the recipe's seeds
